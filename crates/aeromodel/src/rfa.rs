@@ -1,0 +1,376 @@
+//! Roger's rational function approximation (thesis Eq. 7, App. A.4 Eq. 32–34).
+//!
+//! `Q_a(ik) ≈ Q₀ + Q₁ (ik) + Q₂ (ik)² + Σⱼ Q_{j+2} (ik)/(ik + ϱⱼ)`, fitted entry by entry as an
+//! ordinary real least-squares problem over stacked real and imaginary rows. The thesis'
+//! normal equations (Eq. 32–33) carry a wrong sign in `P₂` (shared/SPEC-NOTES.md); the fit
+//! here is solved by QR on the stacked system, which is the same least-squares problem
+//! without squaring its condition number.
+
+#![allow(non_snake_case)]
+
+use faer::linalg::solvers::SolveLstsq;
+use faer::Mat;
+use num_complex::Complex64;
+
+use crate::error::{check, ParamError};
+use crate::matrices::AeroMatrices;
+
+/// The seven lag parameters of §2.4 (Ribeiro, Dowell & Bueno 2021).
+pub const DEFAULT_LAGS: [f64; 7] = [0.05, 0.21, 0.48, 0.85, 1.33, 1.91, 2.60];
+
+/// Settings of the Roger fit: lag parameters `ϱⱼ` and the reduced-frequency grid.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RfaSettings {
+    /// Lag parameters `ϱⱼ > 0`, distinct (Eq. 7).
+    pub lags: Vec<f64>,
+    /// Largest reduced frequency of the fit grid.
+    pub k_max: f64,
+    /// Number of uniformly spaced reduced frequencies in `[0, k_max]` (including both ends).
+    pub n_k: usize,
+}
+
+impl Default for RfaSettings {
+    /// Seven lags of §2.4 and `k ∈ [0, 2]` with 100 points: the thesis does not state its grid;
+    /// this one reproduces Table 5 (shared/SPEC-NOTES.md, "Reduced-frequency grid").
+    fn default() -> Self {
+        Self {
+            lags: DEFAULT_LAGS.to_vec(),
+            k_max: 2.0,
+            n_k: 100,
+        }
+    }
+}
+
+impl RfaSettings {
+    /// Checks every field; each bad one is its own error naming the field.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if self.lags.is_empty() {
+            return Err(ParamError::BadLength {
+                field: "lags".into(),
+                len: 0,
+                allowed: "at least one lag parameter".into(),
+            });
+        }
+        for (j, &l) in self.lags.iter().enumerate() {
+            let field = format!("lags[{j}]");
+            check(&field, l, |v| v > 0.0, "lag > 0")?;
+            if self.lags[..j].contains(&l) {
+                return Err(ParamError::Duplicate { field, value: l });
+            }
+        }
+        check("k_max", self.k_max, |v| v > 0.0, "k_max > 0")?;
+        let unknowns = self.lags.len() + 3;
+        if self.n_k < unknowns {
+            return Err(ParamError::BadLength {
+                field: "n_k".into(),
+                len: self.n_k,
+                allowed: format!("n_k >= n_lag + 3 = {unknowns} reduced frequencies"),
+            });
+        }
+        Ok(())
+    }
+
+    /// The reduced-frequency grid `k_u`, `u = 0 … n_k − 1`.
+    pub fn grid(&self) -> Vec<f64> {
+        let n = self.n_k;
+        (0..n)
+            .map(|u| self.k_max * u as f64 / (n - 1).max(1) as f64)
+            .collect()
+    }
+}
+
+/// Fit quality of a Roger approximation over its grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitReport {
+    /// Reduced frequencies of the grid.
+    pub k: Vec<f64>,
+    /// Per entry `(i, j)`: `max_u |Q_ap(ik_u) − Q_a(ik_u)| / max_u |Q_a(ik_u)|`.
+    ///
+    /// Normalised by the entry's largest magnitude over the grid, because pointwise relative
+    /// errors are meaningless where an entry passes through zero (e.g. every `K_nc`-free
+    /// entry at `k = 0`). An entry that is zero on the whole grid has error 0.
+    pub rel_max_error: Mat<f64>,
+    /// Per entry: RMS over the grid of `|Q_ap − Q_a|`, divided by `max_u |Q_a|`.
+    pub rel_rms_error: Mat<f64>,
+}
+
+impl FitReport {
+    /// Largest entry of [`FitReport::rel_max_error`].
+    pub fn worst(&self) -> f64 {
+        let m = &self.rel_max_error;
+        let mut w = 0.0f64;
+        for i in 0..m.nrows() {
+            for j in 0..m.ncols() {
+                w = w.max(m[(i, j)]);
+            }
+        }
+        w
+    }
+}
+
+/// A fitted Roger approximation: `C_Q = [Q₀ Q₁ Q₂ Q₃ … Q_{n_lag+2}]` (Eq. 7).
+#[derive(Debug, Clone)]
+pub struct RogerRfa {
+    /// `Q₀ … Q_{n_lag+2}`, each `n_dof × n_dof`.
+    pub Q: Vec<Mat<f64>>,
+    /// Lag parameters `ϱⱼ`.
+    pub lags: Vec<f64>,
+    /// Fit quality over the grid.
+    pub report: FitReport,
+}
+
+/// Eq. 34: real and imaginary basis rows `B^R_u`, `B^I_u` at reduced frequency `k`.
+fn basis_rows(k: f64, lags: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut br = vec![1.0, 0.0, -k * k];
+    let mut bi = vec![0.0, k, 0.0];
+    for &r in lags {
+        let den = k * k + r * r;
+        br.push(k * k / den);
+        bi.push(r * k / den);
+    }
+    (br, bi)
+}
+
+impl RogerRfa {
+    /// Fits Eq. 7 to `Q_a(ik)` of Eq. 6 on the grid of `settings`.
+    pub fn fit(aero: &AeroMatrices, settings: &RfaSettings) -> Result<Self, ParamError> {
+        settings.validate()?;
+        let ks = settings.grid();
+        let targets: Vec<Mat<Complex64>> = ks.iter().map(|&k| aero.qa(k)).collect();
+        Ok(Self::fit_samples(&ks, &targets, &settings.lags))
+    }
+
+    /// Fits Eq. 7 to arbitrary samples `Q(ik_u)` (all `n × n`), e.g. a modal model's
+    /// generalised aerodynamic forces.
+    ///
+    /// The caller guarantees `ks.len() == targets.len() ≥ lags.len() + 3` (checked by
+    /// [`RfaSettings::validate`] on the public path).
+    pub fn fit_samples(ks: &[f64], targets: &[Mat<Complex64>], lags: &[f64]) -> Self {
+        let n = targets[0].nrows();
+        let nk = ks.len();
+        let nu = lags.len() + 3;
+        let mut B = Mat::<f64>::zeros(2 * nk, nu);
+        let mut Y = Mat::<f64>::zeros(2 * nk, n * n);
+        for (u, (&k, q)) in ks.iter().zip(targets).enumerate() {
+            let (br, bi) = basis_rows(k, lags);
+            for c in 0..nu {
+                B[(2 * u, c)] = br[c];
+                B[(2 * u + 1, c)] = bi[c];
+            }
+            for i in 0..n {
+                for j in 0..n {
+                    Y[(2 * u, i * n + j)] = q[(i, j)].re;
+                    Y[(2 * u + 1, i * n + j)] = q[(i, j)].im;
+                }
+            }
+        }
+        let coef = B.qr().solve_lstsq(&Y);
+        let Q: Vec<Mat<f64>> = (0..nu)
+            .map(|c| Mat::from_fn(n, n, |i, j| coef[(c, i * n + j)]))
+            .collect();
+        let mut rfa = Self {
+            Q,
+            lags: lags.to_vec(),
+            report: FitReport {
+                k: ks.to_vec(),
+                rel_max_error: Mat::zeros(n, n),
+                rel_rms_error: Mat::zeros(n, n),
+            },
+        };
+        rfa.report = rfa.assess(ks, targets);
+        rfa
+    }
+
+    /// Compares the approximation with `targets` at `ks` (the fit-quality report).
+    pub fn assess(&self, ks: &[f64], targets: &[Mat<Complex64>]) -> FitReport {
+        let n = self.n_dof();
+        let mut max_err = Mat::<f64>::zeros(n, n);
+        let mut sq_err = Mat::<f64>::zeros(n, n);
+        let mut scale = Mat::<f64>::zeros(n, n);
+        for (&k, q) in ks.iter().zip(targets) {
+            let ap = self.eval(k);
+            for i in 0..n {
+                for j in 0..n {
+                    let e = (ap[(i, j)] - q[(i, j)]).norm();
+                    max_err[(i, j)] = f64::max(max_err[(i, j)], e);
+                    sq_err[(i, j)] += e * e;
+                    scale[(i, j)] = f64::max(scale[(i, j)], q[(i, j)].norm());
+                }
+            }
+        }
+        let nk = ks.len().max(1) as f64;
+        let rel = |e: f64, s: f64| if s > 0.0 { e / s } else { 0.0 };
+        FitReport {
+            k: ks.to_vec(),
+            rel_max_error: Mat::from_fn(n, n, |i, j| rel(max_err[(i, j)], scale[(i, j)])),
+            rel_rms_error: Mat::from_fn(n, n, |i, j| {
+                rel((sq_err[(i, j)] / nk).sqrt(), scale[(i, j)])
+            }),
+        }
+    }
+
+    /// Number of degrees of freedom.
+    pub fn n_dof(&self) -> usize {
+        self.Q[0].nrows()
+    }
+
+    /// Number of lag terms.
+    pub fn n_lag(&self) -> usize {
+        self.lags.len()
+    }
+
+    /// Eq. 7 evaluated at `s̃ = ik`.
+    pub fn eval(&self, k: f64) -> Mat<Complex64> {
+        let n = self.n_dof();
+        let s = Complex64::new(0.0, k);
+        let mut w = vec![Complex64::new(1.0, 0.0), s, s * s];
+        for &r in &self.lags {
+            w.push(s / (s + r));
+        }
+        Mat::from_fn(n, n, |i, j| {
+            w.iter()
+                .zip(&self.Q)
+                .map(|(wc, q)| wc * q[(i, j)])
+                .sum::<Complex64>()
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::matrices::HingeGeometry;
+    use faer::linalg::solvers::Solve;
+
+    fn geometry() -> HingeGeometry {
+        HingeGeometry {
+            b: 0.15,
+            a: -0.4,
+            c: 0.6,
+            d: None,
+        }
+    }
+
+    /// A target that is itself of Roger form with the same lags must be recovered exactly.
+    #[test]
+    fn recovers_an_exactly_representable_target() {
+        let lags = DEFAULT_LAGS.to_vec();
+        let n = 2;
+        let truth: Vec<Mat<f64>> = (0..lags.len() + 3)
+            .map(|c| Mat::from_fn(n, n, |i, j| ((c * 7 + i * 3 + j) as f64).sin()))
+            .collect();
+        let exact = RogerRfa {
+            Q: truth.clone(),
+            lags: lags.clone(),
+            report: FitReport {
+                k: vec![],
+                rel_max_error: Mat::zeros(n, n),
+                rel_rms_error: Mat::zeros(n, n),
+            },
+        };
+        let ks: Vec<f64> = (0..60).map(|u| 2.0 * u as f64 / 59.0).collect();
+        let targets: Vec<_> = ks.iter().map(|&k| exact.eval(k)).collect();
+        let fit = RogerRfa::fit_samples(&ks, &targets, &lags);
+        for (a, b) in fit.Q.iter().zip(&truth) {
+            for i in 0..n {
+                for j in 0..n {
+                    // The lag basis functions are nearly collinear (ϱ close together), so
+                    // the coefficients are recovered to the conditioning, not to 1e-15.
+                    assert!((a[(i, j)] - b[(i, j)]).abs() < 1e-6, "{} vs {}", a[(i, j)], b[(i, j)]);
+                }
+            }
+        }
+        assert!(fit.report.worst() < 1e-12, "{}", fit.report.worst());
+    }
+
+    /// The report is what re-evaluating the approximation on its grid gives, and Theodorsen's
+    /// aerodynamics is well fitted with the default settings.
+    #[test]
+    fn report_matches_reevaluation_on_the_grid() {
+        let aero = AeroMatrices::new(&geometry());
+        let s = RfaSettings::default();
+        let rfa = RogerRfa::fit(&aero, &s).unwrap();
+        let ks = s.grid();
+        let targets: Vec<_> = ks.iter().map(|&k| aero.qa(k)).collect();
+        for (&k, q) in ks.iter().zip(&targets) {
+            let ap = rfa.eval(k);
+            for i in 0..3 {
+                for j in 0..3 {
+                    let scale = targets
+                        .iter()
+                        .map(|t| t[(i, j)].norm())
+                        .fold(0.0f64, f64::max);
+                    let e = (ap[(i, j)] - q[(i, j)]).norm();
+                    assert!(e <= rfa.report.rel_max_error[(i, j)] * scale * (1.0 + 1e-12) + 1e-300);
+                }
+            }
+        }
+        assert!(rfa.report.worst() < 1e-2, "worst {}", rfa.report.worst());
+    }
+
+    /// The thesis' printed normal equations (Eq. 33, with the sign of P₂ corrected) give the
+    /// same coefficients as the QR solve.
+    #[test]
+    fn qr_fit_equals_corrected_normal_equations() {
+        let aero = AeroMatrices::new(&geometry());
+        let s = RfaSettings::default();
+        let rfa = RogerRfa::fit(&aero, &s).unwrap();
+        let nu = s.lags.len() + 3;
+        let mut P1 = Mat::<f64>::zeros(nu, nu);
+        let mut P2 = Mat::<f64>::zeros(nu, 9);
+        for &k in &s.grid() {
+            let (br, bi) = basis_rows(k, &s.lags);
+            let q = aero.qa(k);
+            for r in 0..nu {
+                for c in 0..nu {
+                    P1[(r, c)] += br[r] * br[c] + bi[r] * bi[c];
+                }
+                for e in 0..9 {
+                    let (i, j) = (e / 3, e % 3);
+                    P2[(r, e)] += br[r] * q[(i, j)].re + bi[r] * q[(i, j)].im;
+                }
+            }
+        }
+        let c = P1.partial_piv_lu().solve(&P2);
+        // Compare through the fitted function rather than coefficients (normal equations
+        // lose digits to the squared condition number).
+        for &k in &[0.0, 0.3, 1.0, 2.0] {
+            let a = rfa.eval(k);
+            let mut b = Mat::<Complex64>::zeros(3, 3);
+            let sk = Complex64::new(0.0, k);
+            let mut w = vec![Complex64::new(1.0, 0.0), sk, sk * sk];
+            w.extend(s.lags.iter().map(|&r| sk / (sk + r)));
+            for e in 0..9 {
+                let (i, j) = (e / 3, e % 3);
+                b[(i, j)] = (0..nu).map(|r| w[r] * c[(r, e)]).sum();
+            }
+            for i in 0..3 {
+                for j in 0..3 {
+                    let scale = a[(i, j)].norm().max(1e-3);
+                    assert!((a[(i, j)] - b[(i, j)]).norm() / scale < 1e-5);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn each_bad_setting_names_its_field() {
+        let mut s = RfaSettings::default();
+        s.lags.clear();
+        assert!(matches!(s.validate(), Err(ParamError::BadLength { field, .. }) if field == "lags"));
+        let mut s = RfaSettings::default();
+        s.lags[2] = -0.1;
+        assert!(matches!(s.validate(), Err(ParamError::OutOfRange { field, .. }) if field == "lags[2]"));
+        let mut s = RfaSettings::default();
+        s.lags[3] = f64::NAN;
+        assert!(matches!(s.validate(), Err(ParamError::NotFinite { field, .. }) if field == "lags[3]"));
+        let mut s = RfaSettings::default();
+        s.lags[4] = s.lags[1];
+        assert!(matches!(s.validate(), Err(ParamError::Duplicate { field, .. }) if field == "lags[4]"));
+        let s = RfaSettings { k_max: 0.0, ..Default::default() };
+        assert!(matches!(s.validate(), Err(ParamError::OutOfRange { field, .. }) if field == "k_max"));
+        let s = RfaSettings { n_k: 5, ..Default::default() };
+        assert!(matches!(s.validate(), Err(ParamError::BadLength { field, .. }) if field == "n_k"));
+    }
+}

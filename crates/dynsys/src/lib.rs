@@ -1,0 +1,31 @@
+//! Aeroelastic state-space models (thesis §2.3, App. A.1–A.2), sub-linear systems (§5.2,
+//! Table 4), hinge nonlinearities and their forcing (Eq. 1–2, 10–11), V-g-f analysis with mode
+//! tracking and flutter search (§4.1.2, Fig. 19–20), and the MGCS transform (§3.1.3, Eq. 14).
+//!
+//! ```
+//! use aeromodel::{AeroConfig, Preset, TypicalSection};
+//! use dynsys::{AeroelasticModel, SweepSettings};
+//! let section = TypicalSection::new(Preset::A1.params()).unwrap();
+//! let model = AeroelasticModel::from_section(&section, &AeroConfig::default()).unwrap();
+//! let analysis = model.flutter_analysis(&SweepSettings::new(1.0, 60.0, 120), 1e-6).unwrap();
+//! let vf = analysis.flutter().unwrap();
+//! assert!((vf.speed - 47.09).abs() < 0.5);
+//! ```
+
+pub mod eigen;
+pub mod error;
+pub mod flutter;
+pub mod mgcs;
+pub mod model;
+pub mod nonlinear;
+pub mod sublinear;
+pub mod tracking;
+
+pub use eigen::{damping_g, eigenpairs, mac, oscillatory_modes, Mode};
+pub use error::DynError;
+pub use flutter::{find_crossings, flutter_onset, Crossing, Direction};
+pub use mgcs::Mgcs;
+pub use model::AeroelasticModel;
+pub use nonlinear::{Freeplay, Friction, Zone};
+pub use sublinear::{FlutterAnalysis, SubLinearSystem};
+pub use tracking::{vgf_sweep, Branch, BranchPoint, SweepSettings, VgfSweep};

@@ -1,0 +1,195 @@
+//! The modified generalised coordinate system, MGCS (thesis §3.1.3, Eq. 14, §3.1.4).
+//!
+//! With the undamped modes `Φ` of `M⁻¹K` (`n_tru` retained), the generalised coordinate of
+//! mode `r` is replaced by the physical displacement `u_l` of the nonlinear DOF:
+//! `u = Ψ u_ψ`, `Ψ = Φ [I − w_r (w_lᵀΦ − w_rᵀ)/φ_lr]` (Eq. 14). Row `l` of `Ψ` is `w_rᵀ`, so
+//! `u_l` is a state of the transformed system and the Hénon surfaces stay `x_k = c`.
+
+#![allow(non_snake_case)]
+
+use faer::{Mat, Side};
+
+use crate::error::{out_of_range, DynError};
+use crate::model::AeroelasticModel;
+
+/// The MGCS basis for one nonlinear DOF.
+#[derive(Debug, Clone)]
+pub struct Mgcs {
+    /// Retained mass-normalised undamped modes `Φ` (`n × n_tru`), by increasing frequency.
+    pub phi: Mat<f64>,
+    /// Their natural frequencies [rad/s].
+    pub omega: Vec<f64>,
+    /// Eq. 14's `Ψ` (`n × n_tru`).
+    pub psi: Mat<f64>,
+    /// Nonlinear DOF `l` (model coordinate).
+    pub l: usize,
+    /// Replaced mode `r` (column of `Φ`).
+    pub r: usize,
+}
+
+impl Mgcs {
+    /// Builds `Φ` from `K φ = ω² M φ` (through `M^{-1/2} K M^{-1/2}`, symmetric, so the modes
+    /// are real and `ΦᵀMΦ = I`), keeps the `n_tru` lowest modes, and forms Ψ (Eq. 14).
+    ///
+    /// `r = None` picks the retained mode with the largest component on DOF `l` (the mode
+    /// "corresponding to" the nonlinear DOF, §3.1.3).
+    pub fn new(M: &Mat<f64>, K: &Mat<f64>, l: usize, n_tru: usize, r: Option<usize>) -> Result<Self, DynError> {
+        let n = M.nrows();
+        if l >= n {
+            return Err(out_of_range("l", l as f64, format!("0 <= l < {n}")));
+        }
+        if n_tru == 0 || n_tru > n {
+            return Err(out_of_range("n_tru", n_tru as f64, format!("1 <= n_tru <= {n}")));
+        }
+        let em = M.self_adjoint_eigen(Side::Lower).map_err(|_| DynError::SingularMass)?;
+        let s = em.S().column_vector();
+        if (0..n).any(|i| !(s[i] > 0.0)) {
+            return Err(DynError::SingularMass);
+        }
+        let u = em.U();
+        let m_inv_half = Mat::from_fn(n, n, |i, j| (0..n).map(|k| u[(i, k)] * u[(j, k)] / s[k].sqrt()).sum::<f64>());
+        let c = &m_inv_half * K * &m_inv_half;
+        // Symmetrise against round-off before the self-adjoint solver reads one triangle.
+        let c = Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+        let ek = c.self_adjoint_eigen(Side::Lower).map_err(|_| DynError::Eigen { speed: 0.0 })?;
+        let w2 = ek.S().column_vector();
+        let phi_all = &m_inv_half * ek.U();
+        let phi = Mat::from_fn(n, n_tru, |i, j| phi_all[(i, j)]);
+        let omega = (0..n_tru).map(|j| w2[j].max(0.0).sqrt()).collect();
+        let r = match r {
+            Some(r) if r < n_tru => r,
+            Some(r) => return Err(out_of_range("r", r as f64, format!("0 <= r < n_tru = {n_tru}"))),
+            None => (0..n_tru)
+                .max_by(|&a, &b| phi[(l, a)].abs().total_cmp(&phi[(l, b)].abs()))
+                .unwrap_or(0),
+        };
+        let phi_lr = phi[(l, r)];
+        let scale = (0..n_tru).map(|j| phi[(l, j)].abs()).fold(0.0, f64::max);
+        if !(phi_lr.abs() > 1e-12 * scale.max(f64::MIN_POSITIVE)) {
+            return Err(DynError::MgcsDegenerate { l, r, phi_lr });
+        }
+        // Ψ = Φ − (Φ w_r)(w_lᵀΦ − w_rᵀ)/φ_lr
+        let psi = Mat::from_fn(n, n_tru, |i, j| {
+            let wr = if j == r { 1.0 } else { 0.0 };
+            if i == l {
+                // Row l is w_rᵀ analytically; store it exactly so that u_l is exactly a state
+                // (round-off would leave ~1e-16 couplings).
+                return wr;
+            }
+            phi[(i, j)] - phi[(i, r)] * (phi[(l, j)] - wr) / phi_lr
+        });
+        Ok(Self { phi, omega, psi, l, r })
+    }
+}
+
+impl AeroelasticModel {
+    /// The model in coordinates `u_model = P u_new` (`P`: `n × m`): every matrix is
+    /// congruence-transformed, `Pᵀ X P`, and the physical basis becomes `T P` (the equations
+    /// pre-multiplied by `Pᵀ`, §3.1.3).
+    pub fn transformed(&self, P: &Mat<f64>) -> Result<Self, DynError> {
+        if P.nrows() != self.n() {
+            return Err(DynError::Dimension {
+                what: "P".into(),
+                expected: format!("{} rows", self.n()),
+                got: P.nrows().to_string(),
+            });
+        }
+        let ct = |x: &Mat<f64>| P.transpose() * x * P;
+        let mut rfa = aeromodel::RogerRfa {
+            Q: self.Q.iter().map(ct).collect(),
+            lags: self.lags.clone(),
+            report: aeromodel::FitReport {
+                k: vec![],
+                rel_max_error: Mat::zeros(0, 0),
+                rel_rms_error: Mat::zeros(0, 0),
+            },
+        };
+        rfa.report.k.clear();
+        Self::from_parts(
+            ct(&self.M),
+            ct(&self.D),
+            ct(&self.K),
+            &rfa,
+            self.b,
+            self.rho,
+            &self.T * P,
+            self.k_phys.clone(),
+            self.d_phys.clone(),
+            self.dof_names.clone(),
+        )
+    }
+
+    /// The model in the MGCS of physical DOF `l` with `n_tru` retained modes (Eq. 14), built
+    /// from this model's `M` and `K`. `self` must be in physical coordinates.
+    pub fn to_mgcs(&self, l: usize, n_tru: usize, r: Option<usize>) -> Result<(Self, Mgcs), DynError> {
+        let mg = Mgcs::new(&self.M, &self.K, l, n_tru, r)?;
+        Ok((self.transformed(&mg.psi)?, mg))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eigen::eigenpairs;
+    use aeromodel::{AeroConfig, Preset, TypicalSection};
+
+    fn model(p: Preset) -> AeroelasticModel {
+        let s = TypicalSection::new(p.params()).unwrap();
+        AeroelasticModel::from_section(&s, &AeroConfig::default()).unwrap()
+    }
+
+    /// §3.1.3: for n_tru = n_dof the MGCS eigenvalues are the physical ones, and u_l is a state.
+    #[test]
+    fn full_mgcs_has_the_physical_eigenvalues() {
+        for (p, l) in [(Preset::A1, 2), (Preset::A3, 3), (Preset::A3, 2)] {
+            let phys = model(p);
+            let n = phys.n();
+            let (mg_model, mg) = phys.to_mgcs(l, n, None).unwrap();
+            for j in 0..n {
+                assert_eq!(mg.psi[(l, j)], if j == mg.r { 1.0 } else { 0.0 });
+            }
+            assert_eq!(mg_model.displacement_index(l), Some(n + mg.r));
+            for v in [0.0, 10.0, 30.0] {
+                let mut a: Vec<_> = eigenpairs(&phys.dynamic_matrix(v).unwrap(), v).unwrap().into_iter().map(|m| m.lambda).collect();
+                let mut b: Vec<_> = eigenpairs(&mg_model.dynamic_matrix(v).unwrap(), v).unwrap().into_iter().map(|m| m.lambda).collect();
+                let key = |z: &num_complex::Complex64| (z.re, z.im);
+                a.sort_by(|x, y| key(x).partial_cmp(&key(y)).unwrap());
+                b.sort_by(|x, y| key(x).partial_cmp(&key(y)).unwrap());
+                let scale = a.iter().map(|z| z.norm()).fold(1.0, f64::max);
+                // Pair each physical eigenvalue with the nearest transformed one.
+                for z in &a {
+                    let d = b.iter().map(|w| (w - z).norm()).fold(f64::INFINITY, f64::min);
+                    assert!(d < 1e-8 * scale, "V={v}: {z} has no match (d={d})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn modes_are_mass_normalised() {
+        let m = model(Preset::A1);
+        let (mm, _, kk) = m.structural();
+        let mg = Mgcs::new(mm, kk, 2, 3, None).unwrap();
+        let g = mg.phi.transpose() * mm * &mg.phi;
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((g[(i, j)] - if i == j { 1.0 } else { 0.0 }).abs() < 1e-10);
+            }
+        }
+        assert!(mg.omega.windows(2).all(|w| w[0] <= w[1]));
+        assert!(matches!(Mgcs::new(mm, kk, 5, 3, None), Err(DynError::OutOfRange { .. })));
+    }
+
+    /// A truncated MGCS keeps u_l physical: the hinge displacement read from the state equals
+    /// the physical reconstruction `u = Ψ u_ψ`.
+    #[test]
+    fn truncated_mgcs_keeps_the_nonlinear_dof_physical() {
+        let phys = model(Preset::A3);
+        let (mg_model, mg) = phys.to_mgcs(3, 3, None).unwrap();
+        let x: Vec<f64> = (0..mg_model.n_states()).map(|i| (i as f64 * 0.37).sin()).collect();
+        let u = mg_model.physical_displacements(&x);
+        let k = mg_model.displacement_index(3).unwrap();
+        assert_eq!(u[3], x[k]);
+        assert_eq!(mg.psi.ncols(), 3);
+    }
+}

@@ -1,0 +1,212 @@
+//! Discontinuous hinge nonlinearities (thesis §2.1, Eq. 1–2) and their state-space forcing
+//! (Eq. 10–11, §5.2).
+
+use crate::error::{out_of_range, DynError};
+use crate::model::AeroelasticModel;
+
+/// Asymmetric freeplay on one physical DOF (Eq. 1): a gap `−δ_L < u < δ_R` with no stiffness.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Freeplay {
+    /// Physical DOF index (`2` for β, `3` for γ).
+    pub dof: usize,
+    /// Left gap magnitude `δ_L ≥ 0` [rad or m].
+    pub delta_left: f64,
+    /// Right gap magnitude `δ_R ≥ 0` [rad or m].
+    pub delta_right: f64,
+}
+
+/// Coulomb friction torque on one physical DOF (Eq. 2), absent inside that DOF's freeplay.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Friction {
+    /// Physical DOF index.
+    pub dof: usize,
+    /// Friction torque amplitude `C ≥ 0` [N m/m].
+    pub torque: f64,
+}
+
+/// Where a DOF with freeplay sits (the zones A_δ, B_δ, C_δ of Fig. 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum Zone {
+    /// `u < −δ_L`.
+    Left,
+    /// `−δ_L < u < δ_R` (zero stiffness, no friction).
+    Inside,
+    /// `u > δ_R`.
+    Right,
+}
+
+impl Freeplay {
+    /// Symmetric freeplay `δ_L = δ_R = δ`.
+    pub fn symmetric(dof: usize, delta: f64) -> Self {
+        Self {
+            dof,
+            delta_left: delta,
+            delta_right: delta,
+        }
+    }
+
+    /// Checks `δ_L, δ_R ≥ 0` and finite.
+    pub fn validate(&self) -> Result<(), DynError> {
+        for (f, v) in [("delta_left", self.delta_left), ("delta_right", self.delta_right)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(out_of_range(f, v, "finite delta >= 0"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Zone of displacement `u`; the boundaries belong to the outside zones.
+    pub fn zone(&self, u: f64) -> Zone {
+        if u < -self.delta_left {
+            Zone::Left
+        } else if u > self.delta_right {
+            Zone::Right
+        } else {
+            Zone::Inside
+        }
+    }
+
+    /// Eq. 1: restoring force `f^δ_l(u)` for a hinge of nominal stiffness `k`.
+    pub fn force(&self, u: f64, k: f64) -> f64 {
+        match self.zone(u) {
+            Zone::Left => k * (u + self.delta_left),
+            Zone::Inside => 0.0,
+            Zone::Right => k * (u - self.delta_right),
+        }
+    }
+
+    /// The constant part of Eq. 1 in a zone, `f^δ = k u + offset`: `+k δ_L` left, `−k δ_R`
+    /// right, none inside (where the stiffness itself is removed).
+    pub fn offset(&self, zone: Zone, k: f64) -> f64 {
+        match zone {
+            Zone::Left => k * self.delta_left,
+            Zone::Inside => 0.0,
+            Zone::Right => -k * self.delta_right,
+        }
+    }
+}
+
+impl Friction {
+    /// Checks `C ≥ 0` and finite.
+    pub fn validate(&self) -> Result<(), DynError> {
+        if self.torque.is_finite() && self.torque >= 0.0 {
+            Ok(())
+        } else {
+            Err(out_of_range("torque", self.torque, "finite C >= 0 N m/m"))
+        }
+    }
+
+    /// Eq. 2: friction torque `f^C_l(u, u̇)`; zero inside `freeplay` (no contact in the gap)
+    /// and, in this slip-only model, `0` at `u̇ = 0` exactly.
+    pub fn force(&self, u: f64, udot: f64, freeplay: Option<&Freeplay>) -> f64 {
+        if freeplay.is_some_and(|f| f.zone(u) == Zone::Inside) {
+            return 0.0;
+        }
+        if udot > 0.0 {
+            self.torque
+        } else if udot < 0.0 {
+            -self.torque
+        } else {
+            0.0
+        }
+    }
+}
+
+impl AeroelasticModel {
+    /// Eq. 11: `b^δ_l(u_l) = {M_a⁻¹ w_l f^δ_l(u_l), 0, …}`, with the nominal hinge stiffness
+    /// of the model's DOF (`ẋ = A_l x − b^δ_l`, `A_l` with zero stiffness on `l`).
+    pub fn freeplay_forcing(&self, fp: &Freeplay, u: f64) -> Result<Vec<f64>, DynError> {
+        fp.validate()?;
+        let k = *self
+            .hinge_stiffness()
+            .get(fp.dof)
+            .ok_or_else(|| out_of_range("dof", fp.dof as f64, format!("dof < {}", self.n_phys())))?;
+        let f = fp.force(u, k);
+        Ok(self.hinge_load_vector(fp.dof)?.into_iter().map(|x| x * f).collect())
+    }
+
+    /// Eq. 11: `b^C_l(u̇_l) = {M_a⁻¹ w_l f^C_l, 0, …}`.
+    pub fn friction_forcing(
+        &self,
+        fr: &Friction,
+        u: f64,
+        udot: f64,
+        freeplay: Option<&Freeplay>,
+    ) -> Result<Vec<f64>, DynError> {
+        fr.validate()?;
+        let f = fr.force(u, udot, freeplay);
+        Ok(self.hinge_load_vector(fr.dof)?.into_iter().map(|x| x * f).collect())
+    }
+
+    /// §5.2: the state-independent forcing `b̄^δ_l` of one freeplay zone, so that in that zone
+    /// `ẋ = Ā x + b̄` with `Ā` the nominal `A` outside the gap: `b̄ = ±δ k_l {M_a⁻¹ w_l, 0, …}`
+    /// (`+δ_R` right, `−δ_L` left, zero inside). `self` must carry the nominal stiffness
+    /// on `fp.dof`.
+    pub fn freeplay_affine_forcing(&self, fp: &Freeplay, zone: Zone) -> Result<Vec<f64>, DynError> {
+        fp.validate()?;
+        let k = *self
+            .hinge_stiffness()
+            .get(fp.dof)
+            .ok_or_else(|| out_of_range("dof", fp.dof as f64, format!("dof < {}", self.n_phys())))?;
+        // ẋ = A_l x − M_a⁻¹w (k u + offset) = A x − M_a⁻¹w·offset: the k u part lives in A.
+        let c = -fp.offset(zone, k);
+        Ok(self.hinge_load_vector(fp.dof)?.into_iter().map(|x| x * c).collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use aeromodel::{AeroConfig, Preset, TypicalSection};
+
+    #[test]
+    fn freeplay_force_is_eq1() {
+        let fp = Freeplay {
+            dof: 2,
+            delta_left: 0.2,
+            delta_right: 0.5,
+        };
+        assert_eq!(fp.force(0.0, 3.0), 0.0);
+        assert_eq!(fp.force(0.49, 3.0), 0.0);
+        assert!((fp.force(1.0, 3.0) - 1.5).abs() < 1e-15);
+        assert!((fp.force(-1.0, 3.0) + 2.4).abs() < 1e-15);
+        assert!(Freeplay::symmetric(2, -0.1).validate().is_err());
+    }
+
+    #[test]
+    fn friction_is_eq2_and_absent_in_the_gap() {
+        let fr = Friction { dof: 2, torque: 0.005 };
+        let fp = Freeplay::symmetric(2, 0.01);
+        assert_eq!(fr.force(0.0, 1.0, Some(&fp)), 0.0);
+        assert_eq!(fr.force(0.02, 1.0, Some(&fp)), 0.005);
+        assert_eq!(fr.force(0.02, -1.0, Some(&fp)), -0.005);
+        assert_eq!(fr.force(0.0, -1.0, None), -0.005);
+    }
+
+    /// Outside the gap, `A_l x − b^δ(u) = A x + b̄` for every state (the region form of
+    /// shared/SPEC-NOTES.md).
+    #[test]
+    fn affine_region_form_matches_eq10() {
+        let s = TypicalSection::new(Preset::A1.params()).unwrap();
+        let nominal = AeroelasticModel::from_section(&s, &AeroConfig::default()).unwrap();
+        let inner = nominal.with_zero_stiffness(&[2]).unwrap();
+        let fp = Freeplay {
+            dof: 2,
+            delta_left: 0.004,
+            delta_right: 0.009,
+        };
+        let v = 30.0;
+        let (a, al) = (nominal.dynamic_matrix(v).unwrap(), inner.dynamic_matrix(v).unwrap());
+        let n = a.nrows();
+        for &beta in &[0.02, -0.03] {
+            let x: Vec<f64> = (0..n).map(|i| if i == 5 { beta } else { 0.01 * (i as f64).sin() }).collect();
+            let bd = nominal.freeplay_forcing(&fp, beta).unwrap();
+            let bbar = nominal.freeplay_affine_forcing(&fp, fp.zone(beta)).unwrap();
+            for i in 0..n {
+                let lhs: f64 = (0..n).map(|j| al[(i, j)] * x[j]).sum::<f64>() - bd[i];
+                let rhs: f64 = (0..n).map(|j| a[(i, j)] * x[j]).sum::<f64>() + bbar[i];
+                assert!((lhs - rhs).abs() < 1e-9 * (1.0 + lhs.abs()), "{lhs} vs {rhs}");
+            }
+        }
+    }
+}

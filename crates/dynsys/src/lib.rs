@@ -14,6 +14,7 @@
 
 pub mod eigen;
 pub mod error;
+pub mod exact;
 pub mod flutter;
 pub mod mgcs;
 pub mod model;
@@ -23,6 +24,7 @@ pub mod tracking;
 
 pub use eigen::{damping_g, eigenpairs, mac, oscillatory_modes, Mode};
 pub use error::DynError;
+pub use exact::{exact_flutter_points, ExactFlutterPoint};
 pub use flutter::{find_crossings, flutter_onset, Crossing, Direction};
 pub use mgcs::Mgcs;
 pub use model::AeroelasticModel;

@@ -1,0 +1,5 @@
+//! Scenario drivers and thesis reproductions (thesis chapters 2–5).
+
+pub mod plot;
+pub mod report;
+pub mod reproduce;

@@ -1,0 +1,82 @@
+//! Thesis reproductions: each target computes its quantities, compares them with the thesis'
+//! printed numbers ([`crate::report::Record`]) and writes data and figures.
+//!
+//! Run through `cargo xtask reproduce <target> [--json]`, which builds the optimised
+//! `reproduce` binary and writes under `target/reproduction/`.
+
+pub mod linear;
+
+use std::path::{Path, PathBuf};
+
+use crate::report::{write_atomic, write_jsonl, Record, ReportError};
+
+/// Errors of a reproduction run.
+#[derive(Debug, thiserror::Error)]
+pub enum ReproError {
+    /// The model layer failed.
+    #[error(transparent)]
+    Model(#[from] dynsys::DynError),
+    /// A record could not be built.
+    #[error(transparent)]
+    Report(#[from] ReportError),
+    /// A figure could not be drawn.
+    #[error("figure {name}: {source}")]
+    Plot {
+        /// Figure file name.
+        name: String,
+        /// Plotting error.
+        source: crate::plot::PlotError,
+    },
+    /// A quantity the thesis reports was not found by our computation (e.g. a missing
+    /// crossing) — reported rather than silently dropped.
+    #[error("{id}: {why}")]
+    Missing {
+        /// Record id.
+        id: String,
+        /// What was not found.
+        why: String,
+    },
+    /// Writing an output failed.
+    #[error("writing {path}: {source}")]
+    Io {
+        /// File.
+        path: PathBuf,
+        /// OS error.
+        source: std::io::Error,
+    },
+    /// Unknown target name.
+    #[error("unknown reproduction target {0:?}: allowed {ALL_TARGETS:?}")]
+    UnknownTarget(String),
+}
+
+/// Every target, in the order `all` runs them.
+pub const ALL_TARGETS: &[&str] = &["linear"];
+
+/// Output of one target: records plus named files (relative path → contents).
+#[derive(Debug, Default)]
+pub struct Output {
+    /// Compared quantities.
+    pub records: Vec<Record>,
+    /// Files to write under the output directory (figures, data).
+    pub files: Vec<(String, Vec<u8>)>,
+}
+
+/// Runs one target (not `all`).
+pub fn run_target(name: &str, progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
+    match name {
+        "linear" => linear::run(progress),
+        other => Err(ReproError::UnknownTarget(other.to_string())),
+    }
+}
+
+/// Writes `out` under `dir`: `<target>.jsonl` and every file, each atomically.
+pub fn write_output(dir: &Path, target: &str, out: &Output) -> Result<(), ReproError> {
+    let io = |path: PathBuf| move |source| ReproError::Io { path, source };
+    for (rel, bytes) in &out.files {
+        let p = dir.join(rel);
+        write_atomic(&p, bytes).map_err(io(p.clone()))?;
+    }
+    let p = dir.join(format!("{target}.jsonl"));
+    write_jsonl(&p, &out.records).map_err(io(p.clone()))?;
+    Ok(())
+}

@@ -4,7 +4,10 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 const WORKSPACE_CRATES: &[&str] = &["aeromodel", "dynsys", "henon", "freqdomain", "studies"];
@@ -41,7 +44,10 @@ fn dependency_direction_is_respected() {
     ];
     for (krate, ok) in allowed {
         for dep in workspace_deps(krate) {
-            assert!(ok.contains(&dep.as_str()), "{krate} must not depend on {dep}");
+            assert!(
+                ok.contains(&dep.as_str()),
+                "{krate} must not depend on {dep}"
+            );
         }
     }
 }
@@ -69,6 +75,10 @@ fn every_source_file_opens_with_a_module_doc() {
     for f in files {
         let text = std::fs::read_to_string(&f).unwrap();
         let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
-        assert!(first.starts_with("//!"), "{} does not start with a //! doc", f.display());
+        assert!(
+            first.starts_with("//!"),
+            "{} does not start with a //! doc",
+            f.display()
+        );
     }
 }

@@ -8,16 +8,28 @@ use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, Direction, FlutterAnalysis, SweepSettings};
 
 fn model(p: Preset) -> AeroelasticModel {
-    AeroelasticModel::from_section(&TypicalSection::new(p.params()).unwrap(), &AeroConfig::default()).unwrap()
+    AeroelasticModel::from_section(
+        &TypicalSection::new(p.params()).unwrap(),
+        &AeroConfig::default(),
+    )
+    .unwrap()
 }
 
 fn analyse(m: &AeroelasticModel, v_max: f64) -> FlutterAnalysis {
-    m.flutter_analysis(&SweepSettings::new(0.1, v_max, (v_max * 10.0) as usize), 1e-6).unwrap()
+    m.flutter_analysis(
+        &SweepSettings::new(0.1, v_max, (v_max * 10.0) as usize),
+        1e-6,
+    )
+    .unwrap()
 }
 
 fn close(ours: f64, thesis: f64, rel: f64, what: &str) {
     let d = (ours - thesis) / thesis;
-    assert!(d.abs() <= rel, "{what}: ours {ours} vs thesis {thesis} ({:+.3} %)", 100.0 * d);
+    assert!(
+        d.abs() <= rel,
+        "{what}: ours {ours} vs thesis {thesis} ({:+.3} %)",
+        100.0 * d
+    );
 }
 
 #[test]
@@ -55,13 +67,24 @@ fn a3_and_its_sub_linear_systems_match_table5() {
     // Inner of both: "–", no crossing (the system is unstable at every speed).
     let both = sub(&[2, 3]);
     assert!(both.crossings.is_empty(), "{:?}", both.crossings);
-    assert!(both.sweep.branches.iter().any(|b| b.points.iter().all(|p| p.g > 0.0)));
+    assert!(both
+        .sweep
+        .branches
+        .iter()
+        .any(|b| b.points.iter().all(|p| p.g > 0.0)));
     let cs = sub(&[2]);
     assert_eq!(cs.crossings.len(), 1);
     close(cs.crossings[0].speed, 5.17, 0.005, "V_F1^beta");
     let tab = sub(&[3]);
     let dirs: Vec<_> = tab.crossings.iter().map(|c| c.direction).collect();
-    assert_eq!(dirs, [Direction::Destabilising, Direction::Destabilising, Direction::Stabilising]);
+    assert_eq!(
+        dirs,
+        [
+            Direction::Destabilising,
+            Direction::Destabilising,
+            Direction::Stabilising
+        ]
+    );
     close(tab.crossings[0].speed, 2.13, 0.005, "V_F1^gamma");
     close(tab.crossings[2].speed, 13.73, 0.005, "V_F3^gamma");
     // V_F2^γ sits at k ≈ 4, outside the fit grid; SPEC-NOTES: k_max = 2 puts it near 5.56.
@@ -92,15 +115,24 @@ fn exact_determinant_confirms_table5_except_vf2_gamma() {
         dynsys::exact_flutter_points(&s, 1.225, &k, 1e-3, 300.0, 4000).unwrap()
     };
     let near = |pts: &[dynsys::ExactFlutterPoint], f: f64| {
-        pts.iter().filter(|p| (p.freq_hz - f).abs() < 0.05 * f).map(|p| p.speed).collect::<Vec<_>>()
+        pts.iter()
+            .filter(|p| (p.freq_hz - f).abs() < 0.05 * f)
+            .map(|p| p.speed)
+            .collect::<Vec<_>>()
     };
     let nominal = exact(&[]);
     close(near(&nominal, 25.9)[0], 24.81, 0.005, "exact V_F");
     let cs = exact(&[2]);
-    assert!(near(&cs, 2.88).iter().any(|&v| (v - 5.17).abs() / 5.17 < 0.005));
+    assert!(near(&cs, 2.88)
+        .iter()
+        .any(|&v| (v - 5.17).abs() / 5.17 < 0.005));
     let tab = exact(&[3]);
-    assert!(near(&tab, 2.93).iter().any(|&v| (v - 2.13).abs() / 2.13 < 0.005));
-    assert!(near(&tab, 3.36).iter().any(|&v| (v - 13.73).abs() / 13.73 < 0.005));
+    assert!(near(&tab, 2.93)
+        .iter()
+        .any(|&v| (v - 2.13).abs() / 2.13 < 0.005));
+    assert!(near(&tab, 3.36)
+        .iter()
+        .any(|&v| (v - 13.73).abs() / 13.73 < 0.005));
     let v2: Vec<_> = near(&tab, 23.7).into_iter().filter(|&v| v < 24.8).collect();
     assert_eq!(v2.len(), 1, "{v2:?}");
     assert!(v2[0] > 2.9 && v2[0] < 3.2, "exact V_F2^gamma = {}", v2[0]);

@@ -30,7 +30,7 @@ pub use presets::Preset;
 pub use rfa::{FitReport, RfaSettings, RogerRfa, DEFAULT_LAGS};
 pub use section::{
     stiffness_from_frequencies, MassProperties, PartMasses, SectionParams, StructuralDamping,
-    TabPart, TabParams, TypicalSection,
+    TabParams, TabPart, TypicalSection,
 };
 pub use theodorsen::{TConstants, YConstants};
 pub use theodorsen_fn::theodorsen;

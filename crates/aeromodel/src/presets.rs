@@ -165,6 +165,9 @@ mod tests {
             p.params().validate().unwrap();
             assert_eq!(Preset::from_name(&p.name().to_lowercase()).unwrap(), p);
         }
-        assert!(matches!(Preset::from_name("A9"), Err(ParamError::UnknownPreset { .. })));
+        assert!(matches!(
+            Preset::from_name("A9"),
+            Err(ParamError::UnknownPreset { .. })
+        ));
     }
 }

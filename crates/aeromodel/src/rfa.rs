@@ -277,7 +277,12 @@ mod tests {
                 for j in 0..n {
                     // The lag basis functions are nearly collinear (ϱ close together), so
                     // the coefficients are recovered to the conditioning, not to 1e-15.
-                    assert!((a[(i, j)] - b[(i, j)]).abs() < 1e-6, "{} vs {}", a[(i, j)], b[(i, j)]);
+                    assert!(
+                        (a[(i, j)] - b[(i, j)]).abs() < 1e-6,
+                        "{} vs {}",
+                        a[(i, j)],
+                        b[(i, j)]
+                    );
                 }
             }
         }
@@ -358,19 +363,35 @@ mod tests {
     fn each_bad_setting_names_its_field() {
         let mut s = RfaSettings::default();
         s.lags.clear();
-        assert!(matches!(s.validate(), Err(ParamError::BadLength { field, .. }) if field == "lags"));
+        assert!(
+            matches!(s.validate(), Err(ParamError::BadLength { field, .. }) if field == "lags")
+        );
         let mut s = RfaSettings::default();
         s.lags[2] = -0.1;
-        assert!(matches!(s.validate(), Err(ParamError::OutOfRange { field, .. }) if field == "lags[2]"));
+        assert!(
+            matches!(s.validate(), Err(ParamError::OutOfRange { field, .. }) if field == "lags[2]")
+        );
         let mut s = RfaSettings::default();
         s.lags[3] = f64::NAN;
-        assert!(matches!(s.validate(), Err(ParamError::NotFinite { field, .. }) if field == "lags[3]"));
+        assert!(
+            matches!(s.validate(), Err(ParamError::NotFinite { field, .. }) if field == "lags[3]")
+        );
         let mut s = RfaSettings::default();
         s.lags[4] = s.lags[1];
-        assert!(matches!(s.validate(), Err(ParamError::Duplicate { field, .. }) if field == "lags[4]"));
-        let s = RfaSettings { k_max: 0.0, ..Default::default() };
-        assert!(matches!(s.validate(), Err(ParamError::OutOfRange { field, .. }) if field == "k_max"));
-        let s = RfaSettings { n_k: 5, ..Default::default() };
+        assert!(
+            matches!(s.validate(), Err(ParamError::Duplicate { field, .. }) if field == "lags[4]")
+        );
+        let s = RfaSettings {
+            k_max: 0.0,
+            ..Default::default()
+        };
+        assert!(
+            matches!(s.validate(), Err(ParamError::OutOfRange { field, .. }) if field == "k_max")
+        );
+        let s = RfaSettings {
+            n_k: 5,
+            ..Default::default()
+        };
         assert!(matches!(s.validate(), Err(ParamError::BadLength { field, .. }) if field == "n_k"));
     }
 }

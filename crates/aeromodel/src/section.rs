@@ -174,7 +174,12 @@ impl SectionParams {
                     allowed: format!("d > c = {} (the tab is aft of the CS hinge)", self.c),
                 });
             }
-            check("tab.i_gamma", t.i_gamma, |v| v > 0.0, "i_gamma > 0 kg m^2/m")?;
+            check(
+                "tab.i_gamma",
+                t.i_gamma,
+                |v| v > 0.0,
+                "i_gamma > 0 kg m^2/m",
+            )?;
             finite("tab.s_gamma", t.s_gamma)?;
             check("tab.k_gamma", t.k_gamma, nonneg, "k_gamma >= 0")?;
         }
@@ -300,7 +305,13 @@ pub struct MassProperties {
 
 impl PartMasses {
     /// Eq. 26–27 (3-DOF) and Eq. 29–30 (4-DOF; `d` is the tab hinge, required with a tab part).
-    pub fn inertia(&self, b: f64, a: f64, c: f64, d: Option<f64>) -> Result<MassProperties, ParamError> {
+    pub fn inertia(
+        &self,
+        b: f64,
+        a: f64,
+        c: f64,
+        d: Option<f64>,
+    ) -> Result<MassProperties, ParamError> {
         check("m_w", self.m_w, |v| v > 0.0, "m_w > 0 kg/m")?;
         check("m_cs", self.m_cs, |v| v > 0.0, "m_cs > 0 kg/m")?;
         check("i_w", self.i_w, |v| v >= 0.0, "i_w >= 0")?;
@@ -324,7 +335,8 @@ impl PartMasses {
                 let (mt, gt) = (t.m_t, t.g_t);
                 Ok(MassProperties {
                     m: mw + mc + mt,
-                    i_alpha: b * b
+                    i_alpha: b
+                        * b
                         * (mw * gw * gw + mc * (gc + c - a).powi(2) + mt * (gt + d - a).powi(2))
                         + self.i_w
                         + self.i_cs
@@ -347,7 +359,10 @@ impl PartMasses {
 /// §2.4: stiffnesses from uncoupled natural frequencies, `k_h = m ω_h²`, `k_α = I_α ω_α²`,
 /// `k_β = I_β ω_β²`, `k_γ = I_γ ω_γ²` with `ω = 2πf`. `freqs_hz` in DOF order; its length
 /// must be the number of DOFs of `mass`.
-pub fn stiffness_from_frequencies(mass: &MassProperties, freqs_hz: &[f64]) -> Result<Vec<f64>, ParamError> {
+pub fn stiffness_from_frequencies(
+    mass: &MassProperties,
+    freqs_hz: &[f64],
+) -> Result<Vec<f64>, ParamError> {
     let mut inertias = vec![mass.m, mass.i_alpha, mass.i_beta];
     if let Some((ig, _)) = mass.gamma {
         inertias.push(ig);
@@ -364,7 +379,12 @@ pub fn stiffness_from_frequencies(mass: &MassProperties, freqs_hz: &[f64]) -> Re
         .zip(&inertias)
         .enumerate()
         .map(|(i, (&f, &inertia))| {
-            check(&format!("frequencies_hz[{i}]"), f, |v| v >= 0.0, "f >= 0 Hz")?;
+            check(
+                &format!("frequencies_hz[{i}]"),
+                f,
+                |v| v >= 0.0,
+                "f >= 0 Hz",
+            )?;
             Ok(inertia * (2.0 * PI * f).powi(2))
         })
         .collect()

@@ -109,10 +109,12 @@ impl YConstants {
             ((1.0 - c * d - sc * sd) / dc).abs().ln()
         };
         let y1 = -sc * sd - oc * od + d * sd * oc + c * sc * od - dc * dc * log_nt;
-        let y3 = (c + 2.0 * d) / 3.0 * sc * sd + d * oc * od - (2.0 + d * d) / 3.0 * sd * oc
+        let y3 = (c + 2.0 * d) / 3.0 * sc * sd + d * oc * od
+            - (2.0 + d * d) / 3.0 * sd * oc
             - (1.0 + 3.0 * c * d - c * c) / 3.0 * sc * od
             + dc.powi(3) / 3.0 * log_nt;
-        let y4 = (d + 2.0 * c) / 3.0 * sd * sc + c * od * oc - (2.0 + c * c) / 3.0 * sc * od
+        let y4 = (d + 2.0 * c) / 3.0 * sd * sc + c * od * oc
+            - (2.0 + c * c) / 3.0 * sc * od
             - (1.0 + 3.0 * d * c - d * d) / 3.0 * sd * oc
             + (c - d).powi(3) / 3.0 * log_nt;
         let y6 = -sc * sd / 2.0 * (1.0 + c * c / 6.0 + d * d / 6.0 + c * d * 11.0 / 12.0)

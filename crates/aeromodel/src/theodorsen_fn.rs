@@ -43,7 +43,7 @@ mod tests {
         let (mut j0, mut j1) = (0.0, 0.0);
         let mut term0 = 1.0; // (−x²/4)^m / (m!)²
         let mut term1 = x / 2.0; // (x/2)(−x²/4)^m / (m!(m+1)!)
-        // Y0 = (2/π)[(ln(x/2)+γ)J0 − Σ_{m≥1} (−x²/4)^m/(m!)² H_m]
+                                 // Y0 = (2/π)[(ln(x/2)+γ)J0 − Σ_{m≥1} (−x²/4)^m/(m!)² H_m]
         let mut hsum = 0.0;
         let mut harm = 0.0;
         // Y1 = −2/(πx) + (2/π) ln(x/2) J1 − (1/π)(x/2) Σ (ψ(m+1)+ψ(m+2)) (−x²/4)^m/(m!(m+1)!)

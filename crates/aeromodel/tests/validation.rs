@@ -1,6 +1,8 @@
 //! Every physically meaningless input is its own typed error naming the field (issue 2).
 
-use aeromodel::{AeroConfig, ParamError, PartMasses, Preset, RfaSettings, SectionParams, TabPart, TypicalSection};
+use aeromodel::{
+    AeroConfig, ParamError, PartMasses, Preset, RfaSettings, SectionParams, TabPart, TypicalSection,
+};
 
 fn field_of(e: &ParamError) -> String {
     match e {
@@ -37,11 +39,35 @@ fn each_out_of_range_field_has_its_own_error() {
     out_of_range(SectionParams { c: 1.0, ..a1() }, "c");
     out_of_range(SectionParams { c: -1.0, ..a1() }, "c");
     out_of_range(SectionParams { m: 0.0, ..a1() }, "m");
-    out_of_range(SectionParams { i_alpha: -1e-3, ..a1() }, "i_alpha");
-    out_of_range(SectionParams { i_beta: 0.0, ..a1() }, "i_beta");
+    out_of_range(
+        SectionParams {
+            i_alpha: -1e-3,
+            ..a1()
+        },
+        "i_alpha",
+    );
+    out_of_range(
+        SectionParams {
+            i_beta: 0.0,
+            ..a1()
+        },
+        "i_beta",
+    );
     out_of_range(SectionParams { k_h: -1.0, ..a1() }, "k_h");
-    out_of_range(SectionParams { k_alpha: -1.0, ..a1() }, "k_alpha");
-    out_of_range(SectionParams { k_beta: -1e-9, ..a1() }, "k_beta");
+    out_of_range(
+        SectionParams {
+            k_alpha: -1.0,
+            ..a1()
+        },
+        "k_alpha",
+    );
+    out_of_range(
+        SectionParams {
+            k_beta: -1e-9,
+            ..a1()
+        },
+        "k_beta",
+    );
     let mut p = a1();
     p.damping.d_beta = -0.1;
     out_of_range(p, "damping.d_beta");
@@ -60,13 +86,20 @@ fn each_out_of_range_field_has_its_own_error() {
 /// Zero stiffness is allowed (the sub-linear systems of Table 4).
 #[test]
 fn zero_stiffness_is_valid() {
-    TypicalSection::new(SectionParams { k_beta: 0.0, ..Preset::A1.params() }).unwrap();
+    TypicalSection::new(SectionParams {
+        k_beta: 0.0,
+        ..Preset::A1.params()
+    })
+    .unwrap();
 }
 
 #[test]
 fn mass_matrix_not_positive_definite_is_reported_with_minors() {
     // A static moment so large that the h–α block is indefinite: S_α² > m I_α.
-    let p = SectionParams { s_alpha: 1.0, ..Preset::A1.params() };
+    let p = SectionParams {
+        s_alpha: 1.0,
+        ..Preset::A1.params()
+    };
     match TypicalSection::new(p) {
         Err(ParamError::MassNotPositiveDefinite { minors }) => {
             assert_eq!(minors.len(), 3);
@@ -79,7 +112,8 @@ fn mass_matrix_not_positive_definite_is_reported_with_minors() {
 /// NaN and ±inf in every numeric field of a 4-DOF section are NotFinite naming the field.
 #[test]
 fn non_finite_anywhere_is_rejected_by_name() {
-    let fields: &[(&str, fn(&mut SectionParams, f64))] = &[
+    type Setter = fn(&mut SectionParams, f64);
+    let fields: &[(&str, Setter)] = &[
         ("span", |p, v| p.span = v),
         ("b", |p, v| p.b = v),
         ("a", |p, v| p.a = v),
@@ -115,22 +149,62 @@ fn non_finite_anywhere_is_rejected_by_name() {
 
 #[test]
 fn aerodynamic_settings_are_validated_by_field() {
-    let bad_rho = AeroConfig { rho: 0.0, ..AeroConfig::default() };
-    assert!(matches!(bad_rho.validate(), Err(ParamError::OutOfRange { field, .. }) if field == "rho"));
-    let nan_rho = AeroConfig { rho: f64::NAN, ..AeroConfig::default() };
-    assert!(matches!(nan_rho.validate(), Err(ParamError::NotFinite { field, .. }) if field == "rho"));
-    let empty = AeroConfig { rfa: RfaSettings { lags: vec![], ..RfaSettings::default() }, ..AeroConfig::default() };
-    assert!(matches!(empty.validate(), Err(ParamError::BadLength { field, .. }) if field == "lags"));
-    let neg = AeroConfig { rfa: RfaSettings { lags: vec![0.1, 0.0], ..RfaSettings::default() }, ..AeroConfig::default() };
-    assert!(matches!(neg.validate(), Err(ParamError::OutOfRange { field, .. }) if field == "lags[1]"));
-    let inf = AeroConfig { rfa: RfaSettings { k_max: f64::INFINITY, ..RfaSettings::default() }, ..AeroConfig::default() };
+    let bad_rho = AeroConfig {
+        rho: 0.0,
+        ..AeroConfig::default()
+    };
+    assert!(
+        matches!(bad_rho.validate(), Err(ParamError::OutOfRange { field, .. }) if field == "rho")
+    );
+    let nan_rho = AeroConfig {
+        rho: f64::NAN,
+        ..AeroConfig::default()
+    };
+    assert!(
+        matches!(nan_rho.validate(), Err(ParamError::NotFinite { field, .. }) if field == "rho")
+    );
+    let empty = AeroConfig {
+        rfa: RfaSettings {
+            lags: vec![],
+            ..RfaSettings::default()
+        },
+        ..AeroConfig::default()
+    };
+    assert!(
+        matches!(empty.validate(), Err(ParamError::BadLength { field, .. }) if field == "lags")
+    );
+    let neg = AeroConfig {
+        rfa: RfaSettings {
+            lags: vec![0.1, 0.0],
+            ..RfaSettings::default()
+        },
+        ..AeroConfig::default()
+    };
+    assert!(
+        matches!(neg.validate(), Err(ParamError::OutOfRange { field, .. }) if field == "lags[1]")
+    );
+    let inf = AeroConfig {
+        rfa: RfaSettings {
+            k_max: f64::INFINITY,
+            ..RfaSettings::default()
+        },
+        ..AeroConfig::default()
+    };
     assert!(matches!(inf.validate(), Err(ParamError::NotFinite { field, .. }) if field == "k_max"));
 }
 
 /// Eq. 26–27 and 29–30 against hand-computed values, and stiffness from frequencies.
 #[test]
 fn part_masses_give_table1_properties() {
-    let parts = PartMasses { m_w: 5.0, g_w: 0.1, i_w: 0.01, m_cs: 1.0, g_cs: 0.2, i_cs: 0.001, tab: None };
+    let parts = PartMasses {
+        m_w: 5.0,
+        g_w: 0.1,
+        i_w: 0.01,
+        m_cs: 1.0,
+        g_cs: 0.2,
+        i_cs: 0.001,
+        tab: None,
+    };
     let (b, a, c) = (0.15, -0.4, 0.6);
     let mp = parts.inertia(b, a, c, None).unwrap();
     assert!((mp.m - 6.0).abs() < 1e-15);
@@ -143,13 +217,22 @@ fn part_masses_give_table1_properties() {
     let p = SectionParams::from_mass_properties(0.5, b, a, c, None, &mp, &k).unwrap();
     assert_eq!(p.n_dof(), 3);
     // 4-DOF: the tab part adds to α and β (Eq. 29–30).
-    let parts4 = PartMasses { tab: Some(TabPart { m_t: 0.1, g_t: 0.05, i_t: 1e-5 }), ..parts };
+    let parts4 = PartMasses {
+        tab: Some(TabPart {
+            m_t: 0.1,
+            g_t: 0.05,
+            i_t: 1e-5,
+        }),
+        ..parts
+    };
     let mp4 = parts4.inertia(b, a, 0.5, Some(0.8)).unwrap();
     let (ig, sg) = mp4.gamma.unwrap();
     assert!((sg - b * 0.1 * 0.05).abs() < 1e-15);
     assert!((ig - (b * b * 0.1 * 0.0025 + 1e-5)).abs() < 1e-15);
     assert!((mp4.s_beta - b * (1.0 * 0.2 + 0.1 * (0.05 + 0.3))).abs() < 1e-15);
-    assert!(matches!(parts4.inertia(b, a, 0.5, None), Err(ParamError::OutOfRange { field, .. }) if field == "tab.d"));
+    assert!(
+        matches!(parts4.inertia(b, a, 0.5, None), Err(ParamError::OutOfRange { field, .. }) if field == "tab.d")
+    );
     assert!(matches!(
         PartMasses { m_cs: 0.0, ..parts }.inertia(b, a, c, None),
         Err(ParamError::OutOfRange { field, .. }) if field == "m_cs"

@@ -9,7 +9,11 @@ use dynsys::{eigenpairs, AeroelasticModel, SweepSettings};
 use faer::Mat;
 
 fn model(p: Preset) -> AeroelasticModel {
-    AeroelasticModel::from_section(&TypicalSection::new(p.params()).unwrap(), &AeroConfig::default()).unwrap()
+    AeroelasticModel::from_section(
+        &TypicalSection::new(p.params()).unwrap(),
+        &AeroConfig::default(),
+    )
+    .unwrap()
 }
 
 fn benches(c: &mut Criterion) {
@@ -23,12 +27,16 @@ fn benches(c: &mut Criterion) {
             b.iter(|| m.fill_dynamic_matrix(black_box(30.0), &mut a))
         });
         let a = m.dynamic_matrix(30.0).unwrap();
-        c.bench_function(&format!("{name}/eigen N={n}"), |b| b.iter(|| eigenpairs(black_box(&a), 30.0).unwrap()));
+        c.bench_function(&format!("{name}/eigen N={n}"), |b| {
+            b.iter(|| eigenpairs(black_box(&a), 30.0).unwrap())
+        });
         let s = SweepSettings::new(0.5, v_max, 200);
         c.bench_function(&format!("{name}/vgf_sweep_200_with_crossings"), |b| {
             b.iter(|| m.flutter_analysis(black_box(&s), 1e-6).unwrap())
         });
-        c.bench_function(&format!("{name}/build_model_with_rfa_fit"), |b| b.iter(|| model(black_box(p))));
+        c.bench_function(&format!("{name}/build_model_with_rfa_fit"), |b| {
+            b.iter(|| model(black_box(p)))
+        });
     }
 }
 

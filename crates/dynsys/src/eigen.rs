@@ -100,7 +100,10 @@ mod tests {
                     let av: Complex64 = (0..n).map(|j| a[(i, j)] * mode.vector[j]).sum();
                     r = r.max((av - mode.lambda * mode.vector[i]).norm());
                 }
-                assert!(r < 1e3 * f64::EPSILON * norm_a, "residual {r}, |A| {norm_a}");
+                assert!(
+                    r < 1e3 * f64::EPSILON * norm_a,
+                    "residual {r}, |A| {norm_a}"
+                );
             }
         }
     }

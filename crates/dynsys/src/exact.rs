@@ -42,7 +42,14 @@ struct Root {
     vec: Vec<Complex64>,
 }
 
-fn roots(aero: &AeroMatrices, M: &Mat<f64>, K: &Mat<f64>, rho: f64, b: f64, k: f64) -> Result<Vec<Root>, DynError> {
+fn roots(
+    aero: &AeroMatrices,
+    M: &Mat<f64>,
+    K: &Mat<f64>,
+    rho: f64,
+    b: f64,
+    k: f64,
+) -> Result<Vec<Root>, DynError> {
     let n = M.nrows();
     let qa = aero.qa(k);
     let c = rho * b * b / (2.0 * k * k);
@@ -86,11 +93,19 @@ pub fn exact_flutter_points(
     n_k: usize,
 ) -> Result<Vec<ExactFlutterPoint>, DynError> {
     if section.damping().iter().any(|&d| d != 0.0) {
-        return Err(out_of_range("damping", 1.0, "zero structural damping for the exact V-g method"));
+        return Err(out_of_range(
+            "damping",
+            1.0,
+            "zero structural damping for the exact V-g method",
+        ));
     }
     let n = section.n_dof();
     if stiffness.len() != n {
-        return Err(out_of_range("stiffness", stiffness.len() as f64, format!("{n} entries")));
+        return Err(out_of_range(
+            "stiffness",
+            stiffness.len() as f64,
+            format!("{n} entries"),
+        ));
     }
     if !(k_min > 0.0 && k_max > k_min && k_max.is_finite()) {
         return Err(out_of_range("k_min", k_min, "0 < k_min < k_max"));
@@ -113,7 +128,10 @@ pub fn exact_flutter_points(
     for w in ks.windows(2) {
         let next = roots(&aero, &M, &K, rho, b, w[1])?;
         for p in &prev {
-            let Some(q) = next.iter().max_by(|x, y| mac(&p.vec, &x.vec).total_cmp(&mac(&p.vec, &y.vec))) else {
+            let Some(q) = next
+                .iter()
+                .max_by(|x, y| mac(&p.vec, &x.vec).total_cmp(&mac(&p.vec, &y.vec)))
+            else {
                 continue;
             };
             // ω² = 1/Re(1/μ) < 0 is no vibration at all: skip such roots.
@@ -140,8 +158,20 @@ fn refine(
     a: (f64, &Root),
     c: (f64, &Root),
 ) -> Result<Option<ExactFlutterPoint>, DynError> {
-    let (mut ka, mut ra) = (a.0, Root { mu: a.1.mu, vec: a.1.vec.clone() });
-    let (mut kc, mut rc) = (c.0, Root { mu: c.1.mu, vec: c.1.vec.clone() });
+    let (mut ka, mut ra) = (
+        a.0,
+        Root {
+            mu: a.1.mu,
+            vec: a.1.vec.clone(),
+        },
+    );
+    let (mut kc, mut rc) = (
+        c.0,
+        Root {
+            mu: c.1.mu,
+            vec: c.1.vec.clone(),
+        },
+    );
     let sa = g_s(ra.mu) > 0.0;
     for _ in 0..200 {
         if (ka - kc).abs() <= 1e-12 * ka.abs() {
@@ -149,10 +179,10 @@ fn refine(
         }
         let km = (ka * kc).sqrt();
         let rs = roots(aero, M, K, rho, b, km)?;
-        let Some(m) = rs
-            .into_iter()
-            .max_by(|x, y| (mac(&ra.vec, &x.vec) + mac(&rc.vec, &x.vec)).total_cmp(&(mac(&ra.vec, &y.vec) + mac(&rc.vec, &y.vec))))
-        else {
+        let Some(m) = rs.into_iter().max_by(|x, y| {
+            (mac(&ra.vec, &x.vec) + mac(&rc.vec, &x.vec))
+                .total_cmp(&(mac(&ra.vec, &y.vec) + mac(&rc.vec, &y.vec)))
+        }) else {
             return Ok(None);
         };
         if (g_s(m.mu) > 0.0) == sa {
@@ -187,11 +217,18 @@ mod tests {
         let s = TypicalSection::new(Preset::A1.params()).unwrap();
         let exact = exact_flutter_points(&s, 1.225, &s.stiffness(), 0.01, 50.0, 400).unwrap();
         let m = AeroelasticModel::from_section(&s, &AeroConfig::default()).unwrap();
-        let rfa = m.flutter_analysis(&crate::SweepSettings::new(1.0, 60.0, 120), 1e-6).unwrap();
+        let rfa = m
+            .flutter_analysis(&crate::SweepSettings::new(1.0, 60.0, 120), 1e-6)
+            .unwrap();
         let vr = rfa.flutter().unwrap();
         assert_eq!(exact.len(), 1, "{exact:?}");
         let vf = &exact[0];
-        assert!((vf.speed - vr.speed).abs() / vf.speed < 2e-3, "exact {} vs RFA {}", vf.speed, vr.speed);
+        assert!(
+            (vf.speed - vr.speed).abs() / vf.speed < 2e-3,
+            "exact {} vs RFA {}",
+            vf.speed,
+            vr.speed
+        );
         assert!((vf.freq_hz - vr.freq_hz).abs() / vf.freq_hz < 2e-3);
         assert!(vf.k > 0.0 && vf.k < 2.0);
     }

@@ -117,7 +117,11 @@ where
         }
     }
     // Linear interpolation of Re λ inside the final bracket.
-    let t = if hi.1.re != lo.1.re { lo.1.re / (lo.1.re - hi.1.re) } else { 0.5 };
+    let t = if hi.1.re != lo.1.re {
+        lo.1.re / (lo.1.re - hi.1.re)
+    } else {
+        0.5
+    };
     let t = t.clamp(0.0, 1.0);
     let speed = lo.0 + t * (hi.0 - lo.0);
     let lambda = lo.1 + (hi.1 - lo.1) * t;
@@ -135,5 +139,7 @@ fn best_match<'a>(modes: &'a [Mode], a: &[Complex64], b: &[Complex64]) -> Option
 
 /// The flutter condition of a linear system: the lowest destabilising crossing.
 pub fn flutter_onset(crossings: &[Crossing]) -> Option<&Crossing> {
-    crossings.iter().find(|c| c.direction == Direction::Destabilising)
+    crossings
+        .iter()
+        .find(|c| c.direction == Direction::Destabilising)
 }

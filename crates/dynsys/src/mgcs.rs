@@ -33,39 +33,63 @@ impl Mgcs {
     ///
     /// `r = None` picks the retained mode with the largest component on DOF `l` (the mode
     /// "corresponding to" the nonlinear DOF, §3.1.3).
-    pub fn new(M: &Mat<f64>, K: &Mat<f64>, l: usize, n_tru: usize, r: Option<usize>) -> Result<Self, DynError> {
+    pub fn new(
+        M: &Mat<f64>,
+        K: &Mat<f64>,
+        l: usize,
+        n_tru: usize,
+        r: Option<usize>,
+    ) -> Result<Self, DynError> {
         let n = M.nrows();
         if l >= n {
             return Err(out_of_range("l", l as f64, format!("0 <= l < {n}")));
         }
         if n_tru == 0 || n_tru > n {
-            return Err(out_of_range("n_tru", n_tru as f64, format!("1 <= n_tru <= {n}")));
+            return Err(out_of_range(
+                "n_tru",
+                n_tru as f64,
+                format!("1 <= n_tru <= {n}"),
+            ));
         }
-        let em = M.self_adjoint_eigen(Side::Lower).map_err(|_| DynError::SingularMass)?;
+        let em = M
+            .self_adjoint_eigen(Side::Lower)
+            .map_err(|_| DynError::SingularMass)?;
         let s = em.S().column_vector();
-        if (0..n).any(|i| !(s[i] > 0.0)) {
+        if (0..n).any(|i| s[i].is_nan() || s[i] <= 0.0) {
             return Err(DynError::SingularMass);
         }
         let u = em.U();
-        let m_inv_half = Mat::from_fn(n, n, |i, j| (0..n).map(|k| u[(i, k)] * u[(j, k)] / s[k].sqrt()).sum::<f64>());
+        let m_inv_half = Mat::from_fn(n, n, |i, j| {
+            (0..n)
+                .map(|k| u[(i, k)] * u[(j, k)] / s[k].sqrt())
+                .sum::<f64>()
+        });
         let c = &m_inv_half * K * &m_inv_half;
         // Symmetrise against round-off before the self-adjoint solver reads one triangle.
         let c = Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
-        let ek = c.self_adjoint_eigen(Side::Lower).map_err(|_| DynError::Eigen { speed: 0.0 })?;
+        let ek = c
+            .self_adjoint_eigen(Side::Lower)
+            .map_err(|_| DynError::Eigen { speed: 0.0 })?;
         let w2 = ek.S().column_vector();
         let phi_all = &m_inv_half * ek.U();
         let phi = Mat::from_fn(n, n_tru, |i, j| phi_all[(i, j)]);
         let omega = (0..n_tru).map(|j| w2[j].max(0.0).sqrt()).collect();
         let r = match r {
             Some(r) if r < n_tru => r,
-            Some(r) => return Err(out_of_range("r", r as f64, format!("0 <= r < n_tru = {n_tru}"))),
+            Some(r) => {
+                return Err(out_of_range(
+                    "r",
+                    r as f64,
+                    format!("0 <= r < n_tru = {n_tru}"),
+                ))
+            }
             None => (0..n_tru)
                 .max_by(|&a, &b| phi[(l, a)].abs().total_cmp(&phi[(l, b)].abs()))
                 .unwrap_or(0),
         };
         let phi_lr = phi[(l, r)];
         let scale = (0..n_tru).map(|j| phi[(l, j)].abs()).fold(0.0, f64::max);
-        if !(phi_lr.abs() > 1e-12 * scale.max(f64::MIN_POSITIVE)) {
+        if phi_lr.is_nan() || phi_lr.abs() <= 1e-12 * scale.max(f64::MIN_POSITIVE) {
             return Err(DynError::MgcsDegenerate { l, r, phi_lr });
         }
         // Ψ = Φ − (Φ w_r)(w_lᵀΦ − w_rᵀ)/φ_lr
@@ -78,7 +102,13 @@ impl Mgcs {
             }
             phi[(i, j)] - phi[(i, r)] * (phi[(l, j)] - wr) / phi_lr
         });
-        Ok(Self { phi, omega, psi, l, r })
+        Ok(Self {
+            phi,
+            omega,
+            psi,
+            l,
+            r,
+        })
     }
 }
 
@@ -121,7 +151,12 @@ impl AeroelasticModel {
 
     /// The model in the MGCS of physical DOF `l` with `n_tru` retained modes (Eq. 14), built
     /// from this model's `M` and `K`. `self` must be in physical coordinates.
-    pub fn to_mgcs(&self, l: usize, n_tru: usize, r: Option<usize>) -> Result<(Self, Mgcs), DynError> {
+    pub fn to_mgcs(
+        &self,
+        l: usize,
+        n_tru: usize,
+        r: Option<usize>,
+    ) -> Result<(Self, Mgcs), DynError> {
         let mg = Mgcs::new(&self.M, &self.K, l, n_tru, r)?;
         Ok((self.transformed(&mg.psi)?, mg))
     }
@@ -150,15 +185,26 @@ mod tests {
             }
             assert_eq!(mg_model.displacement_index(l), Some(n + mg.r));
             for v in [0.0, 10.0, 30.0] {
-                let mut a: Vec<_> = eigenpairs(&phys.dynamic_matrix(v).unwrap(), v).unwrap().into_iter().map(|m| m.lambda).collect();
-                let mut b: Vec<_> = eigenpairs(&mg_model.dynamic_matrix(v).unwrap(), v).unwrap().into_iter().map(|m| m.lambda).collect();
+                let mut a: Vec<_> = eigenpairs(&phys.dynamic_matrix(v).unwrap(), v)
+                    .unwrap()
+                    .into_iter()
+                    .map(|m| m.lambda)
+                    .collect();
+                let mut b: Vec<_> = eigenpairs(&mg_model.dynamic_matrix(v).unwrap(), v)
+                    .unwrap()
+                    .into_iter()
+                    .map(|m| m.lambda)
+                    .collect();
                 let key = |z: &num_complex::Complex64| (z.re, z.im);
                 a.sort_by(|x, y| key(x).partial_cmp(&key(y)).unwrap());
                 b.sort_by(|x, y| key(x).partial_cmp(&key(y)).unwrap());
                 let scale = a.iter().map(|z| z.norm()).fold(1.0, f64::max);
                 // Pair each physical eigenvalue with the nearest transformed one.
                 for z in &a {
-                    let d = b.iter().map(|w| (w - z).norm()).fold(f64::INFINITY, f64::min);
+                    let d = b
+                        .iter()
+                        .map(|w| (w - z).norm())
+                        .fold(f64::INFINITY, f64::min);
                     assert!(d < 1e-8 * scale, "V={v}: {z} has no match (d={d})");
                 }
             }
@@ -177,7 +223,10 @@ mod tests {
             }
         }
         assert!(mg.omega.windows(2).all(|w| w[0] <= w[1]));
-        assert!(matches!(Mgcs::new(mm, kk, 5, 3, None), Err(DynError::OutOfRange { .. })));
+        assert!(matches!(
+            Mgcs::new(mm, kk, 5, 3, None),
+            Err(DynError::OutOfRange { .. })
+        ));
     }
 
     /// A truncated MGCS keeps u_l physical: the hinge displacement read from the state equals
@@ -186,7 +235,9 @@ mod tests {
     fn truncated_mgcs_keeps_the_nonlinear_dof_physical() {
         let phys = model(Preset::A3);
         let (mg_model, mg) = phys.to_mgcs(3, 3, None).unwrap();
-        let x: Vec<f64> = (0..mg_model.n_states()).map(|i| (i as f64 * 0.37).sin()).collect();
+        let x: Vec<f64> = (0..mg_model.n_states())
+            .map(|i| (i as f64 * 0.37).sin())
+            .collect();
         let u = mg_model.physical_displacements(&x);
         let k = mg_model.displacement_index(3).unwrap();
         assert_eq!(u[3], x[k]);

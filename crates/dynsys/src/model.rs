@@ -49,7 +49,15 @@ struct Cache {
     mat: Mat<f64>,
 }
 
-fn solve_cache(M: &Mat<f64>, D: &Mat<f64>, K: &Mat<f64>, Q: &[Mat<f64>], T: &Mat<f64>, rho: f64, b: f64) -> Result<Cache, DynError> {
+fn solve_cache(
+    M: &Mat<f64>,
+    D: &Mat<f64>,
+    K: &Mat<f64>,
+    Q: &[Mat<f64>],
+    T: &Mat<f64>,
+    rho: f64,
+    b: f64,
+) -> Result<Cache, DynError> {
     let n = M.nrows();
     // Eq. 24 written as a product so that V = 0 needs no division: q (b/V)² = ρ b² / 2.
     let ma = Mat::from_fn(n, n, |i, j| M[(i, j)] - 0.5 * rho * b * b * Q[2][(i, j)]);
@@ -139,7 +147,14 @@ impl AeroelasticModel {
             return Err(DynError::Dimension {
                 what: "T / k_phys / d_phys / dof_names".into(),
                 expected: format!("T {np}x{n} and {np} physical DOFs"),
-                got: format!("T {}x{}, {} / {} / {}", T.nrows(), T.ncols(), k_phys.len(), d_phys.len(), dof_names.len()),
+                got: format!(
+                    "T {}x{}, {} / {} / {}",
+                    T.nrows(),
+                    T.ncols(),
+                    k_phys.len(),
+                    d_phys.len(),
+                    dof_names.len()
+                ),
             });
         }
         if !(b > 0.0 && b.is_finite()) {
@@ -227,7 +242,11 @@ impl AeroelasticModel {
             Err(out_of_range(
                 "dof",
                 l as f64,
-                format!("0 <= dof < {} ({})", self.n_phys(), self.dof_names.join(", ")),
+                format!(
+                    "0 <= dof < {} ({})",
+                    self.n_phys(),
+                    self.dof_names.join(", ")
+                ),
             ))
         }
     }
@@ -283,7 +302,11 @@ impl AeroelasticModel {
             }
         }
         // M_a⁻¹ (X + δ T_lᵀ T_l) = M_a⁻¹X + δ (M_a⁻¹ T_lᵀ) T_l.
-        let cached = if stiffness { &mut self.cache.mak } else { &mut self.cache.mad };
+        let cached = if stiffness {
+            &mut self.cache.mak
+        } else {
+            &mut self.cache.mad
+        };
         for i in 0..n {
             let mt = self.cache.mat[(i, l)];
             for j in 0..n {
@@ -406,8 +429,14 @@ mod tests {
     #[test]
     fn negative_or_nan_speed_is_rejected() {
         let m = a1();
-        assert!(matches!(m.dynamic_matrix(-1.0), Err(DynError::OutOfRange { .. })));
-        assert!(matches!(m.dynamic_matrix(f64::NAN), Err(DynError::OutOfRange { .. })));
+        assert!(matches!(
+            m.dynamic_matrix(-1.0),
+            Err(DynError::OutOfRange { .. })
+        ));
+        assert!(matches!(
+            m.dynamic_matrix(f64::NAN),
+            Err(DynError::OutOfRange { .. })
+        ));
     }
 
     /// The cached rank-one update equals rebuilding the model with the new stiffness.
@@ -418,14 +447,23 @@ mod tests {
         let s = TypicalSection::new(p).unwrap();
         let rebuilt = AeroelasticModel::from_section(&s, &AeroConfig::default()).unwrap();
         let updated = a1().with_hinge_stiffness(2, 1.234).unwrap();
-        let (x, y) = (rebuilt.dynamic_matrix(30.0).unwrap(), updated.dynamic_matrix(30.0).unwrap());
+        let (x, y) = (
+            rebuilt.dynamic_matrix(30.0).unwrap(),
+            updated.dynamic_matrix(30.0).unwrap(),
+        );
         for i in 0..x.nrows() {
             for j in 0..x.ncols() {
                 assert!((x[(i, j)] - y[(i, j)]).abs() < 1e-9 * (1.0 + x[(i, j)].abs()));
             }
         }
-        assert!(matches!(a1().with_hinge_stiffness(3, 1.0), Err(DynError::OutOfRange { .. })));
-        assert!(matches!(a1().with_hinge_stiffness(2, -1.0), Err(DynError::OutOfRange { .. })));
+        assert!(matches!(
+            a1().with_hinge_stiffness(3, 1.0),
+            Err(DynError::OutOfRange { .. })
+        ));
+        assert!(matches!(
+            a1().with_hinge_stiffness(2, -1.0),
+            Err(DynError::OutOfRange { .. })
+        ));
     }
 
     #[test]

@@ -47,7 +47,10 @@ impl Freeplay {
 
     /// Checks `δ_L, δ_R ≥ 0` and finite.
     pub fn validate(&self) -> Result<(), DynError> {
-        for (f, v) in [("delta_left", self.delta_left), ("delta_right", self.delta_right)] {
+        for (f, v) in [
+            ("delta_left", self.delta_left),
+            ("delta_right", self.delta_right),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(out_of_range(f, v, "finite delta >= 0"));
             }
@@ -117,12 +120,15 @@ impl AeroelasticModel {
     /// of the model's DOF (`ẋ = A_l x − b^δ_l`, `A_l` with zero stiffness on `l`).
     pub fn freeplay_forcing(&self, fp: &Freeplay, u: f64) -> Result<Vec<f64>, DynError> {
         fp.validate()?;
-        let k = *self
-            .hinge_stiffness()
-            .get(fp.dof)
-            .ok_or_else(|| out_of_range("dof", fp.dof as f64, format!("dof < {}", self.n_phys())))?;
+        let k = *self.hinge_stiffness().get(fp.dof).ok_or_else(|| {
+            out_of_range("dof", fp.dof as f64, format!("dof < {}", self.n_phys()))
+        })?;
         let f = fp.force(u, k);
-        Ok(self.hinge_load_vector(fp.dof)?.into_iter().map(|x| x * f).collect())
+        Ok(self
+            .hinge_load_vector(fp.dof)?
+            .into_iter()
+            .map(|x| x * f)
+            .collect())
     }
 
     /// Eq. 11: `b^C_l(u̇_l) = {M_a⁻¹ w_l f^C_l, 0, …}`.
@@ -135,7 +141,11 @@ impl AeroelasticModel {
     ) -> Result<Vec<f64>, DynError> {
         fr.validate()?;
         let f = fr.force(u, udot, freeplay);
-        Ok(self.hinge_load_vector(fr.dof)?.into_iter().map(|x| x * f).collect())
+        Ok(self
+            .hinge_load_vector(fr.dof)?
+            .into_iter()
+            .map(|x| x * f)
+            .collect())
     }
 
     /// §5.2: the state-independent forcing `b̄^δ_l` of one freeplay zone, so that in that zone
@@ -144,13 +154,16 @@ impl AeroelasticModel {
     /// on `fp.dof`.
     pub fn freeplay_affine_forcing(&self, fp: &Freeplay, zone: Zone) -> Result<Vec<f64>, DynError> {
         fp.validate()?;
-        let k = *self
-            .hinge_stiffness()
-            .get(fp.dof)
-            .ok_or_else(|| out_of_range("dof", fp.dof as f64, format!("dof < {}", self.n_phys())))?;
+        let k = *self.hinge_stiffness().get(fp.dof).ok_or_else(|| {
+            out_of_range("dof", fp.dof as f64, format!("dof < {}", self.n_phys()))
+        })?;
         // ẋ = A_l x − M_a⁻¹w (k u + offset) = A x − M_a⁻¹w·offset: the k u part lives in A.
         let c = -fp.offset(zone, k);
-        Ok(self.hinge_load_vector(fp.dof)?.into_iter().map(|x| x * c).collect())
+        Ok(self
+            .hinge_load_vector(fp.dof)?
+            .into_iter()
+            .map(|x| x * c)
+            .collect())
     }
 }
 
@@ -175,7 +188,10 @@ mod tests {
 
     #[test]
     fn friction_is_eq2_and_absent_in_the_gap() {
-        let fr = Friction { dof: 2, torque: 0.005 };
+        let fr = Friction {
+            dof: 2,
+            torque: 0.005,
+        };
         let fp = Freeplay::symmetric(2, 0.01);
         assert_eq!(fr.force(0.0, 1.0, Some(&fp)), 0.0);
         assert_eq!(fr.force(0.02, 1.0, Some(&fp)), 0.005);
@@ -196,16 +212,30 @@ mod tests {
             delta_right: 0.009,
         };
         let v = 30.0;
-        let (a, al) = (nominal.dynamic_matrix(v).unwrap(), inner.dynamic_matrix(v).unwrap());
+        let (a, al) = (
+            nominal.dynamic_matrix(v).unwrap(),
+            inner.dynamic_matrix(v).unwrap(),
+        );
         let n = a.nrows();
         for &beta in &[0.02, -0.03] {
-            let x: Vec<f64> = (0..n).map(|i| if i == 5 { beta } else { 0.01 * (i as f64).sin() }).collect();
+            let x: Vec<f64> = (0..n)
+                .map(|i| {
+                    if i == 5 {
+                        beta
+                    } else {
+                        0.01 * (i as f64).sin()
+                    }
+                })
+                .collect();
             let bd = nominal.freeplay_forcing(&fp, beta).unwrap();
             let bbar = nominal.freeplay_affine_forcing(&fp, fp.zone(beta)).unwrap();
             for i in 0..n {
                 let lhs: f64 = (0..n).map(|j| al[(i, j)] * x[j]).sum::<f64>() - bd[i];
                 let rhs: f64 = (0..n).map(|j| a[(i, j)] * x[j]).sum::<f64>() + bbar[i];
-                assert!((lhs - rhs).abs() < 1e-9 * (1.0 + lhs.abs()), "{lhs} vs {rhs}");
+                assert!(
+                    (lhs - rhs).abs() < 1e-9 * (1.0 + lhs.abs()),
+                    "{lhs} vs {rhs}"
+                );
             }
         }
     }

@@ -66,7 +66,11 @@ impl AeroelasticModel {
     }
 
     /// V-g-f sweep of `A(V)` and every `g = 0` crossing refined to `tol` m/s.
-    pub fn flutter_analysis(&self, settings: &SweepSettings, tol: f64) -> Result<FlutterAnalysis, DynError> {
+    pub fn flutter_analysis(
+        &self,
+        settings: &SweepSettings,
+        tol: f64,
+    ) -> Result<FlutterAnalysis, DynError> {
         let system = |v: f64| self.dynamic_matrix(v);
         let sweep = vgf_sweep(system, settings)?;
         let crossings = find_crossings(system, &sweep, tol)?;
@@ -83,7 +87,10 @@ mod tests {
     fn table4_regions_have_the_right_stiffness_and_forcing() {
         let s = TypicalSection::new(Preset::A3.params()).unwrap();
         let m = AeroelasticModel::from_section(&s, &AeroConfig::default()).unwrap();
-        let fps = [Freeplay::symmetric(2, 0.2f64.to_radians()), Freeplay::symmetric(3, 0.4f64.to_radians())];
+        let fps = [
+            Freeplay::symmetric(2, 0.2f64.to_radians()),
+            Freeplay::symmetric(3, 0.4f64.to_radians()),
+        ];
         let both = m.sublinear(&fps, &[Zone::Inside, Zone::Inside]).unwrap();
         assert_eq!(both.model.hinge_stiffness()[2], 0.0);
         assert_eq!(both.model.hinge_stiffness()[3], 0.0);

@@ -48,13 +48,25 @@ impl SweepSettings {
             return Err(out_of_range("v_min", self.v_min, "finite v_min >= 0 m/s"));
         }
         if !(self.v_max.is_finite() && self.v_max > self.v_min) {
-            return Err(out_of_range("v_max", self.v_max, format!("finite v_max > v_min = {}", self.v_min)));
+            return Err(out_of_range(
+                "v_max",
+                self.v_max,
+                format!("finite v_max > v_min = {}", self.v_min),
+            ));
         }
         if self.n_points < 2 {
-            return Err(out_of_range("n_points", self.n_points as f64, "n_points >= 2"));
+            return Err(out_of_range(
+                "n_points",
+                self.n_points as f64,
+                "n_points >= 2",
+            ));
         }
         if !(self.real_tol.is_finite() && self.real_tol >= 0.0) {
-            return Err(out_of_range("real_tol", self.real_tol, "finite real_tol >= 0"));
+            return Err(out_of_range(
+                "real_tol",
+                self.real_tol,
+                "finite real_tol >= 0",
+            ));
         }
         if !(self.mac_min > 0.0 && self.mac_min <= 1.0) {
             return Err(out_of_range("mac_min", self.mac_min, "0 < mac_min <= 1"));
@@ -109,7 +121,11 @@ pub struct VgfSweep {
 
 /// Greedy MAC assignment of `next` modes to `prev` vectors: returns for each `prev` the index
 /// into `next` (or `None`), and the smallest accepted MAC.
-pub(crate) fn assign(prev: &[&[Complex64]], next: &[Mode], accept: f64) -> (Vec<Option<usize>>, f64) {
+pub(crate) fn assign(
+    prev: &[&[Complex64]],
+    next: &[Mode],
+    accept: f64,
+) -> (Vec<Option<usize>>, f64) {
     let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(prev.len() * next.len());
     for (i, p) in prev.iter().enumerate() {
         for (j, m) in next.iter().enumerate() {
@@ -141,7 +157,9 @@ where
     F: Fn(f64) -> Result<Mat<f64>, DynError>,
 {
     settings.validate()?;
-    let modes_at = |v: f64| -> Result<Vec<Mode>, DynError> { oscillatory_modes(&system(v)?, v, settings.real_tol) };
+    let modes_at = |v: f64| -> Result<Vec<Mode>, DynError> {
+        oscillatory_modes(&system(v)?, v, settings.real_tol)
+    };
     let speeds = settings.speeds();
     let mut branches: Vec<Branch> = Vec::new();
     // Indices of branches still alive, parallel to the modes of the current speed.
@@ -156,7 +174,16 @@ where
         });
     }
     for w in speeds.windows(2) {
-        step(&modes_at, settings, w[0], w[1], 0, &mut branches, &mut active, &mut evals)?;
+        step(
+            &modes_at,
+            settings,
+            w[0],
+            w[1],
+            0,
+            &mut branches,
+            &mut active,
+            &mut evals,
+        )?;
     }
     Ok(VgfSweep {
         settings: settings.clone(),
@@ -246,7 +273,16 @@ mod tests {
             Ok(a)
         };
         let sweep = vgf_sweep(system, &SweepSettings::new(0.0, 10.0, 41)).unwrap();
-        assert_eq!(sweep.branches.len(), 2, "{:?}", sweep.branches.iter().map(|b| b.points.len()).collect::<Vec<_>>());
+        assert_eq!(
+            sweep.branches.len(),
+            2,
+            "{:?}",
+            sweep
+                .branches
+                .iter()
+                .map(|b| b.points.len())
+                .collect::<Vec<_>>()
+        );
         for b in &sweep.branches {
             assert_eq!(b.points.first().unwrap().speed, 0.0);
             assert_eq!(b.points.last().unwrap().speed, 10.0);
@@ -258,7 +294,13 @@ mod tests {
                 // The moving mode: damping follows ζ₂(V) all along, through the crossing.
                 for p in &b.points {
                     let z2 = 0.02 - 0.004 * p.speed;
-                    assert!((p.g + z2).abs() < 1e-9, "V={} g={} expected {}", p.speed, p.g, -z2);
+                    assert!(
+                        (p.g + z2).abs() < 1e-9,
+                        "V={} g={} expected {}",
+                        p.speed,
+                        p.g,
+                        -z2
+                    );
                 }
             }
         }
@@ -267,10 +309,16 @@ mod tests {
     #[test]
     fn bad_settings_name_their_field() {
         let s = SweepSettings::new(5.0, 1.0, 10);
-        assert!(matches!(s.validate(), Err(DynError::OutOfRange { field, .. }) if field == "v_max"));
+        assert!(
+            matches!(s.validate(), Err(DynError::OutOfRange { field, .. }) if field == "v_max")
+        );
         let s = SweepSettings::new(-1.0, 1.0, 10);
-        assert!(matches!(s.validate(), Err(DynError::OutOfRange { field, .. }) if field == "v_min"));
+        assert!(
+            matches!(s.validate(), Err(DynError::OutOfRange { field, .. }) if field == "v_min")
+        );
         let s = SweepSettings::new(0.0, 1.0, 1);
-        assert!(matches!(s.validate(), Err(DynError::OutOfRange { field, .. }) if field == "n_points"));
+        assert!(
+            matches!(s.validate(), Err(DynError::OutOfRange { field, .. }) if field == "n_points")
+        );
     }
 }

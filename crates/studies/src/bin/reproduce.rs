@@ -29,14 +29,20 @@ fn main() -> ExitCode {
             },
             "all" => targets.extend(ALL_TARGETS.iter().map(|s| s.to_string())),
             "-h" | "--help" => {
-                eprintln!("usage: reproduce <{}|all> [--json] [--out DIR]", ALL_TARGETS.join("|"));
+                eprintln!(
+                    "usage: reproduce <{}|all> [--json] [--out DIR]",
+                    ALL_TARGETS.join("|")
+                );
                 return ExitCode::SUCCESS;
             }
             t => targets.push(t.to_string()),
         }
     }
     if targets.is_empty() {
-        eprintln!("usage: reproduce <{}|all> [--json] [--out DIR]", ALL_TARGETS.join("|"));
+        eprintln!(
+            "usage: reproduce <{}|all> [--json] [--out DIR]",
+            ALL_TARGETS.join("|")
+        );
         return ExitCode::from(2);
     }
     let mut failed = false;

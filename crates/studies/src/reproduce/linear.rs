@@ -28,7 +28,13 @@ fn sweep(v_min: f64, v_max: f64) -> SweepSettings {
     SweepSettings::new(v_min, v_max, n)
 }
 
-fn record(id: &str, source: &str, thesis: Option<f64>, ours: f64, unit: &str) -> Result<Record, ReproError> {
+fn record(
+    id: &str,
+    source: &str,
+    thesis: Option<f64>,
+    ours: f64,
+    unit: &str,
+) -> Result<Record, ReproError> {
     Ok(Record::new(id, source, thesis, ours, unit)?)
 }
 
@@ -69,7 +75,11 @@ pub fn figure(title: &str, fa: &FlutterAnalysis) -> VgfFigure {
             label: format!(
                 "V{} ({})",
                 i + 1,
-                if c.direction == Direction::Destabilising { "+" } else { "-" }
+                if c.direction == Direction::Destabilising {
+                    "+"
+                } else {
+                    "-"
+                }
             ),
         })
         .collect();
@@ -116,8 +126,16 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     let f = flutter("A1.V_F", &a1_fa)?;
     r.push(record("A1.V_F", "Fig. 20", Some(47.09), f.speed, "m/s")?);
     r.push(record("A1.f_F", "Fig. 20", Some(5.62), f.freq_hz, "Hz")?);
-    let a1_in = a1.with_zero_stiffness(&[2])?.flutter_analysis(&sweep(0.1, 80.0), SPEED_TOL)?;
-    r.push(record("A1.rfa.worst_rel_error", "RFA fit (ours)", None, rfa_worst(Preset::A1)?, "-")?);
+    let a1_in = a1
+        .with_zero_stiffness(&[2])?
+        .flutter_analysis(&sweep(0.1, 80.0), SPEED_TOL)?;
+    r.push(record(
+        "A1.rfa.worst_rel_error",
+        "RFA fit (ours)",
+        None,
+        rfa_worst(Preset::A1)?,
+        "-",
+    )?);
 
     // A2 (§4.3).
     progress("A2: V-g-f sweep 0.1–40 m/s");
@@ -137,13 +155,25 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
 
     // Table 5: the sub-linear systems over chapter 5's range 0 < V ≤ V_F.
     let sub = |dofs: &[usize]| -> Result<FlutterAnalysis, ReproError> {
-        Ok(a3.with_zero_stiffness(dofs)?.flutter_analysis(&sweep(0.1, vf), SPEED_TOL)?)
+        Ok(a3
+            .with_zero_stiffness(dofs)?
+            .flutter_analysis(&sweep(0.1, vf), SPEED_TOL)?)
     };
     let both = sub(&[2, 3])?;
     let cs = sub(&[2])?;
     let tab = sub(&[3])?;
-    r.push(record("A3.inner_both.n_crossings", "Table 5", Some(0.0), both.crossings.len() as f64, "count")?);
-    let table5 = |r: &mut Vec<Record>, name: &str, fa: &FlutterAnalysis, thesis: &[(f64, f64)]| -> Result<(), ReproError> {
+    r.push(record(
+        "A3.inner_both.n_crossings",
+        "Table 5",
+        Some(0.0),
+        both.crossings.len() as f64,
+        "count",
+    )?);
+    let table5 = |r: &mut Vec<Record>,
+                  name: &str,
+                  fa: &FlutterAnalysis,
+                  thesis: &[(f64, f64)]|
+     -> Result<(), ReproError> {
         for (i, &(v, pct)) in thesis.iter().enumerate() {
             let id = format!("A3.{name}.V_F{}", i + 1);
             let c = fa.crossings.get(i).ok_or_else(|| ReproError::Missing {
@@ -151,18 +181,42 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
                 why: format!("only {} crossings in 0.1–{vf:.2} m/s", fa.crossings.len()),
             })?;
             r.push(record(&id, "Table 5", Some(v), c.speed, "m/s")?);
-            r.push(record(&format!("{id}_over_VF"), "Table 5", Some(pct), 100.0 * c.speed / vf, "%")?);
+            r.push(record(
+                &format!("{id}_over_VF"),
+                "Table 5",
+                Some(pct),
+                100.0 * c.speed / vf,
+                "%",
+            )?);
         }
         Ok(())
     };
     table5(r, "inner_cs", &cs, &[(5.17, 20.8)])?;
-    table5(r, "inner_tab", &tab, &[(2.13, 8.6), (5.47, 22.0), (13.73, 55.4)])?;
+    table5(
+        r,
+        "inner_tab",
+        &tab,
+        &[(2.13, 8.6), (5.47, 22.0), (13.73, 55.4)],
+    )?;
 
     // Above V_F (outside Table 5's range) the inner-tab system restabilises one more mode;
     // recorded for completeness, the thesis prints nothing there.
-    let tab_ext = a3.with_zero_stiffness(&[3])?.flutter_analysis(&sweep(0.1, 40.0), SPEED_TOL)?;
-    for (i, c) in tab_ext.crossings.iter().filter(|c| c.speed > vf).enumerate() {
-        r.push(record(&format!("A3.inner_tab.above_VF.V_{}", i + 1), "beyond Table 5 (ours)", None, c.speed, "m/s")?);
+    let tab_ext = a3
+        .with_zero_stiffness(&[3])?
+        .flutter_analysis(&sweep(0.1, 40.0), SPEED_TOL)?;
+    for (i, c) in tab_ext
+        .crossings
+        .iter()
+        .filter(|c| c.speed > vf)
+        .enumerate()
+    {
+        r.push(record(
+            &format!("A3.inner_tab.above_VF.V_{}", i + 1),
+            "beyond Table 5 (ours)",
+            None,
+            c.speed,
+            "m/s",
+        )?);
     }
 
     // V_F2 of the inner-tab system sits at k ≈ 4, outside the fit grid: its sensitivity to
@@ -172,7 +226,10 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     let f2 = tab.crossings.get(1).map(|c| c.freq_hz).unwrap_or(f64::NAN);
     for k_max in [1.5, 1.8, 2.05, 2.2, 3.0, 4.0, 6.0] {
         let cfg = AeroConfig {
-            rfa: RfaSettings { k_max, ..RfaSettings::default() },
+            rfa: RfaSettings {
+                k_max,
+                ..RfaSettings::default()
+            },
             ..AeroConfig::default()
         };
         let m = model(Preset::A3, &cfg)?.with_zero_stiffness(&[3])?;
@@ -185,55 +242,155 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
             .filter(|c| c.direction == Direction::Destabilising)
             .min_by(|a, b| (a.freq_hz - f2).abs().total_cmp(&(b.freq_hz - f2).abs()));
         if let Some(c) = same_mode {
-            r.push(record(&format!("A3.inner_tab.V_F2.k_max_{k_max}"), "Table 5 (RFA grid sensitivity)", Some(5.47), c.speed, "m/s")?);
+            r.push(record(
+                &format!("A3.inner_tab.V_F2.k_max_{k_max}"),
+                "Table 5 (RFA grid sensitivity)",
+                Some(5.47),
+                c.speed,
+                "m/s",
+            )?);
         }
-        r.push(record(&format!("A3.inner_tab.n_crossings.k_max_{k_max}"), "Table 5 (RFA grid sensitivity)", Some(3.0), fa.crossings.len() as f64, "count")?);
+        r.push(record(
+            &format!("A3.inner_tab.n_crossings.k_max_{k_max}"),
+            "Table 5 (RFA grid sensitivity)",
+            Some(3.0),
+            fa.crossings.len() as f64,
+            "count",
+        )?);
     }
 
     // The exact Theodorsen flutter determinant (no RFA; dynsys::exact): the model error of
     // the Roger fit behind every number above, and an RFA-free answer for the grid-sensitive
     // V_F2^γ.
     progress("exact Theodorsen flutter determinant (V-g method) for every system");
-    let exact = |p: Preset, zero: &[usize], v_max: f64| -> Result<Vec<dynsys::ExactFlutterPoint>, ReproError> {
+    let exact = |p: Preset,
+                 zero: &[usize],
+                 v_max: f64|
+     -> Result<Vec<dynsys::ExactFlutterPoint>, ReproError> {
         let s = TypicalSection::new(p.params()).map_err(dynsys::DynError::from)?;
         let mut k = s.stiffness();
         zero.iter().for_each(|&l| k[l] = 0.0);
         let pts = dynsys::exact_flutter_points(&s, aero.rho, &k, 1e-3, 300.0, 4000)?;
-        Ok(pts.into_iter().filter(|p| p.speed >= 0.1 && p.speed <= v_max).collect())
+        Ok(pts
+            .into_iter()
+            .filter(|p| p.speed >= 0.1 && p.speed <= v_max)
+            .collect())
     };
     // Each RFA crossing is paired with the exact point of the same mode (nearest frequency,
     // within 5 %); exact points with no RFA counterpart are reported on their own.
-    let mut pair = |sys: &str, source: &str, fa_crossings: &[Crossing], names: &[(&str, f64)], pts: &[dynsys::ExactFlutterPoint]| -> Result<(), ReproError> {
+    let mut pair = |sys: &str,
+                    source: &str,
+                    fa_crossings: &[Crossing],
+                    names: &[(&str, f64)],
+                    pts: &[dynsys::ExactFlutterPoint]|
+     -> Result<(), ReproError> {
         let mut used = vec![false; pts.len()];
         for (c, (name, thesis)) in fa_crossings.iter().zip(names) {
             let best = pts
                 .iter()
                 .enumerate()
                 .filter(|(j, p)| !used[*j] && (p.freq_hz - c.freq_hz).abs() < 0.05 * c.freq_hz)
-                .min_by(|a, b| (a.1.speed - c.speed).abs().total_cmp(&(b.1.speed - c.speed).abs()));
+                .min_by(|a, b| {
+                    (a.1.speed - c.speed)
+                        .abs()
+                        .total_cmp(&(b.1.speed - c.speed).abs())
+                });
             if let Some((j, p)) = best {
                 used[j] = true;
-                r.push(record(&format!("{sys}.{name}.exact"), source, Some(*thesis), p.speed, "m/s")?);
+                r.push(record(
+                    &format!("{sys}.{name}.exact"),
+                    source,
+                    Some(*thesis),
+                    p.speed,
+                    "m/s",
+                )?);
             }
         }
-        let extra: Vec<_> = pts.iter().zip(&used).filter(|(_, u)| !**u).map(|(p, _)| p).collect();
-        r.push(record(&format!("{sys}.exact_only.n_points"), source, None, extra.len() as f64, "count")?);
+        let extra: Vec<_> = pts
+            .iter()
+            .zip(&used)
+            .filter(|(_, u)| !**u)
+            .map(|(p, _)| p)
+            .collect();
+        r.push(record(
+            &format!("{sys}.exact_only.n_points"),
+            source,
+            None,
+            extra.len() as f64,
+            "count",
+        )?);
         for (i, p) in extra.iter().enumerate() {
-            r.push(record(&format!("{sys}.exact_only.V_{}", i + 1), source, None, p.speed, "m/s")?);
-            r.push(record(&format!("{sys}.exact_only.f_{}", i + 1), source, None, p.freq_hz, "Hz")?);
+            r.push(record(
+                &format!("{sys}.exact_only.V_{}", i + 1),
+                source,
+                None,
+                p.speed,
+                "m/s",
+            )?);
+            r.push(record(
+                &format!("{sys}.exact_only.f_{}", i + 1),
+                source,
+                None,
+                p.freq_hz,
+                "Hz",
+            )?);
         }
         Ok(())
     };
     let src = "exact C(k), no RFA (ours)";
-    pair("A1", src, &a1_fa.crossings, &[("V_F", 47.09)], &exact(Preset::A1, &[], 80.0)?)?;
-    pair("A2", src, &a2_fa.crossings, &[("V_F", 18.70)], &exact(Preset::A2, &[], 40.0)?)?;
-    pair("A3", src, &a3_fa.crossings, &[("V_F", 24.81)], &exact(Preset::A3, &[], 1.02 * vf)?)?;
-    pair("A3.inner_cs", src, &cs.crossings, &[("V_F1", 5.17)], &exact(Preset::A3, &[2], vf)?)?;
-    pair("A3.inner_tab", src, &tab.crossings, &[("V_F1", 2.13), ("V_F2", 5.47), ("V_F3", 13.73)], &exact(Preset::A3, &[3], vf)?)?;
-    pair("A3.inner_both", src, &both.crossings, &[], &exact(Preset::A3, &[2, 3], vf)?)?;
+    pair(
+        "A1",
+        src,
+        &a1_fa.crossings,
+        &[("V_F", 47.09)],
+        &exact(Preset::A1, &[], 80.0)?,
+    )?;
+    pair(
+        "A2",
+        src,
+        &a2_fa.crossings,
+        &[("V_F", 18.70)],
+        &exact(Preset::A2, &[], 40.0)?,
+    )?;
+    pair(
+        "A3",
+        src,
+        &a3_fa.crossings,
+        &[("V_F", 24.81)],
+        &exact(Preset::A3, &[], 1.02 * vf)?,
+    )?;
+    pair(
+        "A3.inner_cs",
+        src,
+        &cs.crossings,
+        &[("V_F1", 5.17)],
+        &exact(Preset::A3, &[2], vf)?,
+    )?;
+    pair(
+        "A3.inner_tab",
+        src,
+        &tab.crossings,
+        &[("V_F1", 2.13), ("V_F2", 5.47), ("V_F3", 13.73)],
+        &exact(Preset::A3, &[3], vf)?,
+    )?;
+    pair(
+        "A3.inner_both",
+        src,
+        &both.crossings,
+        &[],
+        &exact(Preset::A3, &[2, 3], vf)?,
+    )?;
 
     progress("figures");
-    svg(&mut out, "A1_vgf.svg", &[figure("A1 nominal (k_beta = k_beta)", &a1_fa), figure("A1 inside freeplay (k_beta = 0)", &a1_in)], 2)?;
+    svg(
+        &mut out,
+        "A1_vgf.svg",
+        &[
+            figure("A1 nominal (k_beta = k_beta)", &a1_fa),
+            figure("A1 inside freeplay (k_beta = 0)", &a1_in),
+        ],
+        2,
+    )?;
     svg(&mut out, "A2_vgf.svg", &[figure("A2 nominal", &a2_fa)], 1)?;
     svg(
         &mut out,
@@ -246,8 +403,17 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         ],
         2,
     )?;
-    for (name, fa) in [("A1", &a1_fa), ("A1_inner", &a1_in), ("A2", &a2_fa), ("A3", &a3_fa), ("A3_inner_both", &both), ("A3_inner_cs", &cs), ("A3_inner_tab", &tab)] {
-        out.files.push((format!("data/linear_{name}_vgf.csv"), csv(fa).into_bytes()));
+    for (name, fa) in [
+        ("A1", &a1_fa),
+        ("A1_inner", &a1_in),
+        ("A2", &a2_fa),
+        ("A3", &a3_fa),
+        ("A3_inner_both", &both),
+        ("A3_inner_cs", &cs),
+        ("A3_inner_tab", &tab),
+    ] {
+        out.files
+            .push((format!("data/linear_{name}_vgf.csv"), csv(fa).into_bytes()));
     }
     Ok(out)
 }
@@ -255,6 +421,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
 fn rfa_worst(p: Preset) -> Result<f64, ReproError> {
     let s = TypicalSection::new(p.params()).map_err(dynsys::DynError::from)?;
     let aero = aeromodel::AeroMatrices::new(&s.geometry());
-    let rfa = aeromodel::RogerRfa::fit(&aero, &RfaSettings::default()).map_err(dynsys::DynError::from)?;
+    let rfa =
+        aeromodel::RogerRfa::fit(&aero, &RfaSettings::default()).map_err(dynsys::DynError::from)?;
     Ok(rfa.report.worst())
 }

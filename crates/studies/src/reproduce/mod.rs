@@ -69,13 +69,20 @@ pub fn run_target(name: &str, progress: &dyn Fn(&str)) -> Result<Output, ReproEr
     }
 }
 
-/// Writes `out` under `dir`: `<target>.jsonl` and every file, each atomically.
+/// Writes `out` under `dir`: every file, `<target>.md` (the comparison table) and last
+/// `<target>.jsonl`, each atomically.
 pub fn write_output(dir: &Path, target: &str, out: &Output) -> Result<(), ReproError> {
     let io = |path: PathBuf| move |source| ReproError::Io { path, source };
     for (rel, bytes) in &out.files {
         let p = dir.join(rel);
         write_atomic(&p, bytes).map_err(io(p.clone()))?;
     }
+    let p = dir.join(format!("{target}.md"));
+    let table = format!(
+        "# Reproduction: `{target}`\n\n{}",
+        crate::report::markdown_table(&out.records)
+    );
+    write_atomic(&p, table.as_bytes()).map_err(io(p.clone()))?;
     let p = dir.join(format!("{target}.jsonl"));
     write_jsonl(&p, &out.records).map_err(io(p.clone()))?;
     Ok(())

@@ -28,6 +28,10 @@ pub struct RfaSettings {
     pub k_max: f64,
     /// Number of uniformly spaced reduced frequencies in `[0, k_max]` (including both ends).
     pub n_k: usize,
+    /// An explicit reduced-frequency grid; when non-empty it replaces the uniform
+    /// `k_max`/`n_k` grid (values `≥ 0`, distinct, at least `n_lag + 3` of them).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub k_values: Vec<f64>,
 }
 
 impl Default for RfaSettings {
@@ -38,6 +42,7 @@ impl Default for RfaSettings {
             lags: DEFAULT_LAGS.to_vec(),
             k_max: 2.0,
             n_k: 100,
+            k_values: Vec::new(),
         }
     }
 }
@@ -59,8 +64,25 @@ impl RfaSettings {
                 return Err(ParamError::Duplicate { field, value: l });
             }
         }
-        check("k_max", self.k_max, |v| v > 0.0, "k_max > 0")?;
         let unknowns = self.lags.len() + 3;
+        if !self.k_values.is_empty() {
+            for (u, &k) in self.k_values.iter().enumerate() {
+                let field = format!("k_values[{u}]");
+                check(&field, k, |v| v >= 0.0, "k >= 0")?;
+                if self.k_values[..u].contains(&k) {
+                    return Err(ParamError::Duplicate { field, value: k });
+                }
+            }
+            if self.k_values.len() < unknowns {
+                return Err(ParamError::BadLength {
+                    field: "k_values".into(),
+                    len: self.k_values.len(),
+                    allowed: format!("at least n_lag + 3 = {unknowns} reduced frequencies"),
+                });
+            }
+            return Ok(());
+        }
+        check("k_max", self.k_max, |v| v > 0.0, "k_max > 0")?;
         if self.n_k < unknowns {
             return Err(ParamError::BadLength {
                 field: "n_k".into(),
@@ -71,8 +93,11 @@ impl RfaSettings {
         Ok(())
     }
 
-    /// The reduced-frequency grid `k_u`, `u = 0 … n_k − 1`.
+    /// The reduced-frequency grid `k_u` (the explicit `k_values`, or `n_k` uniform points).
     pub fn grid(&self) -> Vec<f64> {
+        if !self.k_values.is_empty() {
+            return self.k_values.clone();
+        }
         let n = self.n_k;
         (0..n)
             .map(|u| self.k_max * u as f64 / (n - 1).max(1) as f64)

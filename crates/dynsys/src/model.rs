@@ -315,6 +315,25 @@ impl AeroelasticModel {
         }
     }
 
+    /// Eq. 24: the aeroelastic mass, damping and stiffness matrices `(M_a, D_a(V), K_a(V))` in
+    /// model coordinates: `M_a = M − (ρb²/2) Q₂`, `D_a = D − (ρVb/2) Q₁`, `K_a = K − (ρV²/2) Q₀`.
+    pub fn aeroelastic_matrices(
+        &self,
+        speed: f64,
+    ) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>), DynError> {
+        check_speed("speed", speed)?;
+        let n = self.n();
+        let (rho, b, v) = (self.rho, self.b, speed);
+        let f = |x: &Mat<f64>, q: &Mat<f64>, c: f64| {
+            Mat::from_fn(n, n, |i, j| x[(i, j)] - c * q[(i, j)])
+        };
+        Ok((
+            f(&self.M, &self.Q[2], 0.5 * rho * b * b),
+            f(&self.D, &self.Q[1], 0.5 * rho * v * b),
+            f(&self.K, &self.Q[0], 0.5 * rho * v * v),
+        ))
+    }
+
     /// Eq. 22–24: the dynamic matrix `A(V)` (`N × N`).
     ///
     /// `M_a = M − (ρb²/2) Q₂`, `D_a = D − (ρVb/2) Q₁`, `K_a = K − (ρV²/2) Q₀`: all factors are
@@ -464,6 +483,35 @@ mod tests {
             a1().with_hinge_stiffness(2, -1.0),
             Err(DynError::OutOfRange { .. })
         ));
+    }
+
+    /// The cached assembly equals Eq. 22–23 built literally from `M_a, D_a, K_a` of Eq. 24.
+    #[test]
+    fn cached_assembly_equals_literal_eq22() {
+        let m = a1();
+        let v = 25.0;
+        let (ma, da, ka) = m.aeroelastic_matrices(v).unwrap();
+        let lu = ma.partial_piv_lu();
+        let mda = lu.solve(&da);
+        let mka = lu.solve(&ka);
+        let a = m.dynamic_matrix(v).unwrap();
+        let n = m.n();
+        let q = 0.5 * m.rho() * v * v;
+        for i in 0..n {
+            for j in 0..n {
+                assert!((a[(i, j)] + mda[(i, j)]).abs() < 1e-9 * (1.0 + mda[(i, j)].abs()));
+                assert!((a[(i, n + j)] + mka[(i, j)]).abs() < 1e-9 * (1.0 + mka[(i, j)].abs()));
+            }
+        }
+        let q3 = lu.solve(&m.roger()[3]);
+        for i in 0..n {
+            for j in 0..n {
+                assert!(
+                    (a[(i, 2 * n + j)] - q * q3[(i, j)]).abs() < 1e-9 * (1.0 + q3[(i, j)].abs())
+                );
+            }
+        }
+        assert_eq!(a[(2 * n, 2 * n)], -(v / m.b()) * 0.05);
     }
 
     #[test]

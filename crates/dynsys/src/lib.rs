@@ -19,6 +19,7 @@ pub mod flutter;
 pub mod mgcs;
 pub mod model;
 pub mod nonlinear;
+pub mod piecewise;
 pub mod sublinear;
 pub mod tracking;
 
@@ -29,5 +30,8 @@ pub use flutter::{find_crossings, flutter_onset, Crossing, Direction};
 pub use mgcs::Mgcs;
 pub use model::AeroelasticModel;
 pub use nonlinear::{Freeplay, Friction, Zone};
+pub use piecewise::{
+    AeroPiecewise, FrictionModel, FrictionState, Nonlinearities, RegionKey, SurfaceRole,
+};
 pub use sublinear::{FlutterAnalysis, SubLinearSystem};
 pub use tracking::{vgf_sweep, Branch, BranchPoint, SweepSettings, VgfSweep};

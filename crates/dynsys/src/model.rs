@@ -13,6 +13,9 @@ use faer::Mat;
 
 use crate::error::{check_speed, out_of_range, DynError};
 
+/// `(M_a, D_a, K_a)` of Eq. 24.
+pub type MatrixTriple = (Mat<f64>, Mat<f64>, Mat<f64>);
+
 /// Second-order aeroelastic model `M ü + D u̇ + K u = q Q_ap(s) u` (Eq. 3, 7) with its
 /// state-space form.
 #[derive(Debug, Clone)]
@@ -317,10 +320,7 @@ impl AeroelasticModel {
 
     /// Eq. 24: the aeroelastic mass, damping and stiffness matrices `(M_a, D_a(V), K_a(V))` in
     /// model coordinates: `M_a = M − (ρb²/2) Q₂`, `D_a = D − (ρVb/2) Q₁`, `K_a = K − (ρV²/2) Q₀`.
-    pub fn aeroelastic_matrices(
-        &self,
-        speed: f64,
-    ) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>), DynError> {
+    pub fn aeroelastic_matrices(&self, speed: f64) -> Result<MatrixTriple, DynError> {
         check_speed("speed", speed)?;
         let n = self.n();
         let (rho, b, v) = (self.rho, self.b, speed);

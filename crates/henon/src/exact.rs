@@ -1,0 +1,234 @@
+//! Exact propagation of piecewise-affine systems (thesis §3.1: sub-linear regions,
+//! `ẋ = A_r x + b_r` between switching points).
+//!
+//! Within a region the flow is `z(t) = e^{M t} z(0)` with the augmented matrix
+//! `M = [[A_r, b_r], [0, 0]]` and `z = [x; 1]`, so a singular `A_r` needs no inverse. For a
+//! fixed step `Δt` the driver's evaluations are mat-vecs with cached exponentials: per region
+//! `E_m = e^{M Δt / 2^m}`, `m = 0..=L`, so `e^{M τ}` for any `τ ∈ [0, Δt]` is the product of
+//! the `E_m` of the binary digits of `τ/Δt` times a short Taylor series for the remainder
+//! `δ < Δt/2^L` (`‖M‖₁ δ ≤ 1/4`). Crossings are solved on `s(τ) = w·x(τ) − c` by safeguarded
+//! Newton with `ṡ = w·(A x + b)`, to machine precision.
+
+use faer::linalg::matmul::matmul;
+use faer::{Accum, ColMut, ColRef, Mat, Par};
+
+use crate::driver::{bracketed_root, Integrator, Landed, LandingProblem};
+use crate::error::HenonError;
+use crate::expm::{expm, norm1};
+use crate::system::{check_matrix_finite, PiecewiseAffine};
+
+/// Fewest cached dyadic levels (the norm alone decides; small `‖M‖ Δt` needs only `E(Δt)`).
+const MIN_LEVELS: usize = 0;
+/// Most cached dyadic levels.
+const MAX_LEVELS: usize = 60;
+/// Bound on `‖M‖₁ δ` of the Taylor remainder (about 13 terms to reach `2^-53`).
+const TAYLOR_NORM: f64 = 0.25;
+
+#[derive(Debug, Clone)]
+struct RegionCache {
+    /// `e^{M Δt / 2^m}`, `m = 0..=levels`.
+    powers: Vec<Mat<f64>>,
+    /// The augmented matrix `M`.
+    aug: Mat<f64>,
+}
+
+/// Exact propagator of a [`PiecewiseAffine`] system.
+#[derive(Debug)]
+pub struct ExactAffine<'s, S: PiecewiseAffine + ?Sized> {
+    sys: &'s S,
+    n: usize,
+    dt: f64,
+    levels: usize,
+    cache: Vec<RegionCache>,
+    z: Vec<f64>,
+    z2: Vec<f64>,
+    term: Vec<f64>,
+    xt: Vec<f64>,
+    ft: Vec<f64>,
+}
+
+impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
+    /// Propagator for `sys`; checks every `A_r` is `N × N`, `b_r` of length `N`, all finite.
+    pub fn new(sys: &'s S) -> Result<Self, HenonError> {
+        let n = sys.n_states();
+        for r in 0..sys.n_regions() {
+            let a = sys.matrix(r);
+            if a.nrows() != n || a.ncols() != n {
+                return Err(HenonError::DimensionMismatch {
+                    field: "A_r",
+                    expected: n,
+                    found: if a.nrows() != n { a.nrows() } else { a.ncols() },
+                });
+            }
+            check_matrix_finite("A_r", a)?;
+            crate::error::check_len("b_r", sys.offset(r), n)?;
+            crate::error::check_finite("b_r", sys.offset(r))?;
+        }
+        Ok(Self {
+            sys,
+            n,
+            dt: f64::NAN,
+            levels: 0,
+            cache: Vec::new(),
+            z: vec![0.0; n + 1],
+            z2: vec![0.0; n + 1],
+            term: vec![0.0; n + 1],
+            xt: vec![0.0; n],
+            ft: vec![0.0; n],
+        })
+    }
+
+    /// The augmented matrix `[[A_r, b_r], [0, 0]]` of region `r`.
+    pub fn augmented(&self, r: usize) -> Mat<f64> {
+        let n = self.n;
+        let a = self.sys.matrix(r);
+        let b = self.sys.offset(r);
+        Mat::from_fn(n + 1, n + 1, |i, j| match (i < n, j < n) {
+            (true, true) => a[(i, j)],
+            (true, false) => b[i],
+            _ => 0.0,
+        })
+    }
+
+    /// `out = x(τ)` from `x(0) = x` in region `r`, for `τ ∈ [0, Δt]` of the prepared step.
+    fn eval(&mut self, r: usize, x: &[f64], tau: f64, out: &mut [f64]) {
+        let n = self.n;
+        let cache = &self.cache[r];
+        self.z[..n].copy_from_slice(x);
+        self.z[n] = 1.0;
+        if tau == self.dt {
+            mat_vec(&cache.powers[0], &self.z, &mut self.z2);
+            out.copy_from_slice(&self.z2[..n]);
+            return;
+        }
+        let levels = self.levels;
+        let unit = self.dt / (1u64 << levels) as f64;
+        let q = ((tau / unit).floor().max(0.0) as u64).min(1u64 << levels);
+        let delta = tau - q as f64 * unit;
+        for bit in 0..=levels {
+            if q & (1u64 << bit) != 0 {
+                // Bit `bit` stands for τ-part 2^bit·unit = Δt/2^(levels−bit).
+                mat_vec(&cache.powers[levels - bit], &self.z, &mut self.z2);
+                std::mem::swap(&mut self.z, &mut self.z2);
+            }
+        }
+        if delta > 0.0 {
+            // Taylor series of e^{M δ} z; ‖M δ‖₁ ≤ 1/4 makes the terms shrink at least 4k-fold.
+            self.term.copy_from_slice(&self.z);
+            let mut k = 1.0;
+            for _ in 0..30 {
+                mat_vec(&cache.aug, &self.term, &mut self.z2);
+                let f = delta / k;
+                let mut tn: f64 = 0.0;
+                let mut zn: f64 = 0.0;
+                for ((t, z2), z) in self.term.iter_mut().zip(&self.z2).zip(self.z.iter_mut()) {
+                    *t = f * z2;
+                    *z += *t;
+                    tn = tn.max(t.abs());
+                    zn = zn.max(z.abs());
+                }
+                if tn <= f64::EPSILON * 0.25 * zn {
+                    break;
+                }
+                k += 1.0;
+            }
+        }
+        out.copy_from_slice(&self.z[..n]);
+    }
+}
+
+fn mat_vec(a: &Mat<f64>, x: &[f64], y: &mut [f64]) {
+    matmul(
+        ColMut::from_slice_mut(y),
+        Accum::Replace,
+        a.as_ref(),
+        ColRef::from_slice(x),
+        1.0,
+        Par::Seq,
+    );
+}
+
+impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
+    type System = S;
+
+    fn system(&self) -> &S {
+        self.sys
+    }
+
+    fn prepare(&mut self, dt: f64) -> Result<(), HenonError> {
+        if dt == self.dt && !self.cache.is_empty() {
+            return Ok(());
+        }
+        let augs: Vec<Mat<f64>> = (0..self.sys.n_regions())
+            .map(|r| self.augmented(r))
+            .collect();
+        let norm = augs.iter().map(|m| norm1(m.as_ref())).fold(0.0, f64::max);
+        let levels = ((norm * dt / TAYLOR_NORM).log2().ceil().max(0.0) as usize)
+            .clamp(MIN_LEVELS, MAX_LEVELS);
+        let mut cache = Vec::with_capacity(augs.len());
+        for aug in augs {
+            let mut powers = Vec::with_capacity(levels + 1);
+            for m in 0..=levels {
+                let h = dt / (1u64 << m) as f64;
+                let scaled = Mat::from_fn(aug.nrows(), aug.ncols(), |i, j| aug[(i, j)] * h);
+                powers.push(expm(scaled.as_ref())?);
+            }
+            cache.push(RegionCache { powers, aug });
+        }
+        self.cache = cache;
+        self.levels = levels;
+        self.dt = dt;
+        Ok(())
+    }
+
+    fn rate(&mut self, region: usize, _t: f64, x: &[f64], dxdt: &mut [f64]) {
+        dxdt.copy_from_slice(self.sys.offset(region));
+        matmul(
+            ColMut::from_slice_mut(dxdt),
+            Accum::Add,
+            self.sys.matrix(region),
+            ColRef::from_slice(x),
+            1.0,
+            Par::Seq,
+        );
+    }
+
+    fn advance(
+        &mut self,
+        region: usize,
+        _t: f64,
+        x: &[f64],
+        _fx: &[f64],
+        tau: f64,
+        out: &mut [f64],
+    ) {
+        self.eval(region, x, tau, out);
+    }
+
+    fn land(&mut self, p: &LandingProblem<'_>, out: &mut [f64]) -> Landed {
+        let region = p.region;
+        let s_lo = p.surface.value(p.x_lo);
+        let mut xt = std::mem::take(&mut self.xt);
+        let mut ft = std::mem::take(&mut self.ft);
+        let s_hi = p.s_hi;
+        let tau = bracketed_root(
+            |tau| {
+                self.eval(region, p.x0, tau, &mut xt);
+                self.rate(region, 0.0, &xt, &mut ft);
+                (p.surface.value(&xt), p.surface.rate(&ft))
+            },
+            p.lo,
+            p.hi,
+            s_lo,
+            s_hi,
+        );
+        self.eval(region, p.x0, tau, out);
+        p.surface.project(out);
+        self.xt = xt;
+        self.ft = ft;
+        Landed {
+            tau,
+            fallback: false,
+        }
+    }
+}

@@ -1,0 +1,284 @@
+//! Matrix exponential by scaling and squaring with Padé approximants (Higham 2005), used by the
+//! exact piecewise-linear propagator (thesis §3.1: each sub-linear region is affine,
+//! `ẋ = A_r x + b_r`, so within a region `x(t) = e^{A t}` of the augmented matrix).
+//!
+//! faer 0.24 has no `expm`; this is Algorithm 2.3 of N. J. Higham, "The scaling and squaring
+//! method for the matrix exponential revisited", SIAM J. Matrix Anal. Appl. 26 (2005):
+//! Padé degree `m ∈ {3, 5, 7, 9, 13}` chosen from the 1-norm, `[13/13]` after scaling by `2^-s`,
+//! then `s` squarings. The only dense kernels are faer's matmul and partial-pivoting LU.
+
+use faer::linalg::solvers::Solve;
+use faer::{Mat, MatRef};
+
+use crate::error::HenonError;
+use crate::system::check_matrix_finite;
+
+/// `θ_m` of Higham (2005), Table 2.3: largest 1-norm for which the `[m/m]` Padé approximant
+/// has backward error below the unit roundoff `2^-53`.
+const THETA: [(usize, f64); 5] = [
+    (3, 1.495585217958292e-2),
+    (5, 2.53939833006323e-1),
+    (7, 9.504178996162932e-1),
+    (9, 2.097847961257068e0),
+    (13, 5.371920351148152e0),
+];
+
+/// Padé coefficients `b_0..b_m` of Higham (2005), Eq. (2.4)–(2.5).
+fn pade_coefficients(m: usize) -> &'static [f64] {
+    match m {
+        3 => &[120.0, 60.0, 12.0, 1.0],
+        5 => &[30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0],
+        7 => &[
+            17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0,
+        ],
+        9 => &[
+            17643225600.0,
+            8821612800.0,
+            2075673600.0,
+            302702400.0,
+            30270240.0,
+            2162160.0,
+            110880.0,
+            3960.0,
+            90.0,
+            1.0,
+        ],
+        _ => &[
+            64764752532480000.0,
+            32382376266240000.0,
+            7771770303897600.0,
+            1187353796428800.0,
+            129060195264000.0,
+            10559470521600.0,
+            670442572800.0,
+            33522128640.0,
+            1323241920.0,
+            40840800.0,
+            960960.0,
+            16380.0,
+            182.0,
+            1.0,
+        ],
+    }
+}
+
+/// Operator 1-norm (largest column sum of absolute values).
+pub fn norm1(a: MatRef<'_, f64>) -> f64 {
+    (0..a.ncols())
+        .map(|j| (0..a.nrows()).map(|i| a[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// `Σ_i coef_i M_i` for matrices of equal size (`None` = identity).
+fn combine(n: usize, terms: &[(f64, Option<&Mat<f64>>)]) -> Mat<f64> {
+    Mat::from_fn(n, n, |i, j| {
+        terms
+            .iter()
+            .map(|(c, m)| match m {
+                Some(m) => c * m[(i, j)],
+                None if i == j => *c,
+                None => 0.0,
+            })
+            .sum()
+    })
+}
+
+/// `e^A` of a square, finite matrix `A` (Higham 2005, Algorithm 2.3).
+pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>, HenonError> {
+    let n = a.nrows();
+    if a.ncols() != n {
+        return Err(HenonError::DimensionMismatch {
+            field: "expm argument (columns)",
+            expected: n,
+            found: a.ncols(),
+        });
+    }
+    check_matrix_finite("expm argument", a)?;
+    if n == 0 {
+        return Ok(Mat::zeros(0, 0));
+    }
+    let norm = norm1(a);
+    let a = a.to_owned();
+    let a2 = &a * &a;
+    for &(m, theta) in &THETA[..4] {
+        if norm <= theta {
+            let b = pade_coefficients(m);
+            // Odd powers go to U, even powers to V: r_m = (V − U)^{-1}(V + U).
+            let mut powers = vec![a2.clone()];
+            for _ in 1..m / 2 {
+                let next = powers.last().map(|p| p * &a2).unwrap_or_else(|| a2.clone());
+                powers.push(next);
+            }
+            let mut u_terms: Vec<(f64, Option<&Mat<f64>>)> = vec![(b[1], None)];
+            let mut v_terms: Vec<(f64, Option<&Mat<f64>>)> = vec![(b[0], None)];
+            for (k, p) in powers.iter().enumerate() {
+                u_terms.push((b[2 * k + 3], Some(p)));
+                v_terms.push((b[2 * k + 2], Some(p)));
+            }
+            let u = &a * combine(n, &u_terms);
+            let v = combine(n, &v_terms);
+            return solve_pade(&u, &v, norm);
+        }
+    }
+    // [13/13] after scaling so that ‖A/2^s‖₁ ≤ θ_13.
+    let theta13 = THETA[4].1;
+    let s = if norm > theta13 {
+        (norm / theta13).log2().ceil().max(0.0) as i32
+    } else {
+        0
+    };
+    let scale = 2f64.powi(-s);
+    let a1 = Mat::from_fn(n, n, |i, j| a[(i, j)] * scale);
+    let a2 = Mat::from_fn(n, n, |i, j| a2[(i, j)] * scale * scale);
+    let a4 = &a2 * &a2;
+    let a6 = &a2 * &a4;
+    let b = pade_coefficients(13);
+    let inner_u = combine(
+        n,
+        &[(b[13], Some(&a6)), (b[11], Some(&a4)), (b[9], Some(&a2))],
+    );
+    let tail_u = combine(
+        n,
+        &[
+            (b[7], Some(&a6)),
+            (b[5], Some(&a4)),
+            (b[3], Some(&a2)),
+            (b[1], None),
+        ],
+    );
+    let u = &a1 * (&a6 * &inner_u + &tail_u);
+    let inner_v = combine(
+        n,
+        &[(b[12], Some(&a6)), (b[10], Some(&a4)), (b[8], Some(&a2))],
+    );
+    let tail_v = combine(
+        n,
+        &[
+            (b[6], Some(&a6)),
+            (b[4], Some(&a4)),
+            (b[2], Some(&a2)),
+            (b[0], None),
+        ],
+    );
+    let v = &a6 * &inner_v + &tail_v;
+    let mut r = solve_pade(&u, &v, norm)?;
+    for _ in 0..s {
+        r = &r * &r;
+    }
+    if r.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
+        return Err(HenonError::ExpmNotFinite { norm });
+    }
+    Ok(r)
+}
+
+fn solve_pade(u: &Mat<f64>, v: &Mat<f64>, norm: f64) -> Result<Mat<f64>, HenonError> {
+    let p = v + u;
+    let q = v - u;
+    let r = q.partial_piv_lu().solve(&p);
+    if r.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
+        return Err(HenonError::ExpmNotFinite { norm });
+    }
+    Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn max_rel_err(got: &Mat<f64>, want: &Mat<f64>) -> f64 {
+        let scale = norm1(want.as_ref()).max(f64::MIN_POSITIVE);
+        let mut e: f64 = 0.0;
+        for j in 0..want.ncols() {
+            for i in 0..want.nrows() {
+                e = e.max((got[(i, j)] - want[(i, j)]).abs());
+            }
+        }
+        e / scale
+    }
+
+    #[test]
+    fn rotation_generator_gives_rotation_for_all_pade_degrees() {
+        // e^{[[0, θ], [−θ, 0]]} = [[cos θ, sin θ], [−sin θ, cos θ]]; θ spans every branch.
+        for &theta in &[1e-3, 0.1, 0.5, 1.5, 4.0, 30.0, 200.0] {
+            let a = Mat::from_fn(2, 2, |i, j| match (i, j) {
+                (0, 1) => theta,
+                (1, 0) => -theta,
+                _ => 0.0,
+            });
+            let e = expm(a.as_ref()).unwrap();
+            let want = Mat::from_fn(2, 2, |i, j| match (i, j) {
+                (0, 0) | (1, 1) => theta.cos(),
+                (0, 1) => theta.sin(),
+                _ => -theta.sin(),
+            });
+            // Relative error grows like θ·u for the rotation (conditioning of e^A at large θ).
+            let tol = 1e-14 * theta.max(1.0);
+            let err = max_rel_err(&e, &want);
+            assert!(err < tol, "θ = {theta}: error {err:e}");
+        }
+    }
+
+    #[test]
+    fn nilpotent_matrix_gives_finite_taylor_sum() {
+        // Strictly upper triangular N (N^4 = 0): e^N = I + N + N²/2 + N³/6.
+        let nmat = Mat::from_fn(
+            4,
+            4,
+            |i, j| if j > i { (1 + i + j) as f64 * 0.7 } else { 0.0 },
+        );
+        let n2 = &nmat * &nmat;
+        let n3 = &n2 * &nmat;
+        let want = Mat::from_fn(4, 4, |i, j| {
+            (if i == j { 1.0 } else { 0.0 }) + nmat[(i, j)] + n2[(i, j)] / 2.0 + n3[(i, j)] / 6.0
+        });
+        let err = max_rel_err(&expm(nmat.as_ref()).unwrap(), &want);
+        assert!(err < 1e-14, "error {err:e}");
+    }
+
+    #[test]
+    fn diagonal_matrix_gives_scalar_exponentials() {
+        let d = [-20.0, -1.0, 0.0, 1e-4, 0.3, 2.5, 7.0];
+        let a = Mat::from_fn(d.len(), d.len(), |i, j| if i == j { d[i] } else { 0.0 });
+        let e = expm(a.as_ref()).unwrap();
+        for (i, di) in d.iter().enumerate() {
+            let rel = (e[(i, i)] - di.exp()).abs() / di.exp();
+            // The relative condition number of e^x is |x|: allow a few ulps times max(1, |x|).
+            let tol = 1e-14 * di.abs().max(1.0);
+            assert!(rel < tol, "d = {di}: relative error {rel:e}");
+            for j in 0..d.len() {
+                if j != i {
+                    assert_eq!(e[(i, j)], 0.0);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn singular_augmented_matrix_gives_affine_flow() {
+        // ẋ = b (A = 0): e^{[[0, b], [0, 0]] t} = [[1, b t], [0, 1]], no inverse of A needed.
+        let t = 3.0;
+        let aug = Mat::from_fn(2, 2, |i, j| if (i, j) == (0, 1) { 2.0 * t } else { 0.0 });
+        let e = expm(aug.as_ref()).unwrap();
+        assert!((e[(0, 0)] - 1.0).abs() < 1e-15 && (e[(1, 1)] - 1.0).abs() < 1e-15);
+        assert!((e[(0, 1)] - 6.0).abs() < 6.0 * 1e-15);
+        assert_eq!(e[(1, 0)], 0.0);
+    }
+
+    #[test]
+    fn non_square_and_non_finite_arguments_are_errors() {
+        assert!(matches!(
+            expm(Mat::<f64>::zeros(2, 3).as_ref()),
+            Err(HenonError::DimensionMismatch { .. })
+        ));
+        let a = Mat::from_fn(2, 2, |i, _| if i == 0 { f64::NAN } else { 0.0 });
+        assert!(matches!(
+            expm(a.as_ref()),
+            Err(HenonError::NonFinite { .. })
+        ));
+        let big = Mat::from_fn(1, 1, |_, _| 1e6);
+        assert!(matches!(
+            expm(big.as_ref()),
+            Err(HenonError::ExpmNotFinite { .. })
+        ));
+    }
+}

@@ -23,7 +23,7 @@ use std::collections::HashMap;
 use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::Solve;
 use faer::{Accum, ColMut, ColRef, Mat, MatRef, Par};
-use henon::{PiecewiseAffine, PiecewiseRhs, Side, Surface, Switching};
+use henon::{PiecewiseAffine, PiecewiseRhs, Side, Surface, SurfaceHandling, Switching};
 
 use crate::error::{out_of_range, DynError};
 use crate::model::AeroelasticModel;
@@ -98,6 +98,8 @@ pub struct Nonlinearities {
 struct Region {
     key: RegionKey,
     a: Mat<f64>,
+    /// The first `n` rows of `a` (the only rows that differ between regions), row-major.
+    top: Vec<f64>,
     b: Vec<f64>,
     /// For stick regions: per friction index `j` stuck here, the holding-torque law
     /// `f_j = H_j·x + h_j`.
@@ -115,6 +117,14 @@ pub struct AeroPiecewise {
     index: HashMap<RegionKey, usize>,
     surfaces: Vec<Surface>,
     roles: Vec<SurfaceRole>,
+    friction_handling: SurfaceHandling,
+    /// Number of model coordinates `n`.
+    n_coord: usize,
+    /// `(V/b) ϱⱼ` of each lag.
+    decay: Vec<f64>,
+    /// Whether every region has the state-space structure of Eq. 22 below its first `n`
+    /// rows (then [`PiecewiseRhs::rhs`] skips the identity and diagonal lag blocks).
+    structured: bool,
 }
 
 impl std::fmt::Debug for AeroPiecewise {
@@ -272,8 +282,40 @@ impl AeroPiecewise {
             } else {
                 project_stick(az, &b, &stuck, &vel, &loads)?
             };
-            regions.push(Region { key, a, b, holding });
+            let nc = model.n();
+            let top: Vec<f64> = (0..nc)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| a[(i, j)])
+                .collect();
+            regions.push(Region {
+                key,
+                a,
+                top,
+                b,
+                holding,
+            });
         }
+        let nc = model.n();
+        let decay: Vec<f64> = model.lags.iter().map(|r| speed / model.b() * r).collect();
+        // Eq. 22 below the first n rows: u̇ → u rows are [I 0 …], lag rows [I 0 … −(V/b)ϱⱼ I …];
+        // the forcing lives in the first n rows only. Checked, not assumed.
+        let structured = regions.iter().all(|reg| {
+            (nc..n).all(|row| {
+                let blk = row / nc;
+                let i = row % nc;
+                reg.b[row] == 0.0
+                    && (0..n).all(|c| {
+                        let expect = if c == i {
+                            1.0
+                        } else if blk >= 2 && c == row {
+                            -decay[blk - 2]
+                        } else {
+                            0.0
+                        };
+                        reg.a[(row, c)] == expect
+                    })
+            })
+        });
 
         let mut surfaces = Vec::new();
         let mut roles = Vec::new();
@@ -316,7 +358,24 @@ impl AeroPiecewise {
             index,
             surfaces,
             roles,
+            friction_handling: match nl.friction_model {
+                FrictionModel::Stick => SurfaceHandling::Located,
+                FrictionModel::SlipOnly => SurfaceHandling::OncePerStep,
+            },
+            n_coord: nc,
+            decay,
+            structured,
         })
+    }
+
+    /// How the friction surfaces `u̇_l = 0` are integrated. Defaults: located exactly for the
+    /// stick model; at most once per step for slip-only, whose sign law chatters where the
+    /// hinge torque is below C (then the motion chatters at step scale, as a fixed-step
+    /// integration of Eq. 2 does, instead of stopping). [`SurfaceHandling::StepEnd`] is the
+    /// thesis' "HF" (Hénon on the freeplay only, Fig. 8a).
+    pub fn with_friction_handling(mut self, handling: SurfaceHandling) -> Self {
+        self.friction_handling = handling;
+        self
     }
 
     /// Airspeed of the system [m/s].
@@ -332,6 +391,12 @@ impl AeroPiecewise {
     /// Region index of a key, if it exists.
     pub fn region_of(&self, key: &RegionKey) -> Option<usize> {
         self.index.get(key).copied()
+    }
+
+    /// Whether the structured right-hand side is in use (always, for models built by this
+    /// crate; exposed for tests).
+    pub fn is_structured(&self) -> bool {
+        self.structured
     }
 
     /// Role of each switching surface.
@@ -547,6 +612,13 @@ impl Switching for AeroPiecewise {
         }
     }
 
+    fn handling(&self, surface: usize) -> SurfaceHandling {
+        match self.roles[surface] {
+            SurfaceRole::Velocity(_) | SurfaceRole::StickExit { .. } => self.friction_handling,
+            _ => SurfaceHandling::Located,
+        }
+    }
+
     fn initial_region(&self, _t: f64, x: &[f64], sides: &[Side]) -> usize {
         let mut key = RegionKey {
             zones: self.zones_from_sides(sides),
@@ -603,15 +675,37 @@ impl Switching for AeroPiecewise {
 impl PiecewiseRhs for AeroPiecewise {
     fn rhs(&self, region: usize, _t: f64, x: &[f64], dxdt: &mut [f64]) {
         let r = &self.regions[region];
-        dxdt.copy_from_slice(&r.b);
-        matmul(
-            ColMut::from_slice_mut(dxdt),
-            Accum::Add,
-            r.a.as_ref(),
-            ColRef::from_slice(x),
-            1.0,
-            Par::Seq,
-        );
+        if !self.structured {
+            dxdt.copy_from_slice(&r.b);
+            matmul(
+                ColMut::from_slice_mut(dxdt),
+                Accum::Add,
+                r.a.as_ref(),
+                ColRef::from_slice(x),
+                1.0,
+                Par::Seq,
+            );
+            return;
+        }
+        // Only the first n rows are dense (≈ 9× fewer flops than the full N × N product).
+        // A 3×27 (or 4×36) product: a plain dot-product loop over contiguous rows beats the
+        // dispatch of a general matmul at this size (measured: RK4 step ≈ 30 % faster).
+        let nc = self.n_coord;
+        let n = self.n;
+        let (head, tail) = dxdt.split_at_mut(nc);
+        for (i, h) in head.iter_mut().enumerate() {
+            let row = &r.top[i * n..(i + 1) * n];
+            *h = r.b[i] + row.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
+        }
+        let (udot, rest) = x.split_at(nc);
+        tail[..nc].copy_from_slice(udot);
+        for (j, d) in self.decay.iter().enumerate() {
+            let off = (j + 1) * nc;
+            let lag = &rest[off..off + nc];
+            for i in 0..nc {
+                tail[off + i] = udot[i] - d * lag[i];
+            }
+        }
     }
 }
 

@@ -215,3 +215,83 @@ fn mgcs_system_follows_the_physical_trajectory() {
     assert!(e < 1e-9, "max |β_phys − β_mgcs| = {e}");
     assert_eq!(basis.psi[(2, basis.r)], 1.0);
 }
+
+/// The structured right-hand side (dense first n rows only) equals the dense `A_r x + b_r`
+/// in every region, including stick regions.
+#[test]
+fn structured_rhs_equals_dense_product_in_every_region() {
+    use henon::{PiecewiseAffine, PiecewiseRhs, Switching};
+    let m = a1();
+    let nl = Nonlinearities {
+        freeplays: vec![Freeplay {
+            dof: 2,
+            delta_left: 0.003,
+            delta_right: 0.011,
+        }],
+        frictions: vec![Friction {
+            dof: 2,
+            torque: 5e-3,
+        }],
+        friction_model: FrictionModel::Stick,
+    };
+    let sys = AeroPiecewise::new(&m, 25.0, &nl).unwrap();
+    assert!(sys.is_structured());
+    let n = sys.n_states();
+    let x: Vec<f64> = (0..n).map(|i| ((i * 7) as f64).sin()).collect();
+    let mut f = vec![0.0; n];
+    for r in 0..sys.n_regions() {
+        sys.rhs(r, 0.0, &x, &mut f);
+        let a = sys.matrix(r);
+        let b = sys.offset(r);
+        for i in 0..n {
+            let dense: f64 = (0..n).map(|j| a[(i, j)] * x[j]).sum::<f64>() + b[i];
+            assert!(
+                (dense - f[i]).abs() <= 1e-12 * (1.0 + dense.abs()),
+                "region {r} row {i}"
+            );
+        }
+    }
+}
+
+/// Slip-only friction (Eq. 2 literally) at A1, 20 m/s, C = 5e-3, δ = 0.5°: with the default
+/// once-per-step handling the run finishes with a bounded number of events (no chattering
+/// stop), its motion is the stick model's LCO up to step-scale scatter.
+#[test]
+fn slip_only_friction_finishes_with_bounded_events() {
+    let m = a1();
+    let nl = Nonlinearities {
+        freeplays: vec![Freeplay::symmetric(2, 0.5f64.to_radians())],
+        frictions: vec![Friction {
+            dof: 2,
+            torque: 5e-3,
+        }],
+        friction_model: FrictionModel::SlipOnly,
+    };
+    let sys = AeroPiecewise::new(&m, 20.0, &nl).unwrap();
+    let st = Settings::new(1e-3, 60.0)
+        .unwrap()
+        .with_event_recording(false);
+    let out = ExactAffine::new(&sys)
+        .unwrap()
+        .integrate(0.0, &beta0(&m, 1.0), &st, &[])
+        .unwrap();
+    assert_eq!(out.stop, StopReason::EndTime);
+    assert!(
+        out.stats.events <= 2 * out.stats.steps + 100,
+        "{:?}",
+        out.stats
+    );
+    // Located (exact) handling of the same law chatters and stops cleanly, never hangs.
+    let located = AeroPiecewise::new(&m, 20.0, &nl)
+        .unwrap()
+        .with_friction_handling(henon::SurfaceHandling::Located);
+    let out = ExactAffine::new(&located)
+        .unwrap()
+        .integrate(0.0, &beta0(&m, 1.0), &st, &[])
+        .unwrap();
+    assert!(
+        matches!(out.stop, StopReason::TooManyEvents { .. }),
+        "{:?}",
+        out.stop
+    );
+}

@@ -17,7 +17,7 @@
 use crate::error::{check_finite, check_len, HenonError};
 use crate::lco::{LcoDetector, LcoReport, LcoSettings};
 use crate::surface::{Direction, Side, Surface};
-use crate::system::Switching;
+use crate::system::{SurfaceHandling, Switching};
 
 /// How crossings are handled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -679,6 +679,10 @@ struct Run<'a, I: Integrator + ?Sized> {
     samples: Vec<Sample>,
     stats: Stats,
     lco: Option<LcoDetector>,
+    /// [`Switching::handling`] of each switching surface, read once per run.
+    handling: Vec<SurfaceHandling>,
+    /// Whether each switching surface has switched in the current step.
+    fired: Vec<bool>,
 }
 
 fn validate(
@@ -780,6 +784,9 @@ pub fn run<I: Integrator + ?Sized>(
             *side = s;
         }
     }
+    let n_sw = surfaces.len();
+    let integ_handling: Vec<SurfaceHandling> =
+        (0..n_sw).map(|j| integ.system().handling(j)).collect();
     let mut f = vec![0.0; n];
     integ.rate(region, t0, x0, &mut f);
     let obs_sides = observers
@@ -808,6 +815,8 @@ pub fn run<I: Integrator + ?Sized>(
         samples: Vec::new(),
         stats: Stats::default(),
         lco: settings.lco.clone().map(LcoDetector::new),
+        handling: (0..n_sw).map(|j| integ_handling[j]).collect(),
+        fired: vec![false; n_sw],
     };
     r.sample(true);
     let stop = r.march(t0)?;
@@ -893,6 +902,7 @@ impl<I: Integrator + ?Sized> Run<'_, I> {
     /// One step to `t_target`, with every event located inside it.
     fn step(&mut self, t_target: f64) -> Result<Option<StopReason>, HenonError> {
         let mut count = 0;
+        self.fired.iter_mut().for_each(|f| *f = false);
         let tiny = 4.0 * f64::EPSILON * t_target.abs().max(self.settings.dt);
         loop {
             let tau = t_target - self.t;
@@ -911,7 +921,7 @@ impl<I: Integrator + ?Sized> Run<'_, I> {
                 std::mem::swap(&mut self.x, &mut self.x_end);
                 std::mem::swap(&mut self.f, &mut self.f_end);
                 self.t = t_target;
-                return Ok(None);
+                return self.deferred_events();
             };
             count += 1;
             self.stats.events += 1;
@@ -942,7 +952,7 @@ impl<I: Integrator + ?Sized> Run<'_, I> {
         let n_sw = surfaces.len();
         for k in 0..n_sw + observers.len() {
             let (id, surf, side) = if k < n_sw {
-                if !self.integ.system().is_active(self.region, k) {
+                if !self.integ.system().is_active(self.region, k) || self.deferred(k) {
                     continue;
                 }
                 (SurfaceId::Switching(k), &surfaces[k], self.sw_sides[k])
@@ -963,6 +973,38 @@ impl<I: Integrator + ?Sized> Run<'_, I> {
         }
         self.surfaces = surfaces;
         best
+    }
+
+    /// Whether crossings of switching surface `k` are left to the step end right now.
+    fn deferred(&self, k: usize) -> bool {
+        match self.handling[k] {
+            SurfaceHandling::Located => false,
+            SurfaceHandling::StepEnd => true,
+            SurfaceHandling::OncePerStep => self.fired[k],
+        }
+    }
+
+    /// Applies, at the step end (state already there), the crossings of deferred surfaces
+    /// ([`SurfaceHandling::StepEnd`], or [`SurfaceHandling::OncePerStep`] after its one
+    /// located switch): each surface whose tracked side no longer matches the state.
+    fn deferred_events(&mut self) -> Result<Option<StopReason>, HenonError> {
+        for k in 0..self.surfaces.len() {
+            if !self.deferred(k) || !self.integ.system().is_active(self.region, k) {
+                continue;
+            }
+            let value = self.surfaces[k].value(&self.x);
+            let flipped = match self.sw_sides[k] {
+                Side::Above => value < 0.0,
+                Side::Below => value > 0.0,
+            };
+            if flipped {
+                self.stats.events += 1;
+                if let Some(stop) = self.handle_event(SurfaceId::Switching(k))? {
+                    return Ok(Some(stop));
+                }
+            }
+        }
+        Ok(None)
     }
 
     /// Brackets the first crossing of `surf` in `[0, tau]` and lands on it (state in `x_try`);
@@ -1033,6 +1075,7 @@ impl<I: Integrator + ?Sized> Run<'_, I> {
     fn handle_event(&mut self, id: SurfaceId) -> Result<Option<StopReason>, HenonError> {
         match id {
             SurfaceId::Switching(i) => {
+                self.fired[i] = true;
                 let from = self.region;
                 let side = self.sw_sides[i].flipped();
                 self.sw_sides[i] = side;

@@ -9,8 +9,7 @@
 //! `δ < Δt/2^L` (`‖M‖₁ δ ≤ 1/4`). Crossings are solved on `s(τ) = w·x(τ) − c` by safeguarded
 //! Newton with `ṡ = w·(A x + b)`, to machine precision.
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, ColMut, ColRef, Mat, Par};
+use faer::Mat;
 
 use crate::driver::{bracketed_root, Integrator, Landed, LandingProblem};
 use crate::error::HenonError;
@@ -45,6 +44,9 @@ pub struct ExactAffine<'s, S: PiecewiseAffine + ?Sized> {
     term: Vec<f64>,
     xt: Vec<f64>,
     ft: Vec<f64>,
+    xp: Vec<f64>,
+    /// Largest `‖M_r‖₁` over the regions (bounds the Taylor warm-start reach).
+    aug_norm: f64,
 }
 
 impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
@@ -75,6 +77,8 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
             term: vec![0.0; n + 1],
             xt: vec![0.0; n],
             ft: vec![0.0; n],
+            xp: vec![0.0; n],
+            aug_norm: 0.0,
         })
     }
 
@@ -96,8 +100,18 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
         let cache = &self.cache[r];
         self.z[..n].copy_from_slice(x);
         self.z[n] = 1.0;
-        if tau == self.dt {
+        // Full steps: the driver's step length `t0 + iΔt − (t0 + (i−1)Δt)` differs from Δt by
+        // round-off, which must not send every step down the dyadic path below (≈ 5× slower).
+        // The remainder is applied to first order: |δ|·‖M‖ ≲ 1e-9·‖M‖Δt keeps it at round-off.
+        let delta_full = tau - self.dt;
+        if delta_full.abs() <= 1e-9 * self.dt {
             mat_vec(&cache.powers[0], &self.z, &mut self.z2);
+            if delta_full != 0.0 {
+                mat_vec(&cache.aug, &self.z2, &mut self.term);
+                for (y, d) in self.z2.iter_mut().zip(&self.term) {
+                    *y += delta_full * d;
+                }
+            }
             out.copy_from_slice(&self.z2[..n]);
             return;
         }
@@ -137,15 +151,64 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
     }
 }
 
+/// `y = A x` for the small dense matrices of this module. A column-major axpy loop: at
+/// N ≈ 28–37 the dispatch of a general matmul costs more than the product (measured: the
+/// exact 20 s A1 run went from 16.6 ms to the figure in the benches).
+impl<S: PiecewiseAffine + ?Sized> ExactAffine<'_, S> {
+    /// `out = e^{A δ}·x` (affine part included) by the Taylor series alone, for
+    /// `‖M‖₁ |δ|` small: the Newton iterates of a landing are close to each other, so each
+    /// new one is reached from the previous in a few terms instead of the dyadic product.
+    fn taylor_from(&mut self, r: usize, x: &[f64], delta: f64, out: &mut [f64]) {
+        let n = self.n;
+        let cache = &self.cache[r];
+        self.z[..n].copy_from_slice(x);
+        self.z[n] = 1.0;
+        self.term.copy_from_slice(&self.z);
+        let mut k = 1.0;
+        for _ in 0..40 {
+            mat_vec(&cache.aug, &self.term, &mut self.z2);
+            let f = delta / k;
+            let mut tn: f64 = 0.0;
+            let mut zn: f64 = 0.0;
+            for ((t, z2), z) in self.term.iter_mut().zip(&self.z2).zip(self.z.iter_mut()) {
+                *t = f * z2;
+                *z += *t;
+                tn = tn.max(t.abs());
+                zn = zn.max(z.abs());
+            }
+            if tn <= f64::EPSILON * 0.25 * zn {
+                break;
+            }
+            k += 1.0;
+        }
+        out.copy_from_slice(&self.z[..n]);
+    }
+}
+
 fn mat_vec(a: &Mat<f64>, x: &[f64], y: &mut [f64]) {
-    matmul(
-        ColMut::from_slice_mut(y),
-        Accum::Replace,
-        a.as_ref(),
-        ColRef::from_slice(x),
-        1.0,
-        Par::Seq,
-    );
+    mat_vec_ref(a.as_ref(), x, y);
+}
+
+fn mat_vec_ref(a: faer::MatRef<'_, f64>, x: &[f64], y: &mut [f64]) {
+    y.iter_mut().for_each(|v| *v = 0.0);
+    for (j, &xj) in x.iter().enumerate() {
+        if xj == 0.0 {
+            continue;
+        }
+        let col = a.col(j);
+        match col.try_as_col_major() {
+            Some(c) => {
+                for (yi, aij) in y.iter_mut().zip(c.as_slice()) {
+                    *yi += aij * xj;
+                }
+            }
+            None => {
+                for (i, yi) in y.iter_mut().enumerate() {
+                    *yi += col[i] * xj;
+                }
+            }
+        }
+    }
 }
 
 impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
@@ -163,6 +226,7 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
             .map(|r| self.augmented(r))
             .collect();
         let norm = augs.iter().map(|m| norm1(m.as_ref())).fold(0.0, f64::max);
+        self.aug_norm = norm;
         let levels = ((norm * dt / TAYLOR_NORM).log2().ceil().max(0.0) as usize)
             .clamp(MIN_LEVELS, MAX_LEVELS);
         let mut cache = Vec::with_capacity(augs.len());
@@ -182,15 +246,10 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
     }
 
     fn rate(&mut self, region: usize, _t: f64, x: &[f64], dxdt: &mut [f64]) {
-        dxdt.copy_from_slice(self.sys.offset(region));
-        matmul(
-            ColMut::from_slice_mut(dxdt),
-            Accum::Add,
-            self.sys.matrix(region),
-            ColRef::from_slice(x),
-            1.0,
-            Par::Seq,
-        );
+        mat_vec_ref(self.sys.matrix(region), x, dxdt);
+        for (d, b) in dxdt.iter_mut().zip(self.sys.offset(region)) {
+            *d += b;
+        }
     }
 
     fn advance(
@@ -211,9 +270,21 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
         let mut xt = std::mem::take(&mut self.xt);
         let mut ft = std::mem::take(&mut self.ft);
         let s_hi = p.s_hi;
+        // Warm start: each Newton iterate from the previous one when they are close
+        // (‖M‖₁|Δτ| ≤ 1/4), from x0 by the dyadic product otherwise.
+        let reach = TAYLOR_NORM / self.aug_norm.max(f64::MIN_POSITIVE);
+        let mut prev: Option<f64> = None;
+        let mut xp = std::mem::take(&mut self.xp);
         let tau = bracketed_root(
             |tau| {
-                self.eval(region, p.x0, tau, &mut xt);
+                match prev {
+                    Some(tp) if (tau - tp).abs() <= reach => {
+                        xp.copy_from_slice(&xt);
+                        self.taylor_from(region, &xp, tau - tp, &mut xt);
+                    }
+                    _ => self.eval(region, p.x0, tau, &mut xt),
+                }
+                prev = Some(tau);
                 self.rate(region, 0.0, &xt, &mut ft);
                 (p.surface.value(&xt), p.surface.rate(&ft))
             },
@@ -222,10 +293,15 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
             s_lo,
             s_hi,
         );
-        self.eval(region, p.x0, tau, out);
+        if prev == Some(tau) {
+            out.copy_from_slice(&xt);
+        } else {
+            self.eval(region, p.x0, tau, out);
+        }
         p.surface.project(out);
         self.xt = xt;
         self.ft = ft;
+        self.xp = xp;
         Landed {
             tau,
             fallback: false,

@@ -42,6 +42,6 @@ pub use rk::{RkHenon, HENON_MAX_RATE_CHANGE};
 pub use surface::{Direction, Side, Surface};
 pub use system::{
     intervals, sign_table, AffineSystem, Classifier, PiecewiseAffine, PiecewiseRhs,
-    PiecewiseSystem, Rhs, Switching,
+    PiecewiseSystem, Rhs, SurfaceHandling, Switching,
 };
 pub use tableau::{ButcherTableau, RkWork, ORDER_CONDITION_TOL};

@@ -59,6 +59,27 @@ pub trait Switching {
         let _ = (region, surface, t, x);
         None
     }
+    /// How crossings of `surface` are handled (default [`SurfaceHandling::Located`]).
+    fn handling(&self, surface: usize) -> SurfaceHandling {
+        let _ = surface;
+        SurfaceHandling::Located
+    }
+}
+
+/// How the integrator treats crossings of one switching surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum SurfaceHandling {
+    /// Located exactly inside the step (Hénon's technique, §3.1.1).
+    #[default]
+    Located,
+    /// Noticed only at the step end and applied there, as a conventional integrator does
+    /// (e.g. the thesis' "HF" of Fig. 8a: Hénon on the freeplay, not on the friction).
+    StepEnd,
+    /// Located, but at most once per step; a second crossing in the same step is applied at
+    /// the step end. Keeps an ill-posed switching law (slip-only Coulomb friction at a
+    /// turning point where the hinge torque is below C) to a bounded number of events, with
+    /// the step-scale chattering a fixed-step integrator of Eq. 2 produces.
+    OncePerStep,
 }
 
 /// A piecewise system whose regions have a general right-hand side `f_r(t, x)`; integrated by

@@ -265,3 +265,73 @@ fn classifier_returning_a_missing_region_is_an_error_not_a_panic() {
         }
     );
 }
+
+/// The sliding system with its surface handled [`henon::SurfaceHandling::OncePerStep`]
+/// (or `StepEnd`): a bounded number of events per step, the run reaches its end time, and the
+/// state chatters around the surface at step scale instead of stopping.
+#[test]
+fn once_per_step_and_step_end_handling_bound_chattering() {
+    use henon::{PiecewiseAffine, SurfaceHandling, Switching};
+    struct Handled(AffineSystem, SurfaceHandling);
+    impl Switching for Handled {
+        fn n_states(&self) -> usize {
+            self.0.n_states()
+        }
+        fn n_regions(&self) -> usize {
+            self.0.n_regions()
+        }
+        fn surfaces(&self) -> &[Surface] {
+            self.0.surfaces()
+        }
+        fn initial_region(&self, t: f64, x: &[f64], sides: &[henon::Side]) -> usize {
+            self.0.initial_region(t, x, sides)
+        }
+        fn transition(
+            &self,
+            r: usize,
+            c: usize,
+            sides: &[henon::Side],
+            t: f64,
+            x: &[f64],
+        ) -> usize {
+            self.0.transition(r, c, sides, t, x)
+        }
+        fn handling(&self, _surface: usize) -> SurfaceHandling {
+            self.1
+        }
+    }
+    impl PiecewiseAffine for Handled {
+        fn matrix(&self, r: usize) -> faer::MatRef<'_, f64> {
+            self.0.matrix(r)
+        }
+        fn offset(&self, r: usize) -> &[f64] {
+            self.0.offset(r)
+        }
+    }
+    let dt = 0.01;
+    for h in [SurfaceHandling::OncePerStep, SurfaceHandling::StepEnd] {
+        let sys = Handled(sliding(), h);
+        let out = ExactAffine::new(&sys)
+            .unwrap()
+            .integrate(0.0, &[0.5], &Settings::new(dt, 5.0).unwrap(), &[])
+            .unwrap();
+        assert_eq!(out.stop, StopReason::EndTime, "{h:?}");
+        assert!(
+            out.stats.events <= 2 * out.stats.steps,
+            "{h:?}: {:?}",
+            out.stats
+        );
+        // After reaching the surface (t = 0.5) the state stays within one step's travel of it.
+        assert!(out.x[0].abs() <= dt + 1e-12, "{h:?}: x = {}", out.x[0]);
+        if h == SurfaceHandling::StepEnd {
+            for e in &out.events {
+                let k = (e.t / dt).round();
+                assert!(
+                    (e.t - k * dt).abs() < 1e-9,
+                    "step-end event off the grid at {}",
+                    e.t
+                );
+            }
+        }
+    }
+}

@@ -415,11 +415,24 @@ pub trait Integrator {
 /// Safeguarded Newton on a bracketed sign change: `g(τ) = (s(τ), ṡ(τ))`, `s(lo)` and `s(hi)`
 /// of opposite signs. Converges to the last few ulps of `τ`; never leaves `[lo, hi]`.
 pub(crate) fn bracketed_root(
+    g: impl FnMut(f64) -> (f64, f64),
+    lo: f64,
+    hi: f64,
+    s_lo: f64,
+    s_hi: f64,
+) -> f64 {
+    bracketed_root_from(g, lo, hi, s_lo, s_hi, None)
+}
+
+/// [`bracketed_root`] started from `guess` (e.g. the root of a cubic Hermite interpolant)
+/// instead of the secant.
+pub(crate) fn bracketed_root_from(
     mut g: impl FnMut(f64) -> (f64, f64),
     lo: f64,
     hi: f64,
     s_lo: f64,
     s_hi: f64,
+    guess: Option<f64>,
 ) -> f64 {
     if s_lo == 0.0 {
         return lo;
@@ -428,7 +441,7 @@ pub(crate) fn bracketed_root(
         return hi;
     }
     let (mut a, mut b, mut sa) = (lo, hi, s_lo);
-    let mut x = a - sa * (b - a) / (s_hi - sa);
+    let mut x = guess.unwrap_or(a - sa * (b - a) / (s_hi - sa));
     for _ in 0..200 {
         if !(x > a && x < b) {
             x = 0.5 * (a + b);

@@ -11,7 +11,7 @@
 
 use faer::Mat;
 
-use crate::driver::{bracketed_root, Integrator, Landed, LandingProblem};
+use crate::driver::{bracketed_root_from, Integrator, Landed, LandingProblem};
 use crate::error::HenonError;
 use crate::expm::{expm, norm1};
 use crate::system::{check_matrix_finite, PiecewiseAffine};
@@ -151,6 +151,41 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
     }
 }
 
+/// Root in `(lo, hi)` of the cubic Hermite interpolant with values `s_a, s_b` and slopes
+/// `d_a, d_b` at the ends (which bracket a sign change), by safeguarded Newton on the cubic.
+fn hermite_root(lo: f64, hi: f64, s_a: f64, d_a: f64, s_b: f64, d_b: f64) -> Option<f64> {
+    let h = hi - lo;
+    if !(h > 0.0) || (s_a < 0.0) == (s_b < 0.0) || !(d_a.is_finite() && d_b.is_finite()) {
+        return None;
+    }
+    let (ga, gb) = (d_a * h, d_b * h);
+    let p = |u: f64| {
+        let (u2, u3) = (u * u, u * u * u);
+        let v = (2.0 * u3 - 3.0 * u2 + 1.0) * s_a + (u3 - 2.0 * u2 + u) * ga + (-2.0 * u3 + 3.0 * u2) * s_b + (u3 - u2) * gb;
+        let dv = (6.0 * u2 - 6.0 * u) * s_a + (3.0 * u2 - 4.0 * u + 1.0) * ga + (-6.0 * u2 + 6.0 * u) * s_b + (3.0 * u2 - 2.0 * u) * gb;
+        (v, dv)
+    };
+    let (mut a, mut b, mut va) = (0.0, 1.0, s_a);
+    let mut u = s_a / (s_a - s_b);
+    for _ in 0..30 {
+        let (v, dv) = p(u);
+        if (v < 0.0) == (va < 0.0) {
+            a = u;
+            va = v;
+        } else {
+            b = u;
+        }
+        let un = u - v / dv;
+        let next = if un.is_finite() && un > a && un < b { un } else { 0.5 * (a + b) };
+        if (next - u).abs() <= 1e-15 {
+            u = next;
+            break;
+        }
+        u = next;
+    }
+    Some(lo + u * h)
+}
+
 /// `y = A x` for the small dense matrices of this module. A column-major axpy loop: at
 /// N ≈ 28–37 the dispatch of a general matmul costs more than the product (measured: the
 /// exact 20 s A1 run went from 16.6 ms to the figure in the benches).
@@ -275,7 +310,12 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
         let reach = TAYLOR_NORM / self.aug_norm.max(f64::MIN_POSITIVE);
         let mut prev: Option<f64> = None;
         let mut xp = std::mem::take(&mut self.xp);
-        let tau = bracketed_root(
+        // Start Newton at the root of the cubic Hermite interpolant of s on the bracket
+        // (from s, ṡ at both ends; O(h⁴) accurate), so that one dyadic evaluation and one or
+        // two Taylor warm starts usually finish the landing.
+        let d_lo = p.surface.rate(p.f_lo);
+        let guess = hermite_root(p.lo, p.hi, s_lo, d_lo, s_hi, p.d_hi);
+        let tau = bracketed_root_from(
             |tau| {
                 match prev {
                     Some(tp) if (tau - tp).abs() <= reach => {
@@ -292,6 +332,7 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
             p.hi,
             s_lo,
             s_hi,
+            guess,
         );
         if prev == Some(tau) {
             out.copy_from_slice(&xt);

@@ -155,14 +155,21 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
 /// `d_a, d_b` at the ends (which bracket a sign change), by safeguarded Newton on the cubic.
 fn hermite_root(lo: f64, hi: f64, s_a: f64, d_a: f64, s_b: f64, d_b: f64) -> Option<f64> {
     let h = hi - lo;
-    if !(h > 0.0) || (s_a < 0.0) == (s_b < 0.0) || !(d_a.is_finite() && d_b.is_finite()) {
+    if h.is_nan() || h <= 0.0 || (s_a < 0.0) == (s_b < 0.0) || !(d_a.is_finite() && d_b.is_finite())
+    {
         return None;
     }
     let (ga, gb) = (d_a * h, d_b * h);
     let p = |u: f64| {
         let (u2, u3) = (u * u, u * u * u);
-        let v = (2.0 * u3 - 3.0 * u2 + 1.0) * s_a + (u3 - 2.0 * u2 + u) * ga + (-2.0 * u3 + 3.0 * u2) * s_b + (u3 - u2) * gb;
-        let dv = (6.0 * u2 - 6.0 * u) * s_a + (3.0 * u2 - 4.0 * u + 1.0) * ga + (-6.0 * u2 + 6.0 * u) * s_b + (3.0 * u2 - 2.0 * u) * gb;
+        let v = (2.0 * u3 - 3.0 * u2 + 1.0) * s_a
+            + (u3 - 2.0 * u2 + u) * ga
+            + (-2.0 * u3 + 3.0 * u2) * s_b
+            + (u3 - u2) * gb;
+        let dv = (6.0 * u2 - 6.0 * u) * s_a
+            + (3.0 * u2 - 4.0 * u + 1.0) * ga
+            + (-6.0 * u2 + 6.0 * u) * s_b
+            + (3.0 * u2 - 2.0 * u) * gb;
         (v, dv)
     };
     let (mut a, mut b, mut va) = (0.0, 1.0, s_a);
@@ -176,7 +183,11 @@ fn hermite_root(lo: f64, hi: f64, s_a: f64, d_a: f64, s_b: f64, d_b: f64) -> Opt
             b = u;
         }
         let un = u - v / dv;
-        let next = if un.is_finite() && un > a && un < b { un } else { 0.5 * (a + b) };
+        let next = if un.is_finite() && un > a && un < b {
+            un
+        } else {
+            0.5 * (a + b)
+        };
         if (next - u).abs() <= 1e-15 {
             u = next;
             break;

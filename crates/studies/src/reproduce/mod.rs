@@ -4,6 +4,7 @@
 //! Run through `cargo xtask reproduce <target> [--json]`, which builds the optimised
 //! `reproduce` binary and writes under `target/reproduction/`.
 
+pub mod integration;
 pub mod linear;
 
 use std::path::{Path, PathBuf};
@@ -44,13 +45,16 @@ pub enum ReproError {
         /// OS error.
         source: std::io::Error,
     },
+    /// A time integration failed (invalid settings or system, reported by `henon`).
+    #[error("integration: {0}")]
+    Integration(String),
     /// Unknown target name.
     #[error("unknown reproduction target {0:?}: allowed {ALL_TARGETS:?}")]
     UnknownTarget(String),
 }
 
 /// Every target, in the order `all` runs them.
-pub const ALL_TARGETS: &[&str] = &["linear"];
+pub const ALL_TARGETS: &[&str] = &["linear", "integration"];
 
 /// Output of one target: records plus named files (relative path → contents).
 #[derive(Debug, Default)]
@@ -65,6 +69,7 @@ pub struct Output {
 pub fn run_target(name: &str, progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     match name {
         "linear" => linear::run(progress),
+        "integration" => integration::run(progress),
         other => Err(ReproError::UnknownTarget(other.to_string())),
     }
 }

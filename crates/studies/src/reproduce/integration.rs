@@ -52,7 +52,7 @@ use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroPiecewise, AeroelasticModel, Freeplay, Friction, FrictionModel, Nonlinearities};
 use henon::{
     ButcherTableau, EventLocation, ExactAffine, Integrator, PiecewiseRhs, RkHenon, Settings,
-    StopReason, SurfaceHandling, Switching,
+    StopReason, Surface, SurfaceHandling, Switching,
 };
 
 use super::{Output, ReproError};
@@ -409,6 +409,79 @@ fn dt_for_error(curve: &[(f64, f64)], target: f64) -> Option<(f64, bool)> {
     }
     let k = c.len();
     (k >= 2 && c[k - 1].1 < c[k - 2].1).then(|| (interp(c[k - 2], c[k - 1]), true))
+}
+
+/// The stick model reaches an LCO by Eq. 15 (extremes of β, ε = 1e-10); slip-only (once-per-
+/// step handling, the only bounded way to integrate Eq. 2 there) chatters at step scale, so
+/// its "LCO" is summarised over the last 50 cycles of the β = 0 up-crossing section: mean
+/// period, mean peak-to-peak and the cycle-to-cycle scatter, at two steps.
+fn friction_models(model: &AeroelasticModel, records: &mut Vec<Record>) -> Result<(), ReproError> {
+    let k = model.displacement_index(2).ok_or_else(|| missing("A1.friction_V20", "beta is not a state"))?;
+    let kv = model.velocity_index(2).ok_or_else(|| missing("A1.friction_V20", "beta_dot is not a state"))?;
+    let mut x0 = vec![0.0; model.n_states()];
+    x0[k] = 1f64.to_radians();
+    let nl = |fm| Nonlinearities {
+        freeplays: vec![Freeplay::symmetric(2, 0.5f64.to_radians())],
+        frictions: vec![Friction { dof: 2, torque: 5e-3 }],
+        friction_model: fm,
+    };
+    let src = "§3.2.3 / SPEC-NOTES (A1, 20 m/s, C = 5e-3, δ = 0.5°)";
+    let stick = AeroPiecewise::new(model, 20.0, &nl(FrictionModel::Stick))?;
+    let obs = [henon::Observer::extremes(k, kv)];
+    let st = Settings::new(1e-3, 300.0)
+        .map_err(henon_err)?
+        .with_lco(henon::LcoSettings::new(0, k))
+        .with_event_recording(false);
+    let o = ExactAffine::new(&stick).map_err(henon_err)?.integrate(0.0, &x0, &st, &obs).map_err(henon_err)?;
+    let henon::StopReason::Lco(lco) = &o.stop else {
+        return Err(missing("A1.friction_V20.stick.lco_peak_to_peak_deg", format!("no LCO in 300 s: {:?}", o.stop)));
+    };
+    records.push(record("A1.friction_V20.stick.lco_peak_to_peak_deg", src, None, lco.peak_to_peak().to_degrees(), "deg")?);
+    records.push(record("A1.friction_V20.stick.lco_frequency_hz", src, None, lco.frequency, "Hz")?);
+    records.push(record("A1.friction_V20.stick.lco_detected_at_s", src, None, o.t, "s")?);
+    records.push(record("A1.friction_V20.stick.events_per_step", src, None, o.stats.events as f64 / o.stats.steps as f64, "-")?);
+    for dt in [1e-3, 1e-4] {
+        let slip = AeroPiecewise::new(model, 20.0, &nl(FrictionModel::SlipOnly))?;
+        let section = [henon::Observer::section(Surface::coordinate(k, 0.0).map_err(henon_err)?, henon::Direction::Increasing)];
+        let st = Settings::new(dt, 200.0).map_err(henon_err)?.with_sampling((1e-3 / dt).round() as usize);
+        let o = ExactAffine::new(&slip).map_err(henon_err)?.integrate(0.0, &x0, &st, &section).map_err(henon_err)?;
+        let tag = if dt == 1e-3 { "dt1e-3" } else { "dt1e-4" };
+        let id = format!("A1.friction_V20.slip_only.{tag}");
+        if !matches!(o.stop, henon::StopReason::EndTime) {
+            return Err(missing(&id, format!("run stopped early: {:?}", o.stop)));
+        }
+        let times: Vec<f64> = o
+            .events
+            .iter()
+            .filter(|e| matches!(e.kind, henon::EventKind::Observed { .. }))
+            .map(|e| e.t)
+            .collect();
+        if times.len() < 52 {
+            return Err(missing(&id, "fewer than 51 cycles"));
+        }
+        let last = &times[times.len() - 51..];
+        let periods: Vec<f64> = last.windows(2).map(|w| w[1] - w[0]).collect();
+        let mean = periods.iter().sum::<f64>() / periods.len() as f64;
+        let sd = (periods.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / periods.len() as f64).sqrt();
+        // Peak-to-peak per cycle from the 1e-3 s samples between consecutive section crossings.
+        let mut p2p = Vec::new();
+        for w in last.windows(2) {
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for smp in o.samples.iter().filter(|smp| smp.t >= w[0] && smp.t < w[1]) {
+                lo = lo.min(smp.x[k]);
+                hi = hi.max(smp.x[k]);
+            }
+            p2p.push((hi - lo).to_degrees());
+        }
+        let pm = p2p.iter().sum::<f64>() / p2p.len() as f64;
+        let psd = (p2p.iter().map(|p| (p - pm).powi(2)).sum::<f64>() / p2p.len() as f64).sqrt();
+        records.push(record(&format!("{id}.mean_frequency_hz"), src, None, 1.0 / mean, "Hz")?);
+        records.push(record(&format!("{id}.period_scatter_rel"), src, None, sd / mean, "-")?);
+        records.push(record(&format!("{id}.mean_peak_to_peak_deg"), src, None, pm, "deg")?);
+        records.push(record(&format!("{id}.peak_to_peak_scatter_deg"), src, None, psd, "deg")?);
+        records.push(record(&format!("{id}.events_per_step"), src, None, o.stats.events as f64 / o.stats.steps as f64, "-")?);
+    }
+    Ok(())
 }
 
 fn record(
@@ -1037,6 +1110,11 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
             "-",
         )?);
     }
+
+    // Issue 3: A1 at 20 m/s with C = 5e-3 N m/m and δ = 0.5°, where the hinge torque at some
+    // turning points is below C: the stick model (default) and the thesis' slip-only law.
+    progress("friction at 20 m/s: stick vs slip-only (300 s)");
+    friction_models(&model, &mut out.records)?;
 
     // Figures and data.
     progress("figures and data");

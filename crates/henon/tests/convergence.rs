@@ -1,13 +1,14 @@
 //! Convergence order of RK + Hénon against exact piecewise solutions (thesis §3.1 Fig. 4,
 //! App. B "Convergence of methods", Fig. 50): a freeplay oscillator (continuous force with a
-//! kink) and a relay oscillator (force with a jump).
+//! kink), a relay oscillator (force with a jump in x) and a Coulomb-friction oscillator
+//! (force with a jump in ẋ, Eq. 2).
 
 mod common;
 
 use common::{slope, Freeplay, Relay};
 use henon::{
-    ButcherTableau, EventKind, EventLocation, ExactAffine, Integrator, PiecewiseSystem, RkHenon,
-    Settings, StopReason,
+    intervals, ButcherTableau, EventKind, EventLocation, ExactAffine, Integrator, PiecewiseSystem,
+    Rhs, RkHenon, Settings, StopReason, Surface,
 };
 
 const FP: Freeplay = Freeplay {
@@ -48,6 +49,101 @@ fn relay() -> Problem {
         x0: RELAY.x0(),
         exact: Box::new(|t| RELAY.exact(t)),
         crossings: RELAY.crossings(T_END),
+    }
+}
+
+/// `ẍ + ω² x = −F sign(ẋ)` (Coulomb friction, Eq. 2, state `[x, ẋ]`, surface `ẋ = 0`):
+/// harmonic half-cycles about `∓F/ω²` (centre `c_k`), turning point `x_{k+1} = 2c_k − x_k`,
+/// until the amplitude falls inside `|x| ≤ F/ω²` (stick; `T_END` ends before that).
+struct Coulomb {
+    omega: f64,
+    force: f64,
+    v0: f64,
+}
+
+impl Coulomb {
+    fn system(&self) -> PiecewiseSystem {
+        let (w2, f) = (self.omega * self.omega, self.force);
+        let backward = move |_t: f64, x: &[f64], d: &mut [f64]| {
+            d[0] = x[1];
+            d[1] = -w2 * x[0] + f;
+        };
+        let forward = move |_t: f64, x: &[f64], d: &mut [f64]| {
+            d[0] = x[1];
+            d[1] = -w2 * x[0] - f;
+        };
+        let regions: Vec<Box<dyn Rhs + Send + Sync>> = vec![Box::new(backward), Box::new(forward)];
+        PiecewiseSystem::new(
+            2,
+            regions,
+            vec![Surface::coordinate(1, 0.0).unwrap()],
+            intervals(),
+        )
+        .unwrap()
+    }
+
+    /// Turning times and positions `(t_k, x_k)`; slip sign before `t_1` is `+`.
+    fn turns(&self, t_end: f64) -> Vec<(f64, f64)> {
+        let (w, c) = (self.omega, self.force / (self.omega * self.omega));
+        let t1 = (self.v0 * w).atan2(self.force) / w;
+        let x1 = -c + c * (w * t1).cos() + self.v0 / w * (w * t1).sin();
+        let mut out = vec![(t1, x1)];
+        let mut sign = -1.0; // slip direction after the first turn
+        while let Some(&(t, x)) = out.last() {
+            // Half-cycle about the centre −sign·c from rest at x.
+            let centre = -sign * c;
+            let next = (t + std::f64::consts::PI / w, 2.0 * centre - x);
+            assert!(
+                next.1.abs() > c,
+                "the test must end before the oscillator sticks"
+            );
+            if next.0 > t_end {
+                break;
+            }
+            out.push(next);
+            sign = -sign;
+        }
+        out
+    }
+
+    fn exact(&self, t: f64) -> [f64; 2] {
+        let (w, c) = (self.omega, self.force / (self.omega * self.omega));
+        let turns = self.turns(T_END + 10.0);
+        if t <= turns[0].0 {
+            let x = -c + c * (w * t).cos() + self.v0 / w * (w * t).sin();
+            let v = -c * w * (w * t).sin() + self.v0 * (w * t).cos();
+            return [x, v];
+        }
+        let k = turns.iter().rposition(|&(tk, _)| tk <= t).unwrap();
+        let (tk, xk) = turns[k];
+        // After turn k (0-based) the slip sign is − for even k, + for odd k.
+        let sign = if k % 2 == 0 { -1.0 } else { 1.0 };
+        let centre = -sign * c;
+        let tau = t - tk;
+        [
+            centre + (xk - centre) * (w * tau).cos(),
+            -(xk - centre) * w * (w * tau).sin(),
+        ]
+    }
+}
+
+const COULOMB: Coulomb = Coulomb {
+    omega: 1.5,
+    force: 0.05,
+    v0: 1.0,
+};
+
+fn coulomb() -> Problem {
+    Problem {
+        name: "coulomb",
+        system: COULOMB.system(),
+        x0: [0.0, COULOMB.v0],
+        exact: Box::new(|t| COULOMB.exact(t)),
+        crossings: COULOMB
+            .turns(T_END)
+            .into_iter()
+            .map(|(t, _)| (t, 0))
+            .collect(),
     }
 }
 
@@ -132,7 +228,7 @@ fn halvings(h0: f64, n: usize) -> Vec<f64> {
 fn rk4_with_henon_converges_at_order_4_in_state_and_crossing_time() {
     // Step sizes incommensurate with the crossing times.
     let steps = halvings(0.0731, 5);
-    for p in [freeplay(), relay()] {
+    for p in [freeplay(), relay(), coulomb()] {
         let (ps, pt, _) = study(&p, ButcherTableau::rk4, &steps, EventLocation::Henon);
         eprintln!(
             "{} RK4 + Hénon slopes: state {ps:.3}, crossing time {pt:.3}",
@@ -151,15 +247,19 @@ fn rk4_with_henon_converges_at_order_4_in_state_and_crossing_time() {
 fn rk5_with_henon_converges_at_order_5_in_state_and_crossing_time() {
     // Coarse enough that the finest error (~5e-11) stays well above round-off.
     let steps = halvings(0.1231, 5);
-    for p in [freeplay(), relay()] {
+    for p in [freeplay(), relay(), coulomb()] {
         let (ps, pt, _) = study(&p, ButcherTableau::rk5, &steps, EventLocation::Henon);
         eprintln!(
             "{} RK5 + Hénon slopes: state {ps:.3}, crossing time {pt:.3}",
             p.name
         );
         assert!((4.8..=5.2).contains(&ps), "{}: state slope {ps}", p.name);
+        // At least order 5. The Coulomb turning times converge faster than the state (measured
+        // slope ≈ 5.9 with the state at 4.98); the cause is not analysed, so only the upper
+        // bound is relaxed, and only for that problem.
+        let upper = if p.name == "coulomb" { 6.2 } else { 5.2 };
         assert!(
-            (4.8..=5.2).contains(&pt),
+            (4.8..=upper).contains(&pt),
             "{}: crossing-time slope {pt}",
             p.name
         );
@@ -199,6 +299,23 @@ fn rk4_without_henon_loses_order() {
         EventLocation::Henon,
     );
     assert!(fine_plain > 1e4 * fine_henon);
+    // Coulomb friction: the force jumps with the sign of ẋ at every turning point.
+    let (ps, pt, fine_plain) = study(
+        &coulomb(),
+        ButcherTableau::rk4,
+        &steps,
+        EventLocation::StepEnd,
+    );
+    eprintln!("coulomb plain RK4 slopes: state {ps:.3}, crossing time {pt:.3}");
+    assert!(ps < 2.0, "coulomb state slope {ps}");
+    assert!(pt < 2.0, "coulomb crossing-time slope {pt}");
+    let (_, _, fine_henon) = study(
+        &coulomb(),
+        ButcherTableau::rk4,
+        &steps,
+        EventLocation::Henon,
+    );
+    assert!(fine_plain > 1e3 * fine_henon);
 }
 
 #[test]

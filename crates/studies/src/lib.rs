@@ -3,3 +3,5 @@
 pub mod plot;
 pub mod report;
 pub mod reproduce;
+pub mod spectrum;
+pub mod sweep;

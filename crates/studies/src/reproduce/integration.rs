@@ -416,13 +416,20 @@ fn dt_for_error(curve: &[(f64, f64)], target: f64) -> Option<(f64, bool)> {
 /// its "LCO" is summarised over the last 50 cycles of the β = 0 up-crossing section: mean
 /// period, mean peak-to-peak and the cycle-to-cycle scatter, at two steps.
 fn friction_models(model: &AeroelasticModel, records: &mut Vec<Record>) -> Result<(), ReproError> {
-    let k = model.displacement_index(2).ok_or_else(|| missing("A1.friction_V20", "beta is not a state"))?;
-    let kv = model.velocity_index(2).ok_or_else(|| missing("A1.friction_V20", "beta_dot is not a state"))?;
+    let k = model
+        .displacement_index(2)
+        .ok_or_else(|| missing("A1.friction_V20", "beta is not a state"))?;
+    let kv = model
+        .velocity_index(2)
+        .ok_or_else(|| missing("A1.friction_V20", "beta_dot is not a state"))?;
     let mut x0 = vec![0.0; model.n_states()];
     x0[k] = 1f64.to_radians();
     let nl = |fm| Nonlinearities {
         freeplays: vec![Freeplay::symmetric(2, 0.5f64.to_radians())],
-        frictions: vec![Friction { dof: 2, torque: 5e-3 }],
+        frictions: vec![Friction {
+            dof: 2,
+            torque: 5e-3,
+        }],
         friction_model: fm,
     };
     let src = "§3.2.3 / SPEC-NOTES (A1, 20 m/s, C = 5e-3, δ = 0.5°)";
@@ -432,19 +439,57 @@ fn friction_models(model: &AeroelasticModel, records: &mut Vec<Record>) -> Resul
         .map_err(henon_err)?
         .with_lco(henon::LcoSettings::new(0, k))
         .with_event_recording(false);
-    let o = ExactAffine::new(&stick).map_err(henon_err)?.integrate(0.0, &x0, &st, &obs).map_err(henon_err)?;
+    let o = ExactAffine::new(&stick)
+        .map_err(henon_err)?
+        .integrate(0.0, &x0, &st, &obs)
+        .map_err(henon_err)?;
     let henon::StopReason::Lco(lco) = &o.stop else {
-        return Err(missing("A1.friction_V20.stick.lco_peak_to_peak_deg", format!("no LCO in 300 s: {:?}", o.stop)));
+        return Err(missing(
+            "A1.friction_V20.stick.lco_peak_to_peak_deg",
+            format!("no LCO in 300 s: {:?}", o.stop),
+        ));
     };
-    records.push(record("A1.friction_V20.stick.lco_peak_to_peak_deg", src, None, lco.peak_to_peak().to_degrees(), "deg")?);
-    records.push(record("A1.friction_V20.stick.lco_frequency_hz", src, None, lco.frequency, "Hz")?);
-    records.push(record("A1.friction_V20.stick.lco_detected_at_s", src, None, o.t, "s")?);
-    records.push(record("A1.friction_V20.stick.events_per_step", src, None, o.stats.events as f64 / o.stats.steps as f64, "-")?);
+    records.push(record(
+        "A1.friction_V20.stick.lco_peak_to_peak_deg",
+        src,
+        None,
+        lco.peak_to_peak().to_degrees(),
+        "deg",
+    )?);
+    records.push(record(
+        "A1.friction_V20.stick.lco_frequency_hz",
+        src,
+        None,
+        lco.frequency,
+        "Hz",
+    )?);
+    records.push(record(
+        "A1.friction_V20.stick.lco_detected_at_s",
+        src,
+        None,
+        o.t,
+        "s",
+    )?);
+    records.push(record(
+        "A1.friction_V20.stick.events_per_step",
+        src,
+        None,
+        o.stats.events as f64 / o.stats.steps as f64,
+        "-",
+    )?);
     for dt in [1e-3, 1e-4] {
         let slip = AeroPiecewise::new(model, 20.0, &nl(FrictionModel::SlipOnly))?;
-        let section = [henon::Observer::section(Surface::coordinate(k, 0.0).map_err(henon_err)?, henon::Direction::Increasing)];
-        let st = Settings::new(dt, 200.0).map_err(henon_err)?.with_sampling((1e-3 / dt).round() as usize);
-        let o = ExactAffine::new(&slip).map_err(henon_err)?.integrate(0.0, &x0, &st, &section).map_err(henon_err)?;
+        let section = [henon::Observer::section(
+            Surface::coordinate(k, 0.0).map_err(henon_err)?,
+            henon::Direction::Increasing,
+        )];
+        let st = Settings::new(dt, 200.0)
+            .map_err(henon_err)?
+            .with_sampling((1e-3 / dt).round() as usize);
+        let o = ExactAffine::new(&slip)
+            .map_err(henon_err)?
+            .integrate(0.0, &x0, &st, &section)
+            .map_err(henon_err)?;
         let tag = if dt == 1e-3 { "dt1e-3" } else { "dt1e-4" };
         let id = format!("A1.friction_V20.slip_only.{tag}");
         if !matches!(o.stop, henon::StopReason::EndTime) {
@@ -462,7 +507,8 @@ fn friction_models(model: &AeroelasticModel, records: &mut Vec<Record>) -> Resul
         let last = &times[times.len() - 51..];
         let periods: Vec<f64> = last.windows(2).map(|w| w[1] - w[0]).collect();
         let mean = periods.iter().sum::<f64>() / periods.len() as f64;
-        let sd = (periods.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / periods.len() as f64).sqrt();
+        let sd =
+            (periods.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / periods.len() as f64).sqrt();
         // Peak-to-peak per cycle from the 1e-3 s samples between consecutive section crossings.
         let mut p2p = Vec::new();
         for w in last.windows(2) {
@@ -475,11 +521,41 @@ fn friction_models(model: &AeroelasticModel, records: &mut Vec<Record>) -> Resul
         }
         let pm = p2p.iter().sum::<f64>() / p2p.len() as f64;
         let psd = (p2p.iter().map(|p| (p - pm).powi(2)).sum::<f64>() / p2p.len() as f64).sqrt();
-        records.push(record(&format!("{id}.mean_frequency_hz"), src, None, 1.0 / mean, "Hz")?);
-        records.push(record(&format!("{id}.period_scatter_rel"), src, None, sd / mean, "-")?);
-        records.push(record(&format!("{id}.mean_peak_to_peak_deg"), src, None, pm, "deg")?);
-        records.push(record(&format!("{id}.peak_to_peak_scatter_deg"), src, None, psd, "deg")?);
-        records.push(record(&format!("{id}.events_per_step"), src, None, o.stats.events as f64 / o.stats.steps as f64, "-")?);
+        records.push(record(
+            &format!("{id}.mean_frequency_hz"),
+            src,
+            None,
+            1.0 / mean,
+            "Hz",
+        )?);
+        records.push(record(
+            &format!("{id}.period_scatter_rel"),
+            src,
+            None,
+            sd / mean,
+            "-",
+        )?);
+        records.push(record(
+            &format!("{id}.mean_peak_to_peak_deg"),
+            src,
+            None,
+            pm,
+            "deg",
+        )?);
+        records.push(record(
+            &format!("{id}.peak_to_peak_scatter_deg"),
+            src,
+            None,
+            psd,
+            "deg",
+        )?);
+        records.push(record(
+            &format!("{id}.events_per_step"),
+            src,
+            None,
+            o.stats.events as f64 / o.stats.steps as f64,
+            "-",
+        )?);
     }
     Ok(())
 }

@@ -4,6 +4,8 @@
 //! Run through `cargo xtask reproduce <target> [--json]`, which builds the optimised
 //! `reproduce` binary and writes under `target/reproduction/`.
 
+pub mod ch3;
+pub mod ch4;
 pub mod integration;
 pub mod linear;
 
@@ -54,7 +56,7 @@ pub enum ReproError {
 }
 
 /// Every target, in the order `all` runs them.
-pub const ALL_TARGETS: &[&str] = &["linear", "integration"];
+pub const ALL_TARGETS: &[&str] = &["linear", "integration", "ch3", "ch4"];
 
 /// Output of one target: records plus named files (relative path → contents).
 #[derive(Debug, Default)]
@@ -70,6 +72,8 @@ pub fn run_target(name: &str, progress: &dyn Fn(&str)) -> Result<Output, ReproEr
     match name {
         "linear" => linear::run(progress),
         "integration" => integration::run(progress),
+        "ch4" => ch4::run(progress),
+        "ch3" => ch3::run(progress),
         other => Err(ReproError::UnknownTarget(other.to_string())),
     }
 }

@@ -1,0 +1,498 @@
+//! `ch3`: chapter 3 time-domain studies of A1 (thesis §3.2.2–3.2.3, Fig. 9–13, 14, 16, 17)
+//! with the bifurcation machinery of [`crate::sweep`] and the exact propagator.
+//!
+//! Inversion points are the steady extremes of β (§3.3); `β_R = max`, `β_L = −min`,
+//! `β̄ = (β_R − β_L)/2`, `δ̄ = (δ_R − δ_L)/2`, `β_tot = β_R + β_L`, `δ_tot = δ_R + δ_L` (§3.2.2).
+//! Every point starts from the previous one's final state (§3.3); the first from β⁰ = 1°.
+
+use aeromodel::{AeroConfig, Preset, TypicalSection};
+use dynsys::{AeroelasticModel, Freeplay, Friction, Nonlinearities};
+
+use super::{Output, ReproError};
+use crate::plot::line_plot_svg;
+use crate::report::Record;
+use crate::sweep::{sweep, Case, Classification, Parameter, Point, RunSettings};
+
+fn sweep_err(e: crate::sweep::SweepError) -> ReproError {
+    ReproError::Integration(e.to_string())
+}
+
+fn record(
+    id: &str,
+    source: &str,
+    thesis: Option<f64>,
+    ours: f64,
+    unit: &str,
+) -> Result<Record, ReproError> {
+    Ok(Record::new(id, source, thesis, ours, unit)?)
+}
+
+fn svg(
+    out: &mut Output,
+    name: &str,
+    title: &str,
+    x: &str,
+    y: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), ReproError> {
+    let s =
+        line_plot_svg(title, x, y, series, false, false).map_err(|source| ReproError::Plot {
+            name: name.into(),
+            source,
+        })?;
+    out.files.push((format!("figures/{name}"), s.into_bytes()));
+    Ok(())
+}
+
+/// `(β_R, β_L)` of a point in degrees (`β_L` as a magnitude), if it has steady extremes.
+fn inversion(p: &Point) -> Option<(f64, f64)> {
+    let e = p.extremes.first()?;
+    if e.is_empty() || p.class == Classification::Divergent || p.class == Classification::Decay {
+        return None;
+    }
+    let mx = e.iter().cloned().fold(f64::MIN, f64::max).to_degrees();
+    let mn = e.iter().cloned().fold(f64::MAX, f64::min).to_degrees();
+    Some((mx, -mn))
+}
+
+fn csv(points: &[Point], param: &str) -> String {
+    let mut s =
+        format!("{param},class,beta_R_deg,beta_L_deg,f1_hz,U1_deg,U2_deg,U3_deg,t_stop_s\n");
+    for p in points {
+        let (r, l) = inversion(p).unwrap_or((f64::NAN, f64::NAN));
+        let u = |i: usize| p.harmonics.get(i).copied().unwrap_or(f64::NAN).to_degrees();
+        s.push_str(&format!(
+            "{},{:?},{r},{l},{},{},{},{},{}\n",
+            p.value,
+            p.class,
+            p.f1_hz,
+            u(0),
+            u(1),
+            u(2),
+            p.t_stop
+        ));
+    }
+    s
+}
+
+/// Runs the target.
+pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
+    let mut out = Output::default();
+    let model = AeroelasticModel::from_section(
+        &TypicalSection::new(Preset::A1.params()).map_err(dynsys::DynError::from)?,
+        &AeroConfig::default(),
+    )?;
+    let k = model
+        .displacement_index(2)
+        .ok_or_else(|| ReproError::Integration("beta is not a state".into()))?;
+    let mut x0 = vec![0.0; model.n_states()];
+    x0[k] = 1f64.to_radians();
+    let deg = |d: f64| d.to_radians();
+    let case = |fp: Freeplay, fr: Option<f64>, v: f64| Case {
+        model: model.clone(),
+        speed: v,
+        nonlinearities: Nonlinearities {
+            freeplays: vec![fp],
+            frictions: fr
+                .map(|c| vec![Friction { dof: 2, torque: c }])
+                .unwrap_or_default(),
+            ..Default::default()
+        },
+        observe: vec![2],
+    };
+    let s = RunSettings {
+        t_max: 70.0,
+        ..Default::default()
+    };
+    let quiet = |_: usize, _: usize| {};
+    let r = &mut out.records;
+
+    // Fig. 10a: symmetric freeplay size at 30 m/s — the amplitude grows linearly with δ.
+    progress("Fig. 10a: LCO vs symmetric freeplay, V = 30 m/s");
+    let deltas: Vec<f64> = (1..=20).map(|i| deg(0.1 * i as f64)).collect();
+    let c = case(Freeplay::symmetric(2, deg(0.5)), None, 30.0);
+    let f10a = sweep(
+        &c,
+        Parameter::FreeplaySize { index: 0 },
+        &deltas,
+        &x0,
+        &s,
+        &quiet,
+    )
+    .map_err(sweep_err)?;
+    let ratios: Vec<(f64, f64)> = f10a
+        .iter()
+        .filter_map(|p| {
+            inversion(p).map(|(br, _)| (p.value.to_degrees(), br / p.value.to_degrees()))
+        })
+        .collect();
+    if let (Some(lo), Some(hi)) = (ratios.first(), ratios.last()) {
+        r.push(record(
+            "A1.ch3.fig10a.beta_R_over_delta_at_0.1deg",
+            "Fig. 10a (linear growth)",
+            None,
+            lo.1,
+            "-",
+        )?);
+        r.push(record(
+            "A1.ch3.fig10a.beta_R_over_delta_at_2deg",
+            "Fig. 10a (linear growth)",
+            None,
+            hi.1,
+            "-",
+        )?);
+    }
+    out.files.push((
+        "data/ch3_fig10a.csv".into(),
+        csv(&f10a, "delta_rad").into_bytes(),
+    ));
+
+    // Fig. 10b, 12b, 13b: asymmetry p_R at δ_tot = 1°, V = 30 and 46 m/s.
+    let prs: Vec<f64> = (0..=10)
+        .map(|i| 0.1 * i as f64)
+        .filter(|&p| p > 0.05 && p < 0.95)
+        .collect();
+    let mut f10b = Vec::new();
+    for v in [30.0, 46.0] {
+        progress(&format!("Fig. 10b/12b/13b: LCO vs p_R, V = {v} m/s"));
+        let c = case(Freeplay::symmetric(2, deg(0.5)), None, v);
+        let pts = sweep(
+            &c,
+            Parameter::AsymmetryRatio {
+                index: 0,
+                total: deg(1.0),
+            },
+            &prs,
+            &x0,
+            &s,
+            &quiet,
+        )
+        .map_err(sweep_err)?;
+        let mid: Vec<(f64, f64)> = pts
+            .iter()
+            .filter(|p| (p.value - 0.5).abs() > 1e-9)
+            .filter_map(|p| {
+                let (br, bl) = inversion(p)?;
+                let dmid = (p.value - (1.0 - p.value)) / 2.0; // (δ_R − δ_L)/2 in degrees for δ_tot = 1°
+                Some((p.value, ((br - bl) / 2.0) / dmid))
+            })
+            .collect();
+        let tot: Vec<(f64, f64)> = pts
+            .iter()
+            .filter_map(|p| inversion(p).map(|(br, bl)| (p.value, br + bl)))
+            .collect();
+        let vtag = format!("V{}", v as i64);
+        // The thesis quotes one value per speed ("≈ 0.27 for 46 m/s, ≈ 0.54 for 30 m/s") and
+        // says it varies little with p_R: report the value at p_R = 0.8 and the spread.
+        let thesis = if v == 46.0 { 0.27 } else { 0.54 };
+        if let Some(&(_, at08)) = mid.iter().find(|(p, _)| (p - 0.8).abs() < 1e-9) {
+            r.push(record(
+                &format!("A1.ch3.beta_mid_over_delta_mid_{vtag}"),
+                "Fig. 12b (p_R = 0.8)",
+                Some(thesis),
+                at08,
+                "-",
+            )?);
+        }
+        let (mn, mx) = mid
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &(_, y)| (a.min(y), b.max(y)));
+        if mid.len() > 1 {
+            r.push(record(
+                &format!("A1.ch3.beta_mid_over_delta_mid_{vtag}.spread_over_pR"),
+                "Fig. 12b (max − min over p_R)",
+                None,
+                mx - mn,
+                "-",
+            )?);
+        }
+        if let Some(&(_, t05)) = tot.iter().find(|(p, _)| (p - 0.5).abs() < 1e-9) {
+            r.push(record(
+                &format!("A1.ch3.beta_tot_over_delta_tot_{vtag}.pR0.5"),
+                "Fig. 13b",
+                None,
+                t05,
+                "-",
+            )?);
+        }
+        out.files.push((
+            format!("data/ch3_fig10b_{vtag}.csv"),
+            csv(&pts, "p_R").into_bytes(),
+        ));
+        f10b.push((v, pts, mid, tot));
+    }
+
+    // Fig. 11, 12a, 13a: airspeed for (δ_R, δ_L) = (0.8°, 0.2°), (0.5°, 0.5°), (0.2°, 0.8°).
+    let speeds: Vec<f64> = (5..=46).map(|v| v as f64).collect();
+    let mut f11 = Vec::new();
+    for (dr, dl) in [(0.8, 0.2), (0.5, 0.5), (0.2, 0.8)] {
+        progress(&format!(
+            "Fig. 11: LCO vs airspeed, (δ_R, δ_L) = ({dr}°, {dl}°)"
+        ));
+        let c = case(
+            Freeplay {
+                dof: 2,
+                delta_left: deg(dl),
+                delta_right: deg(dr),
+            },
+            None,
+            30.0,
+        );
+        let mut desc = speeds.clone();
+        desc.reverse();
+        let pts = sweep(&c, Parameter::Airspeed, &desc, &x0, &s, &quiet).map_err(sweep_err)?;
+        out.files.push((
+            format!("data/ch3_fig11_dR{dr}_dL{dl}.csv"),
+            csv(&pts, "speed_m_s").into_bytes(),
+        ));
+        f11.push(((dr, dl), pts));
+    }
+    // Opposite asymmetric cases have the same frequency (§3.2.2): largest relative difference.
+    let freq = |pts: &[Point]| -> Vec<(f64, f64)> {
+        pts.iter()
+            .filter(|p| p.class == Classification::Lco)
+            .map(|p| (p.value, p.f1_hz))
+            .collect()
+    };
+    let (fa, fb) = (freq(&f11[0].1), freq(&f11[2].1));
+    let diff = fa
+        .iter()
+        .filter_map(|(v, f)| {
+            fb.iter()
+                .find(|(w, _)| (w - v).abs() < 1e-9)
+                .map(|(_, g)| ((f - g) / f).abs())
+        })
+        .fold(0.0, f64::max);
+    r.push(record(
+        "A1.ch3.fig11.opposite_asymmetry_max_rel_freq_diff",
+        "Fig. 11 (\"same frequency\")",
+        Some(0.0),
+        diff,
+        "-",
+    )?);
+    let lco_onset = |pts: &[Point]| {
+        pts.iter()
+            .filter(|p| p.class == Classification::Lco)
+            .map(|p| p.value)
+            .fold(f64::MAX, f64::min)
+    };
+    r.push(record(
+        "A1.ch3.fig11.symmetric.lowest_lco_speed",
+        "Fig. 11 (ours, decreasing sweep)",
+        None,
+        lco_onset(&f11[1].1),
+        "m/s",
+    )?);
+
+    // Fig. 14, 16, 17: friction levels (δ = 0.5°).
+    let torques = [0.0, 1.25e-3, 2.5e-3, 3.75e-3, 5e-3];
+    let mut f14 = Vec::new();
+    for &cf in &torques {
+        progress(&format!("Fig. 14: LCO vs airspeed, C = {cf:.2e} N m/m"));
+        let c = case(Freeplay::symmetric(2, deg(0.5)), Some(cf), 30.0);
+        let mut desc = speeds.clone();
+        desc.reverse();
+        let pts = sweep(&c, Parameter::Airspeed, &desc, &x0, &s, &quiet).map_err(sweep_err)?;
+        out.files.push((
+            format!("data/ch3_fig14_C{cf:.2e}.csv"),
+            csv(&pts, "speed_m_s").into_bytes(),
+        ));
+        f14.push((cf, pts));
+    }
+    // Fig. 17: ξ_eq = d̂/(4π I_β f₁), d̂ = 4C/(π U₁ ω)(1 − δ/U₁) (Eq. 20).
+    let i_beta = Preset::A1.params().i_beta;
+    let delta = deg(0.5);
+    let mut f17 = Vec::new();
+    for (cf, pts) in f14.iter().skip(1) {
+        let mut curve = Vec::new();
+        for p in pts.iter().filter(|p| p.class == Classification::Lco) {
+            let u1 = p.harmonics[0];
+            if u1 > delta && p.f1_hz > 0.0 {
+                let w = 2.0 * std::f64::consts::PI * p.f1_hz;
+                let dhat = 4.0 * cf / (std::f64::consts::PI * u1 * w) * (1.0 - delta / u1);
+                curve.push((
+                    p.value,
+                    dhat / (4.0 * std::f64::consts::PI * i_beta * p.f1_hz),
+                ));
+            }
+        }
+        f17.push((*cf, curve));
+    }
+    // "C = 5e-3 represents less than 1.5 % of an equivalent damping ratio if V = 10 m/s".
+    if let Some((_, c5)) = f17.iter().find(|(c, _)| *c == 5e-3) {
+        if let Some(&(_, xi)) = c5.iter().find(|(v, _)| (*v - 10.0).abs() < 1e-9) {
+            r.push(record(
+                "A1.ch3.fig17.xi_eq_C5e-3_V10",
+                "Fig. 17 (\"less than 1.5 %\")",
+                Some(0.015),
+                xi,
+                "-",
+            )?);
+        }
+        if let Some(&(_, xi)) = c5.iter().find(|(v, _)| (*v - 20.0).abs() < 1e-9) {
+            r.push(record(
+                "A1.ch3.fig17.xi_eq_C5e-3_V20",
+                "Fig. 17 (\"higher at 20 m/s\")",
+                None,
+                xi,
+                "-",
+            )?);
+        }
+    }
+    // "higher levels of friction imply smaller LCO amplitudes and frequencies" at 20 m/s.
+    let at = |pts: &[Point], v: f64| {
+        pts.iter()
+            .find(|p| (p.value - v).abs() < 1e-9)
+            .and_then(|p| inversion(p).map(|x| (x.0, p.f1_hz)))
+    };
+    let amps: Vec<Option<(f64, f64)>> = f14.iter().map(|(_, pts)| at(pts, 20.0)).collect();
+    let monotone = amps
+        .windows(2)
+        .all(|w| matches!((w[0], w[1]), (Some(a), Some(b)) if b.0 <= a.0 + 1e-9));
+    r.push(record(
+        "A1.ch3.fig14.amplitude_decreases_with_C_at_V20",
+        "Fig. 14 (\"higher friction, smaller LCO\")",
+        Some(1.0),
+        if monotone { 1.0 } else { 0.0 },
+        "bool",
+    )?);
+
+    progress("figures");
+    let branch = |pts: &[Point], f: &dyn Fn(&Point) -> Option<f64>| -> Vec<(f64, f64)> {
+        pts.iter()
+            .filter_map(|p| f(p).map(|y| (p.value, y)))
+            .collect()
+    };
+    let deg_x = |pts: Vec<(f64, f64)>| {
+        pts.into_iter()
+            .map(|(x, y)| (x.to_degrees(), y))
+            .collect::<Vec<_>>()
+    };
+    svg(
+        &mut out,
+        "ch3_fig10a_lco_vs_delta.svg",
+        "Fig. 10a: A1, V = 30 m/s, symmetric freeplay",
+        "delta [deg]",
+        "beta inversion points [deg]",
+        &[
+            (
+                "beta_R".into(),
+                deg_x(branch(&f10a, &|p| inversion(p).map(|x| x.0))),
+            ),
+            (
+                "-beta_L".into(),
+                deg_x(branch(&f10a, &|p| inversion(p).map(|x| -x.1))),
+            ),
+        ],
+    )?;
+    let mut s10b = Vec::new();
+    let mut s12b = Vec::new();
+    let mut s13b = Vec::new();
+    for (v, pts, mid, tot) in &f10b {
+        s10b.push((
+            format!("beta_R, V = {v}"),
+            branch(pts, &|p| inversion(p).map(|x| x.0)),
+        ));
+        s10b.push((
+            format!("-beta_L, V = {v}"),
+            branch(pts, &|p| inversion(p).map(|x| -x.1)),
+        ));
+        s12b.push((format!("V = {v} m/s"), mid.clone()));
+        s13b.push((format!("V = {v} m/s"), tot.clone()));
+    }
+    svg(
+        &mut out,
+        "ch3_fig10b_lco_vs_pR.svg",
+        "Fig. 10b: A1, delta_R + delta_L = 1 deg",
+        "p_R [-]",
+        "beta inversion points [deg]",
+        &s10b,
+    )?;
+    svg(
+        &mut out,
+        "ch3_fig12b_mid_ratio_vs_pR.svg",
+        "Fig. 12b: beta_mid / delta_mid",
+        "p_R [-]",
+        "ratio [-]",
+        &s12b,
+    )?;
+    svg(
+        &mut out,
+        "ch3_fig13b_tot_ratio_vs_pR.svg",
+        "Fig. 13b: beta_tot / delta_tot",
+        "p_R [-]",
+        "ratio [-]",
+        &s13b,
+    )?;
+    let mut s11a = Vec::new();
+    let mut s11b = Vec::new();
+    for ((dr, dl), pts) in &f11 {
+        s11a.push((
+            format!("beta_R ({dr}, {dl})"),
+            branch(pts, &|p| inversion(p).map(|x| x.0)),
+        ));
+        s11a.push((
+            format!("-beta_L ({dr}, {dl})"),
+            branch(pts, &|p| inversion(p).map(|x| -x.1)),
+        ));
+        s11b.push((format!("({dr}, {dl})"), freq(pts)));
+    }
+    svg(
+        &mut out,
+        "ch3_fig11_amplitude_vs_V.svg",
+        "Fig. 11 (left): A1 inversion points vs airspeed",
+        "V [m/s]",
+        "beta [deg]",
+        &s11a,
+    )?;
+    svg(
+        &mut out,
+        "ch3_fig11_frequency_vs_V.svg",
+        "Fig. 11 (right): fundamental frequency",
+        "V [m/s]",
+        "f1 [Hz]",
+        &s11b,
+    )?;
+    let s14a: Vec<_> = f14
+        .iter()
+        .map(|(c, pts)| {
+            (
+                format!("C = {c:.2e}"),
+                branch(pts, &|p| inversion(p).map(|x| x.0)),
+            )
+        })
+        .collect();
+    let s14b: Vec<_> = f14
+        .iter()
+        .map(|(c, pts)| (format!("C = {c:.2e}"), freq(pts)))
+        .collect();
+    svg(
+        &mut out,
+        "ch3_fig14_amplitude_vs_V.svg",
+        "Fig. 14 (left): beta_R vs airspeed, friction levels",
+        "V [m/s]",
+        "beta_R [deg]",
+        &s14a,
+    )?;
+    svg(
+        &mut out,
+        "ch3_fig14_frequency_vs_V.svg",
+        "Fig. 14 (right): fundamental frequency",
+        "V [m/s]",
+        "f1 [Hz]",
+        &s14b,
+    )?;
+    let s17: Vec<_> = f17
+        .iter()
+        .map(|(c, curve)| (format!("C = {c:.2e}"), curve.clone()))
+        .collect();
+    svg(
+        &mut out,
+        "ch3_fig17_xi_eq_vs_V.svg",
+        "Fig. 17: equivalent damping ratio of friction",
+        "V [m/s]",
+        "xi_eq [-]",
+        &s17,
+    )?;
+    Ok(out)
+}

@@ -570,7 +570,7 @@ macro_rules! draw_curves {
             .draw()?;
         for (i, (label, runs)) in $curves.iter().enumerate() {
             let (color, shape) = series_style(i);
-            for run in runs {
+            for run in runs.iter().filter(|r| r.len() > 1) {
                 chart.draw_series(LineSeries::new(run.iter().copied(), color.stroke_width(1)))?;
             }
             let points: Vec<(f64, f64)> = runs.iter().flatten().copied().collect();
@@ -673,9 +673,59 @@ pub fn line_plot_svg(
     Ok(svg)
 }
 
+/// A scatter plot (markers only): bifurcation diagrams of inversion points, Poincaré sections.
+///
+/// Each point becomes its own curve segment (a non-finite separator interrupts the line), so
+/// [`line_plot_svg`] draws its markers and no connecting lines.
+pub fn scatter_svg(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<String, PlotError> {
+    let split: Vec<(String, Vec<(f64, f64)>)> = series
+        .iter()
+        .map(|(l, pts)| {
+            (
+                l.clone(),
+                pts.iter()
+                    .flat_map(|&p| [p, (f64::NAN, f64::NAN)])
+                    .collect(),
+            )
+        })
+        .collect();
+    line_plot_svg(title, x_label, y_label, &split, false, false)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn scatter_has_markers_and_no_polyline_between_points() {
+        let svg = scatter_svg(
+            "s",
+            "x",
+            "y",
+            &[("a".into(), vec![(0.0, 1.0), (1.0, 2.0), (2.0, 0.5)])],
+        )
+        .unwrap();
+        assert!(svg.starts_with("<svg"));
+        let lines = line_plot_svg(
+            "s",
+            "x",
+            "y",
+            &[("a".into(), vec![(0.0, 1.0), (1.0, 2.0), (2.0, 0.5)])],
+            false,
+            false,
+        )
+        .unwrap();
+        // The data polylines (two or more points) are gone; axis and legend lines remain.
+        assert!(
+            svg.matches("<polyline").count() < lines.matches("<polyline").count(),
+            "scatter still draws connecting lines"
+        );
+    }
 
     fn pt(speed_m_s: f64, g: f64, freq_hz: f64) -> VgfPoint {
         VgfPoint {

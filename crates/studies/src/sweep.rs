@@ -307,17 +307,19 @@ pub fn run_point(
         .with_sampling(stride)
         .with_lco(lco);
     let out = integrate(&sys, s, x0, &settings, &obs)?;
-    let extremes_in = |events: &[henon::Event], t_from: f64| -> Vec<Vec<f64>> {
+    let extremes_between = |events: &[henon::Event], t_from: f64, t_to: f64| -> Vec<Vec<f64>> {
         (0..idx.len())
             .map(|j| {
                 events
                     .iter()
-                    .filter(|e| e.t >= t_from && matches!(e.kind, EventKind::Observed { observer, .. } if observer == j))
+                    .filter(|e| e.t >= t_from && e.t < t_to && matches!(e.kind, EventKind::Observed { observer, .. } if observer == j))
                     .map(|e| e.x[idx[j].0])
                     .collect()
             })
             .collect()
     };
+    let extremes_in =
+        |events: &[henon::Event], t_from: f64| extremes_between(events, t_from, f64::INFINITY);
     let sampled = |samples: &[henon::Sample], t_from: f64| -> Vec<f64> {
         samples
             .iter()
@@ -337,7 +339,10 @@ pub fn run_point(
                 .map_err(integ_err)?
                 .with_sampling(stride);
             let cont = integrate(&sys, s, &out.x, &more, &obs)?;
-            let ex = extremes_in(&cont.events, t_more - r.period * 1.0001);
+            // Exactly one period, half-open, ending one tenth of a period before the end so
+            // that an extreme at the window edge is neither counted twice nor lost.
+            let t_to = t_more - 0.1 * r.period;
+            let ex = extremes_between(&cont.events, t_to - r.period, t_to);
             (
                 Classification::Lco,
                 ex,

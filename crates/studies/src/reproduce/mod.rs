@@ -6,6 +6,7 @@
 
 pub mod ch3;
 pub mod ch4;
+pub mod ch5;
 pub mod integration;
 pub mod linear;
 
@@ -56,7 +57,7 @@ pub enum ReproError {
 }
 
 /// Every target, in the order `all` runs them.
-pub const ALL_TARGETS: &[&str] = &["linear", "integration", "ch3", "ch4"];
+pub const ALL_TARGETS: &[&str] = &["linear", "integration", "ch3", "ch4", "ch5"];
 
 /// Output of one target: records plus named files (relative path → contents).
 #[derive(Debug, Default)]
@@ -74,6 +75,7 @@ pub fn run_target(name: &str, progress: &dyn Fn(&str)) -> Result<Output, ReproEr
         "integration" => integration::run(progress),
         "ch4" => ch4::run(progress),
         "ch3" => ch3::run(progress),
+        "ch5" => ch5::run(progress),
         other => Err(ReproError::UnknownTarget(other.to_string())),
     }
 }

@@ -8,12 +8,26 @@
 //! the `E_m` of the binary digits of `τ/Δt` times a short Taylor series for the remainder
 //! `δ < Δt/2^L` (`‖M‖₁ δ ≤ 1/4`). Crossings are solved on `s(τ) = w·x(τ) − c` by safeguarded
 //! Newton with `ṡ = w·(A x + b)`, to machine precision.
+//!
+//! Cost. Everything is mat-vecs with `(N+1)²` entries (A1: 28×28; a 20 s run does ~40 000 of
+//! them: 2 per step, ~25 per crossing for two dyadic products, Taylor warm starts and rates).
+//! So the one kernel that matters is the mat-vec, run under faer's runtime SIMD dispatch (pulp;
+//! AVX2 + FMA here, where the default target compiles Rust loops to SSE2 without FMA) on
+//! cache-line-aligned, row-padded copies of the matrices, with whole Taylor series inside one
+//! dispatch. Beyond that: a full step that is `Δt` up to round-off takes its first-order
+//! correction from the start rate the driver already has, so it stays one mat-vec; `ṡ` during
+//! Newton is one dot product with `Mᵀw`; and the halvings `E_m` come from one scaling and
+//! squaring chain where they can. A per-region eigendecomposition to iterate Newton on a modal `s(τ)` was
+//! considered and not done: a landing needs only ~5 mat-vecs besides its one dyadic product,
+//! which is about what the `O(N)` complex exponentials per iterate and the `O(N²)` modal
+//! projection of `z₀` cost, while its accuracy would hinge on the eigenvector conditioning.
 
-use faer::Mat;
+use faer::traits::pulp::{Arch, Simd, WithSimd};
+use faer::{Mat, MatRef};
 
 use crate::driver::{bracketed_root_from, Integrator, Landed, LandingProblem};
 use crate::error::HenonError;
-use crate::expm::{expm, norm1};
+use crate::expm::{expm_halvings, norm1};
 use crate::system::{check_matrix_finite, PiecewiseAffine};
 
 /// Fewest cached dyadic levels (the norm alone decides; small `‖M‖ Δt` needs only `E(Δt)`).
@@ -22,13 +36,244 @@ const MIN_LEVELS: usize = 0;
 const MAX_LEVELS: usize = 60;
 /// Bound on `‖M‖₁ δ` of the Taylor remainder (about 13 terms to reach `2^-53`).
 const TAYLOR_NORM: f64 = 0.25;
+/// Rows of the cached matrices are padded to a multiple of this (the AVX2 `f64` width), so
+/// that a column is a whole number of SIMD vectors on the usual target.
+const ROW_PAD: usize = 4;
 
-#[derive(Debug, Clone)]
+/// A `f64` buffer whose first element is 64-byte aligned (a cache line), so that SIMD loads of
+/// padded columns never straddle two lines. `Vec` only guarantees the alignment of `f64`: from
+/// a 16-byte boundary every other 32-byte load would be split.
+#[derive(Debug)]
+struct Aligned {
+    buf: Vec<f64>,
+    off: usize,
+    len: usize,
+}
+
+impl Aligned {
+    fn zeros(len: usize) -> Self {
+        let buf = vec![0.0; len + 8];
+        let off = buf.as_ptr().align_offset(64);
+        Self {
+            buf,
+            off: if off <= 8 { off } else { 0 },
+            len,
+        }
+    }
+}
+
+impl std::ops::Deref for Aligned {
+    type Target = [f64];
+    #[inline]
+    fn deref(&self) -> &[f64] {
+        &self.buf[self.off..self.off + self.len]
+    }
+}
+
+impl std::ops::DerefMut for Aligned {
+    #[inline]
+    fn deref_mut(&mut self) -> &mut [f64] {
+        &mut self.buf[self.off..self.off + self.len]
+    }
+}
+
+/// A square column-major matrix with rows padded by zeros to a multiple of [`ROW_PAD`].
+///
+/// Why not faer's `Mat` and `matmul`: at `N + 1 ≈ 28–38` faer's general matmul costs more in
+/// dispatch than the product, and a plain Rust axpy loop compiles to 2-wide SSE2 without FMA
+/// (the default target). The kernel below runs under faer's own runtime SIMD dispatch (pulp,
+/// AVX2 + FMA here) on this layout: about 3× faster than the scalar loop.
+#[derive(Debug)]
+struct Dense {
+    /// Leading dimension (padded row count).
+    ld: usize,
+    /// Column-major entries, `ld × ncols`.
+    data: Aligned,
+}
+
+impl Dense {
+    fn new(m: MatRef<'_, f64>) -> Self {
+        let ld = m.nrows().div_ceil(ROW_PAD) * ROW_PAD;
+        let mut data = Aligned::zeros(ld * m.ncols());
+        for (j, col) in data.chunks_exact_mut(ld).enumerate() {
+            for (i, v) in col.iter_mut().take(m.nrows()).enumerate() {
+                *v = m[(i, j)];
+            }
+        }
+        Self { ld, data }
+    }
+
+    #[inline]
+    fn col(&self, j: usize) -> &[f64] {
+        &self.data[j * self.ld..(j + 1) * self.ld]
+    }
+}
+
+/// `y = A x` (`y` of length `A.ld`, `x` of length at least the column count).
+struct MatVec<'a> {
+    a: &'a Dense,
+    x: &'a [f64],
+    y: &'a mut [f64],
+}
+
+impl WithSimd for MatVec<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let ld = self.a.ld;
+        let (y, y_tail) = S::as_mut_simd_f64s(&mut self.y[..ld]);
+        let nv = y.len();
+        // Row blocks of at most 8 vectors, of near-equal size (e.g. 7 = 7, 10 = 5 + 5), each
+        // held in registers over all columns.
+        let n_blocks = nv.div_ceil(8);
+        let mut r0 = 0;
+        for k in 0..n_blocks {
+            let nb = (nv - r0) / (n_blocks - k);
+            let data = &self.a.data;
+            let out = &mut y[r0..r0 + nb];
+            match nb {
+                8 => out.copy_from_slice(&block::<S, 8>(simd, data, ld, self.x, r0)),
+                7 => out.copy_from_slice(&block::<S, 7>(simd, data, ld, self.x, r0)),
+                6 => out.copy_from_slice(&block::<S, 6>(simd, data, ld, self.x, r0)),
+                5 => out.copy_from_slice(&block::<S, 5>(simd, data, ld, self.x, r0)),
+                4 => out.copy_from_slice(&block::<S, 4>(simd, data, ld, self.x, r0)),
+                3 => out.copy_from_slice(&block::<S, 3>(simd, data, ld, self.x, r0)),
+                2 => out.copy_from_slice(&block::<S, 2>(simd, data, ld, self.x, r0)),
+                _ => out.copy_from_slice(&block::<S, 1>(simd, data, ld, self.x, r0)),
+            }
+            r0 += nb;
+        }
+        // Rows past the last whole vector (only when the SIMD width exceeds `ROW_PAD`).
+        let t0 = ld - y_tail.len();
+        for (i, yi) in y_tail.iter_mut().enumerate() {
+            *yi = self
+                .a
+                .data
+                .chunks_exact(ld)
+                .zip(self.x)
+                .map(|(col, &xj)| col[t0 + i] * xj)
+                .sum();
+        }
+    }
+}
+
+/// Rows `r0..r0 + B` (in SIMD vectors) of `A x`. Small blocks keep two accumulator sets
+/// (even and odd columns) so that the chain of dependent FMAs is half as long.
+#[inline(always)]
+fn block<S: Simd, const B: usize>(
+    simd: S,
+    data: &[f64],
+    ld: usize,
+    x: &[f64],
+    r0: usize,
+) -> [S::f64s; B] {
+    let zero = simd.splat_f64s(0.0);
+    let mut acc = [zero; B];
+    let cols = data.chunks_exact(ld).zip(x);
+    if B > 4 {
+        for (col, &xj) in cols {
+            let c: &[S::f64s; B] = S::as_simd_f64s(col).0[r0..r0 + B].try_into().unwrap();
+            let xs = simd.splat_f64s(xj);
+            for (a, c) in acc.iter_mut().zip(c) {
+                *a = simd.mul_add_f64s(*c, xs, *a);
+            }
+        }
+        return acc;
+    }
+    let mut acc2 = [zero; B];
+    let mut pairs = data.chunks_exact(2 * ld).zip(x.chunks_exact(2));
+    for (cols2, x2) in pairs.by_ref() {
+        let (c0, c1) = cols2.split_at(ld);
+        let c0: &[S::f64s; B] = S::as_simd_f64s(c0).0[r0..r0 + B].try_into().unwrap();
+        let c1: &[S::f64s; B] = S::as_simd_f64s(c1).0[r0..r0 + B].try_into().unwrap();
+        let (x0, x1) = (simd.splat_f64s(x2[0]), simd.splat_f64s(x2[1]));
+        for i in 0..B {
+            acc[i] = simd.mul_add_f64s(c0[i], x0, acc[i]);
+            acc2[i] = simd.mul_add_f64s(c1[i], x1, acc2[i]);
+        }
+    }
+    let ncols = data.len() / ld;
+    if ncols % 2 == 1 && ncols <= x.len() {
+        let j = ncols - 1;
+        let c: &[S::f64s; B] = S::as_simd_f64s(&data[j * ld..(j + 1) * ld]).0[r0..r0 + B]
+            .try_into()
+            .unwrap();
+        let xs = simd.splat_f64s(x[j]);
+        for i in 0..B {
+            acc[i] = simd.mul_add_f64s(c[i], xs, acc[i]);
+        }
+    }
+    for i in 0..B {
+        acc[i] = simd.add_f64s(acc[i], acc2[i]);
+    }
+    acc
+}
+
+/// `z ← e^{M δ} z` by the Taylor series, summed until a term is below `ε/4` of `z` (both in
+/// the max norm). `term` and `next` are scratch vectors of the same length as `z`.
+struct TaylorOp<'a> {
+    aug: &'a Dense,
+    delta: f64,
+    z: &'a mut [f64],
+    term: &'a mut [f64],
+    next: &'a mut [f64],
+}
+
+impl WithSimd for TaylorOp<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let ld = self.aug.ld;
+        let (z, term, next) = (
+            &mut self.z[..ld],
+            &mut self.term[..ld],
+            &mut self.next[..ld],
+        );
+        term.copy_from_slice(z);
+        let mut k = 1.0;
+        for _ in 0..40 {
+            MatVec {
+                a: self.aug,
+                x: term,
+                y: next,
+            }
+            .with_simd(simd);
+            let f = self.delta / k;
+            let fs = simd.splat_f64s(f);
+            let (tv, tt) = S::as_mut_simd_f64s(term);
+            let (nv, nt) = S::as_simd_f64s(next);
+            let (zv, zt) = S::as_mut_simd_f64s(z);
+            let zero = simd.splat_f64s(0.0);
+            let (mut tn, mut zn) = (zero, zero);
+            for ((t, nx), zi) in tv.iter_mut().zip(nv).zip(zv.iter_mut()) {
+                *t = simd.mul_f64s(fs, *nx);
+                *zi = simd.add_f64s(*zi, *t);
+                tn = simd.max_f64s(tn, simd.abs_f64s(*t));
+                zn = simd.max_f64s(zn, simd.abs_f64s(*zi));
+            }
+            let (mut tn, mut zn) = (simd.reduce_max_f64s(tn), simd.reduce_max_f64s(zn));
+            for ((t, nx), zi) in tt.iter_mut().zip(nt).zip(zt.iter_mut()) {
+                *t = f * nx;
+                *zi += *t;
+                tn = tn.max(t.abs());
+                zn = zn.max(zi.abs());
+            }
+            if tn <= f64::EPSILON * 0.25 * zn {
+                break;
+            }
+            k += 1.0;
+        }
+    }
+}
+
+#[derive(Debug)]
 struct RegionCache {
     /// `e^{M Δt / 2^m}`, `m = 0..=levels`.
-    powers: Vec<Mat<f64>>,
+    powers: Vec<Dense>,
     /// The augmented matrix `M`.
-    aug: Mat<f64>,
+    aug: Dense,
 }
 
 /// Exact propagator of a [`PiecewiseAffine`] system.
@@ -39,12 +284,13 @@ pub struct ExactAffine<'s, S: PiecewiseAffine + ?Sized> {
     dt: f64,
     levels: usize,
     cache: Vec<RegionCache>,
-    z: Vec<f64>,
-    z2: Vec<f64>,
-    term: Vec<f64>,
-    xt: Vec<f64>,
-    ft: Vec<f64>,
-    xp: Vec<f64>,
+    arch: Arch,
+    /// Working state `z = [x; 1]` (padded): evaluations propagate it in place.
+    z: Aligned,
+    z2: Aligned,
+    term: Aligned,
+    /// `Mᵀ w` of the surface being landed on: `ṡ = w·(A x + b) = (Mᵀ w)·z`.
+    grad: Vec<f64>,
     /// Largest `‖M_r‖₁` over the regions (bounds the Taylor warm-start reach).
     aug_norm: f64,
 }
@@ -66,18 +312,18 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
             crate::error::check_len("b_r", sys.offset(r), n)?;
             crate::error::check_finite("b_r", sys.offset(r))?;
         }
+        let ld = (n + 1).div_ceil(ROW_PAD) * ROW_PAD;
         Ok(Self {
             sys,
             n,
             dt: f64::NAN,
             levels: 0,
             cache: Vec::new(),
-            z: vec![0.0; n + 1],
-            z2: vec![0.0; n + 1],
-            term: vec![0.0; n + 1],
-            xt: vec![0.0; n],
-            ft: vec![0.0; n],
-            xp: vec![0.0; n],
+            arch: Arch::new(),
+            z: Aligned::zeros(ld),
+            z2: Aligned::zeros(ld),
+            term: Aligned::zeros(ld),
+            grad: vec![0.0; n + 1],
             aug_norm: 0.0,
         })
     }
@@ -94,25 +340,48 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
         })
     }
 
-    /// `out = x(τ)` from `x(0) = x` in region `r`, for `τ ∈ [0, Δt]` of the prepared step.
-    fn eval(&mut self, r: usize, x: &[f64], tau: f64, out: &mut [f64]) {
+    /// `z = [x; 1]`.
+    fn load(&mut self, x: &[f64]) {
         let n = self.n;
-        let cache = &self.cache[r];
         self.z[..n].copy_from_slice(x);
         self.z[n] = 1.0;
+    }
+
+    /// `z2 = a z`.
+    #[inline]
+    fn mul(arch: Arch, a: &Dense, z: &[f64], z2: &mut [f64]) {
+        arch.dispatch(MatVec { a, x: z, y: z2 });
+    }
+
+    /// `z ← e^{M τ} z` in region `r` for `τ ∈ [0, Δt]`; `fx = A x + b` at the start if known.
+    fn propagate(&mut self, r: usize, tau: f64, fx: Option<&[f64]>) {
+        let n = self.n;
+        let arch = self.arch;
+        let cache = &self.cache[r];
         // Full steps: the driver's step length `t0 + iΔt − (t0 + (i−1)Δt)` differs from Δt by
         // round-off, which must not send every step down the dyadic path below (≈ 5× slower).
-        // The remainder is applied to first order: |δ|·‖M‖ ≲ 1e-9·‖M‖Δt keeps it at round-off.
+        // The remainder δ is applied to first order, `e^{M(Δt+δ)} z ≈ E(Δt)(z + δ M z)`
+        // (|δ|·‖M‖ ≲ 1e-9·‖M‖Δt keeps the neglected term at round-off). Applied before `E`,
+        // `M z` is the start rate the driver already has, so a step stays one mat-vec.
         let delta_full = tau - self.dt;
         if delta_full.abs() <= 1e-9 * self.dt {
-            mat_vec(&cache.powers[0], &self.z, &mut self.z2);
             if delta_full != 0.0 {
-                mat_vec(&cache.aug, &self.z2, &mut self.term);
-                for (y, d) in self.z2.iter_mut().zip(&self.term) {
-                    *y += delta_full * d;
+                match fx {
+                    Some(f) => {
+                        for (zi, fi) in self.z[..n].iter_mut().zip(f) {
+                            *zi += delta_full * fi;
+                        }
+                    }
+                    None => {
+                        Self::mul(arch, &cache.aug, &self.z, &mut self.term);
+                        for (zi, d) in self.z[..n].iter_mut().zip(self.term.iter()) {
+                            *zi += delta_full * d;
+                        }
+                    }
                 }
             }
-            out.copy_from_slice(&self.z2[..n]);
+            Self::mul(arch, &cache.powers[0], &self.z, &mut self.z2);
+            std::mem::swap(&mut self.z, &mut self.z2);
             return;
         }
         let levels = self.levels;
@@ -122,32 +391,27 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
         for bit in 0..=levels {
             if q & (1u64 << bit) != 0 {
                 // Bit `bit` stands for τ-part 2^bit·unit = Δt/2^(levels−bit).
-                mat_vec(&cache.powers[levels - bit], &self.z, &mut self.z2);
+                Self::mul(arch, &cache.powers[levels - bit], &self.z, &mut self.z2);
                 std::mem::swap(&mut self.z, &mut self.z2);
             }
         }
         if delta > 0.0 {
-            // Taylor series of e^{M δ} z; ‖M δ‖₁ ≤ 1/4 makes the terms shrink at least 4k-fold.
-            self.term.copy_from_slice(&self.z);
-            let mut k = 1.0;
-            for _ in 0..30 {
-                mat_vec(&cache.aug, &self.term, &mut self.z2);
-                let f = delta / k;
-                let mut tn: f64 = 0.0;
-                let mut zn: f64 = 0.0;
-                for ((t, z2), z) in self.term.iter_mut().zip(&self.z2).zip(self.z.iter_mut()) {
-                    *t = f * z2;
-                    *z += *t;
-                    tn = tn.max(t.abs());
-                    zn = zn.max(z.abs());
-                }
-                if tn <= f64::EPSILON * 0.25 * zn {
-                    break;
-                }
-                k += 1.0;
-            }
+            self.taylor(r, delta);
         }
-        out.copy_from_slice(&self.z[..n]);
+    }
+
+    /// `z ← e^{M δ} z` by the Taylor series alone, for `‖M‖₁ |δ| ≤ 1/4`: the terms shrink at
+    /// least 4k-fold. Also the warm start of a landing: the Newton iterates are close to each
+    /// other, so each new one is reached from the previous in a few terms instead of the
+    /// dyadic product.
+    fn taylor(&mut self, r: usize, delta: f64) {
+        self.arch.dispatch(TaylorOp {
+            aug: &self.cache[r].aug,
+            delta,
+            z: &mut self.z,
+            term: &mut self.term,
+            next: &mut self.z2,
+        });
     }
 }
 
@@ -197,44 +461,7 @@ fn hermite_root(lo: f64, hi: f64, s_a: f64, d_a: f64, s_b: f64, d_b: f64) -> Opt
     Some(lo + u * h)
 }
 
-/// `y = A x` for the small dense matrices of this module. A column-major axpy loop: at
-/// N ≈ 28–37 the dispatch of a general matmul costs more than the product (measured: the
-/// exact 20 s A1 run went from 16.6 ms to the figure in the benches).
-impl<S: PiecewiseAffine + ?Sized> ExactAffine<'_, S> {
-    /// `out = e^{A δ}·x` (affine part included) by the Taylor series alone, for
-    /// `‖M‖₁ |δ|` small: the Newton iterates of a landing are close to each other, so each
-    /// new one is reached from the previous in a few terms instead of the dyadic product.
-    fn taylor_from(&mut self, r: usize, x: &[f64], delta: f64, out: &mut [f64]) {
-        let n = self.n;
-        let cache = &self.cache[r];
-        self.z[..n].copy_from_slice(x);
-        self.z[n] = 1.0;
-        self.term.copy_from_slice(&self.z);
-        let mut k = 1.0;
-        for _ in 0..40 {
-            mat_vec(&cache.aug, &self.term, &mut self.z2);
-            let f = delta / k;
-            let mut tn: f64 = 0.0;
-            let mut zn: f64 = 0.0;
-            for ((t, z2), z) in self.term.iter_mut().zip(&self.z2).zip(self.z.iter_mut()) {
-                *t = f * z2;
-                *z += *t;
-                tn = tn.max(t.abs());
-                zn = zn.max(z.abs());
-            }
-            if tn <= f64::EPSILON * 0.25 * zn {
-                break;
-            }
-            k += 1.0;
-        }
-        out.copy_from_slice(&self.z[..n]);
-    }
-}
-
-fn mat_vec(a: &Mat<f64>, x: &[f64], y: &mut [f64]) {
-    mat_vec_ref(a.as_ref(), x, y);
-}
-
+/// `y = A x` for a matrix view (the rate before [`Integrator::prepare`]).
 fn mat_vec_ref(a: faer::MatRef<'_, f64>, x: &[f64], y: &mut [f64]) {
     y.iter_mut().for_each(|v| *v = 0.0);
     for (j, &xj) in x.iter().enumerate() {
@@ -277,13 +504,15 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
             .clamp(MIN_LEVELS, MAX_LEVELS);
         let mut cache = Vec::with_capacity(augs.len());
         for aug in augs {
-            let mut powers = Vec::with_capacity(levels + 1);
-            for m in 0..=levels {
-                let h = dt / (1u64 << m) as f64;
-                let scaled = Mat::from_fn(aug.nrows(), aug.ncols(), |i, j| aug[(i, j)] * h);
-                powers.push(expm(scaled.as_ref())?);
-            }
-            cache.push(RegionCache { powers, aug });
+            let scaled = Mat::from_fn(aug.nrows(), aug.ncols(), |i, j| aug[(i, j)] * dt);
+            let powers = expm_halvings(scaled.as_ref(), levels)?
+                .iter()
+                .map(|e| Dense::new(e.as_ref()))
+                .collect();
+            cache.push(RegionCache {
+                powers,
+                aug: Dense::new(aug.as_ref()),
+            });
         }
         self.cache = cache;
         self.levels = levels;
@@ -292,9 +521,21 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
     }
 
     fn rate(&mut self, region: usize, _t: f64, x: &[f64], dxdt: &mut [f64]) {
-        mat_vec_ref(self.sys.matrix(region), x, dxdt);
-        for (d, b) in dxdt.iter_mut().zip(self.sys.offset(region)) {
-            *d += b;
+        let n = self.n;
+        match self.cache.get(region) {
+            Some(c) => {
+                // (M [x; 1])[..n] = A x + b in one SIMD mat-vec.
+                self.term[..n].copy_from_slice(x);
+                self.term[n] = 1.0;
+                Self::mul(self.arch, &c.aug, &self.term, &mut self.z2);
+                dxdt.copy_from_slice(&self.z2[..n]);
+            }
+            None => {
+                mat_vec_ref(self.sys.matrix(region), x, dxdt);
+                for (d, b) in dxdt.iter_mut().zip(self.sys.offset(region)) {
+                    *d += b;
+                }
+            }
         }
     }
 
@@ -303,24 +544,32 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
         region: usize,
         _t: f64,
         x: &[f64],
-        _fx: &[f64],
+        fx: &[f64],
         tau: f64,
         out: &mut [f64],
     ) {
-        self.eval(region, x, tau, out);
+        self.load(x);
+        self.propagate(region, tau, Some(fx));
+        out.copy_from_slice(&self.z[..self.n]);
     }
 
     fn land(&mut self, p: &LandingProblem<'_>, out: &mut [f64]) -> Landed {
         let region = p.region;
+        let n = self.n;
         let s_lo = p.surface.value(p.x_lo);
-        let mut xt = std::mem::take(&mut self.xt);
-        let mut ft = std::mem::take(&mut self.ft);
         let s_hi = p.s_hi;
+        // ṡ = w·(A x + b) = (Mᵀ w)·z: one dot product per Newton iterate instead of a
+        // mat-vec (a row of `M` for a coordinate surface).
+        let mut grad = std::mem::take(&mut self.grad);
+        let aug = &self.cache[region].aug;
+        for (j, g) in grad.iter_mut().enumerate() {
+            *g = p.surface.rate(&aug.col(j)[..n]);
+        }
         // Warm start: each Newton iterate from the previous one when they are close
-        // (‖M‖₁|Δτ| ≤ 1/4), from x0 by the dyadic product otherwise.
+        // (‖M‖₁|Δτ| ≤ 1/4), from x0 by the dyadic product otherwise. The iterate's state is
+        // the working vector `z`.
         let reach = TAYLOR_NORM / self.aug_norm.max(f64::MIN_POSITIVE);
         let mut prev: Option<f64> = None;
-        let mut xp = std::mem::take(&mut self.xp);
         // Start Newton at the root of the cubic Hermite interpolant of s on the bracket
         // (from s, ṡ at both ends; O(h⁴) accurate), so that one dyadic evaluation and one or
         // two Taylor warm starts usually finish the landing.
@@ -328,16 +577,13 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
         let guess = hermite_root(p.lo, p.hi, s_lo, d_lo, s_hi, p.d_hi);
         let tau = bracketed_root_from(
             |tau| {
-                match prev {
-                    Some(tp) if (tau - tp).abs() <= reach => {
-                        xp.copy_from_slice(&xt);
-                        self.taylor_from(region, &xp, tau - tp, &mut xt);
-                    }
-                    _ => self.eval(region, p.x0, tau, &mut xt),
-                }
+                self.move_to(region, p.x0, prev, tau, reach);
                 prev = Some(tau);
-                self.rate(region, 0.0, &xt, &mut ft);
-                (p.surface.value(&xt), p.surface.rate(&ft))
+                let z = &self.z[..=n];
+                (
+                    p.surface.value(&z[..n]),
+                    grad.iter().zip(z).map(|(g, z)| g * z).sum(),
+                )
             },
             p.lo,
             p.hi,
@@ -345,18 +591,269 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
             s_hi,
             guess,
         );
-        if prev == Some(tau) {
-            out.copy_from_slice(&xt);
-        } else {
-            self.eval(region, p.x0, tau, out);
+        // The root is usually the last iterate minus a last Newton correction.
+        if prev != Some(tau) {
+            self.move_to(region, p.x0, prev, tau, reach);
         }
+        out.copy_from_slice(&self.z[..n]);
         p.surface.project(out);
-        self.xt = xt;
-        self.ft = ft;
-        self.xp = xp;
+        self.grad = grad;
         Landed {
             tau,
             fallback: false,
         }
+    }
+}
+
+impl<S: PiecewiseAffine + ?Sized> ExactAffine<'_, S> {
+    /// `z = z(τ)` from `x(0) = x0`: by the Taylor series from the state at `prev` (already in
+    /// `z`) when within `reach`, otherwise by the dyadic product from `x0`.
+    fn move_to(&mut self, r: usize, x0: &[f64], prev: Option<f64>, tau: f64, reach: f64) {
+        match prev {
+            Some(tp) if (tau - tp).abs() <= reach => {
+                if tau != tp {
+                    self.taylor(r, tau - tp);
+                }
+            }
+            _ => {
+                self.load(x0);
+                self.propagate(r, tau, None);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::expm::expm;
+    use crate::surface::Surface;
+    use crate::system::{intervals, AffineSystem};
+
+    /// SplitMix64 in `[-1, 1)`.
+    struct Rng(u64);
+
+    impl Rng {
+        fn unit(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+    }
+
+    /// A random system whose norm (`~scale`) far exceeds its slowest rates, like the
+    /// aeroelastic models: several dyadic levels and Taylor terms are exercised.
+    fn random_system(n: usize, scale: f64, seed: u64) -> AffineSystem {
+        let mut rng = Rng(seed);
+        let a = Mat::from_fn(n, n, |i, j| {
+            scale * rng.unit() / n as f64 - if i == j { 0.6 * scale } else { 0.0 }
+        });
+        let b = (0..n).map(|_| rng.unit()).collect();
+        AffineSystem::new(vec![(a, b)], vec![], intervals()).unwrap()
+    }
+
+    /// `e^{M τ} [x; 1]` from a fresh `expm` (no cache, no Taylor series).
+    fn reference(ex: &ExactAffine<'_, AffineSystem>, x: &[f64], tau: f64) -> Vec<f64> {
+        let m = ex.augmented(0);
+        let e = expm(Mat::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] * tau).as_ref()).unwrap();
+        let n = x.len();
+        (0..n)
+            .map(|i| (0..n).map(|j| e[(i, j)] * x[j]).sum::<f64>() + e[(i, n)])
+            .collect()
+    }
+
+    fn max_rel(got: &[f64], want: &[f64]) -> f64 {
+        let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        got.iter()
+            .zip(want)
+            .fold(0.0f64, |m, (g, w)| m.max((g - w).abs()))
+            / scale
+    }
+
+    /// `A x` by [`MatVec`] under `simd`, checked against the plain sum for many sizes.
+    fn check_mat_vec<S: Simd>(simd: S, label: &str) {
+        // Sizes cover one to nine vectors per column (every row-block split) and sizes that
+        // are not a multiple of the padding.
+        let mut rng = Rng(7);
+        for size in [1, 2, 3, 4, 5, 7, 8, 9, 16, 28, 31, 33, 37, 41, 64, 70] {
+            let m = Mat::from_fn(size, size, |_, _| rng.unit());
+            let d = Dense::new(m.as_ref());
+            assert_eq!(d.ld % ROW_PAD, 0);
+            // Entries past the column count must not be read.
+            let mut x = vec![f64::NAN; d.ld];
+            for v in x.iter_mut().take(size) {
+                *v = rng.unit();
+            }
+            let mut y = vec![f64::NAN; d.ld];
+            MatVec {
+                a: &d,
+                x: &x,
+                y: &mut y,
+            }
+            .with_simd(simd);
+            for i in 0..size {
+                let want: f64 = (0..size).map(|j| m[(i, j)] * x[j]).sum();
+                let tol =
+                    4.0 * f64::EPSILON * (0..size).map(|j| (m[(i, j)] * x[j]).abs()).sum::<f64>();
+                assert!(
+                    (y[i] - want).abs() <= tol,
+                    "{label}, size {size}, row {i}: {} vs {want}",
+                    y[i]
+                );
+            }
+            assert!(
+                y[size..].iter().all(|v| *v == 0.0),
+                "{label} {size}: padding"
+            );
+        }
+    }
+
+    #[test]
+    fn simd_mat_vec_matches_the_plain_product_for_all_block_shapes() {
+        use faer::traits::pulp::{Scalar, Scalar512b};
+        struct Dispatched;
+        impl WithSimd for Dispatched {
+            type Output = ();
+            fn with_simd<S: Simd>(self, simd: S) {
+                check_mat_vec(simd, "dispatched");
+            }
+        }
+        Arch::new().dispatch(Dispatched);
+        // The fallback without SIMD, and 8-lane vectors wider than the padding (the AVX-512
+        // layout: the rows past the last whole vector take the scalar tail).
+        check_mat_vec(Scalar, "scalar");
+        check_mat_vec(Scalar512b, "8 lanes");
+    }
+
+    #[test]
+    fn taylor_series_is_the_same_for_every_simd_width() {
+        use faer::traits::pulp::{Scalar, Scalar512b};
+        let n = 6;
+        let sys = random_system(n, 1000.0, 5);
+        let mut ex = ExactAffine::new(&sys).unwrap();
+        ex.prepare(0.01).unwrap();
+        let x: Vec<f64> = (0..n).map(|i| 0.3 + (i as f64).cos()).collect();
+        let delta = 0.2 / ex.aug_norm;
+        let want = reference(&ex, &x, delta);
+        let ld = ex.cache[0].aug.ld;
+        let run = |f: &dyn Fn(TaylorOp<'_>)| {
+            let mut z = vec![0.0; ld];
+            z[..n].copy_from_slice(&x);
+            z[n] = 1.0;
+            let (mut term, mut next) = (vec![0.0; ld], vec![0.0; ld]);
+            f(TaylorOp {
+                aug: &ex.cache[0].aug,
+                delta,
+                z: &mut z,
+                term: &mut term,
+                next: &mut next,
+            });
+            z
+        };
+        let arch = ex.arch;
+        for (label, z) in [
+            ("dispatched", run(&|op| arch.dispatch(op))),
+            ("scalar", run(&|op| op.with_simd(Scalar))),
+            ("8 lanes", run(&|op| op.with_simd(Scalar512b))),
+        ] {
+            let err = max_rel(&z[..n], &want);
+            assert!(err < 1e-14, "{label}: {err:e}");
+            assert_eq!(z[n], 1.0, "{label}");
+        }
+    }
+
+    #[test]
+    fn propagation_matches_a_fresh_exponential_at_any_offset() {
+        // ‖M‖₁ Δt ≈ 30: eight dyadic levels; offsets on and between the dyadic grid, and full
+        // steps off by round-off (the first-order correction, with and without the start rate).
+        let n = 9;
+        let sys = random_system(n, 1000.0, 3);
+        let mut ex = ExactAffine::new(&sys).unwrap();
+        let dt = 0.03;
+        ex.prepare(dt).unwrap();
+        assert!(ex.levels >= 6, "levels {}", ex.levels);
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+        let mut fx = vec![0.0; n];
+        ex.rate(0, 0.0, &x, &mut fx);
+        let mut out = vec![0.0; n];
+        for tau in [
+            0.0,
+            1e-9,
+            dt / 1024.0,
+            dt / 3.0,
+            0.5 * dt,
+            0.7 * dt,
+            dt * (1.0 - 1e-7),
+            dt * (1.0 - 1e-12),
+            dt,
+            dt * (1.0 + 1e-12),
+        ] {
+            let want = reference(&ex, &x, tau);
+            ex.advance(0, 0.0, &x, &fx, tau, &mut out);
+            let e1 = max_rel(&out, &want);
+            ex.load(&x);
+            ex.propagate(0, tau, None);
+            let e2 = max_rel(&ex.z[..n], &want);
+            assert!(e1 < 1e-13 && e2 < 1e-13, "τ = {tau:e}: {e1:e}, {e2:e}");
+        }
+        // The rate is A x + b.
+        let a = sys.matrix(0);
+        for i in 0..n {
+            let want: f64 = (0..n).map(|j| a[(i, j)] * x[j]).sum::<f64>() + sys.offset(0)[i];
+            assert!((fx[i] - want).abs() < 1e-12 * want.abs().max(1.0));
+        }
+    }
+
+    #[test]
+    fn landing_on_an_oblique_surface_finds_the_root_of_the_exact_solution() {
+        // ṡ from the precomputed Mᵀw: the landed τ must be the root of w·x(τ) − c for the
+        // exact solution, found here independently by bisection on fresh exponentials.
+        let n = 5;
+        let sys = random_system(n, 200.0, 11);
+        let mut ex = ExactAffine::new(&sys).unwrap();
+        let dt = 0.02;
+        ex.prepare(dt).unwrap();
+        let x0: Vec<f64> = (0..n).map(|i| 1.0 + 0.3 * i as f64).collect();
+        let w: Vec<f64> = (0..n).map(|i| 1.0 - 0.4 * i as f64).collect();
+        let s_of = |x: &[f64], c: f64| w.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - c;
+        // Put the surface at the value s takes at 0.37 Δt, so the bracket is [0, Δt].
+        let c = s_of(&reference(&ex, &x0, 0.37 * dt), 0.0);
+        let surf = Surface::linear(w.clone(), c).unwrap();
+        let mut f0 = vec![0.0; n];
+        ex.rate(0, 0.0, &x0, &mut f0);
+        let x_end = reference(&ex, &x0, dt);
+        let mut f_end = vec![0.0; n];
+        ex.rate(0, dt, &x_end, &mut f_end);
+        let (s_lo, s_hi) = (surf.value(&x0), surf.value(&x_end));
+        assert!(s_lo * s_hi < 0.0, "no sign change: {s_lo} {s_hi}");
+        let p = LandingProblem {
+            region: 0,
+            t0: 0.0,
+            x0: &x0,
+            f0: &f0,
+            surface: &surf,
+            lo: 0.0,
+            hi: dt,
+            x_lo: &x0,
+            f_lo: &f0,
+            s_hi,
+            d_hi: surf.rate(&f_end),
+        };
+        let mut out = vec![0.0; n];
+        let landed = ex.land(&p, &mut out);
+        let (mut a, mut b) = (0.0, dt);
+        for _ in 0..80 {
+            let m = 0.5 * (a + b);
+            if (s_of(&reference(&ex, &x0, m), c) < 0.0) == (s_lo < 0.0) {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        assert!((landed.tau - a).abs() < 1e-14, "τ {} vs {a}", landed.tau);
+        assert!(max_rel(&out, &reference(&ex, &x0, landed.tau)) < 1e-13);
+        assert!(surf.value(&out).abs() < 1e-14 * c.abs().max(1.0));
     }
 }

@@ -69,22 +69,65 @@ pub fn norm1(a: MatRef<'_, f64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// `Σ_i coef_i M_i` for matrices of equal size (`None` = identity).
+/// `Σ_i coef_i M_i` for matrices of equal size (`None` = identity), term by term in order.
+/// By columns rather than `Mat::from_fn` with a closure per entry: the exact propagator's
+/// setup calls this dozens of times, and the closure form was 5 % of an A1 run.
 fn combine(n: usize, terms: &[(f64, Option<&Mat<f64>>)]) -> Mat<f64> {
-    Mat::from_fn(n, n, |i, j| {
-        terms
-            .iter()
-            .map(|(c, m)| match m {
-                Some(m) => c * m[(i, j)],
-                None if i == j => *c,
-                None => 0.0,
-            })
-            .sum()
-    })
+    let mut out = Mat::<f64>::zeros(n, n);
+    for &(c, m) in terms {
+        match m {
+            Some(m) => {
+                for j in 0..n {
+                    let src = m.col_as_slice(j);
+                    for (o, v) in out.col_as_slice_mut(j).iter_mut().zip(src) {
+                        *o += c * v;
+                    }
+                }
+            }
+            None => {
+                for i in 0..n {
+                    out[(i, i)] += c;
+                }
+            }
+        }
+    }
+    out
 }
 
 /// `e^A` of a square, finite matrix `A` (Higham 2005, Algorithm 2.3).
 pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>, HenonError> {
+    let mut chain = expm_chain(a)?;
+    chain.truncate(1);
+    Ok(chain.pop().unwrap_or_else(|| Mat::zeros(0, 0)))
+}
+
+/// `e^{A/2^m}` for `m = 0..=levels`, each equal bit for bit to `expm(A/2^m)`.
+///
+/// Why: the exact propagator caches all these halvings, and separate calls repeat the same
+/// work. For `‖A/2^m‖₁ > θ₁₃`, Algorithm 2.3 applied to `A/2^m` scales by `2^-(s−m)` to the
+/// same Padé argument `A/2^s` (powers of two scale exactly), so those levels are the
+/// intermediate squarings of `expm(A)`; only the levels past `s` (small norms, low degrees)
+/// need their own call. A1 (28×28, 11 levels, five shared): about half the setup time.
+pub(crate) fn expm_halvings(
+    a: MatRef<'_, f64>,
+    levels: usize,
+) -> Result<Vec<Mat<f64>>, HenonError> {
+    let mut chain = expm_chain(a)?;
+    // `chain[s]` is the unsquared Padé value, which a separate call may evaluate at a lower
+    // degree: recompute it too.
+    let shared = chain.len().saturating_sub(1).min(levels + 1);
+    chain.truncate(shared);
+    for m in shared..=levels {
+        let scale = 2f64.powi(-(m as i32));
+        let am = Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] * scale);
+        chain.push(expm(am.as_ref())?);
+    }
+    Ok(chain)
+}
+
+/// `[e^A, e^{A/2}, …, e^{A/2^s}]` of Algorithm 2.3 (`s` = number of squarings; one element
+/// when `A` needs no scaling).
+fn expm_chain(a: MatRef<'_, f64>) -> Result<Vec<Mat<f64>>, HenonError> {
     let n = a.nrows();
     if a.ncols() != n {
         return Err(HenonError::DimensionMismatch {
@@ -95,7 +138,7 @@ pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>, HenonError> {
     }
     check_matrix_finite("expm argument", a)?;
     if n == 0 {
-        return Ok(Mat::zeros(0, 0));
+        return Ok(vec![Mat::zeros(0, 0)]);
     }
     let norm = norm1(a);
     let a = a.to_owned();
@@ -117,7 +160,7 @@ pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>, HenonError> {
             }
             let u = &a * combine(n, &u_terms);
             let v = combine(n, &v_terms);
-            return solve_pade(&u, &v, norm);
+            return Ok(vec![solve_pade(&u, &v, norm)?]);
         }
     }
     // [13/13] after scaling so that ‖A/2^s‖₁ ≤ θ_13.
@@ -161,14 +204,19 @@ pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>, HenonError> {
         ],
     );
     let v = &a6 * &inner_v + &tail_v;
-    let mut r = solve_pade(&u, &v, norm)?;
+    let mut chain = vec![solve_pade(&u, &v, norm)?];
     for _ in 0..s {
-        r = &r * &r;
+        let r = chain
+            .last()
+            .map(|r| r * r)
+            .unwrap_or_else(|| Mat::zeros(n, n));
+        if r.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
+            return Err(HenonError::ExpmNotFinite { norm });
+        }
+        chain.push(r);
     }
-    if r.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
-        return Err(HenonError::ExpmNotFinite { norm });
-    }
-    Ok(r)
+    chain.reverse();
+    Ok(chain)
 }
 
 fn solve_pade(u: &Mat<f64>, v: &Mat<f64>, norm: f64) -> Result<Mat<f64>, HenonError> {
@@ -262,6 +310,29 @@ mod tests {
         assert!((e[(0, 0)] - 1.0).abs() < 1e-15 && (e[(1, 1)] - 1.0).abs() < 1e-15);
         assert!((e[(0, 1)] - 6.0).abs() < 6.0 * 1e-15);
         assert_eq!(e[(1, 0)], 0.0);
+    }
+
+    #[test]
+    fn halvings_equal_separate_calls_bit_for_bit() {
+        // Several squarings: shared levels, the recomputed Padé level and separate
+        // small-norm levels.
+        let a = Mat::from_fn(6, 6, |i, j| {
+            ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == j { -20.0 } else { 0.0 }
+        });
+        assert!(norm1(a.as_ref()) > 4.0 * THETA[4].1);
+        let levels = 9;
+        let all = expm_halvings(a.as_ref(), levels).unwrap();
+        assert_eq!(all.len(), levels + 1);
+        for (m, e) in all.iter().enumerate() {
+            let scale = 2f64.powi(-(m as i32));
+            let am = Mat::from_fn(6, 6, |i, j| a[(i, j)] * scale);
+            let want = expm(am.as_ref()).unwrap();
+            for j in 0..6 {
+                for i in 0..6 {
+                    assert_eq!(e[(i, j)].to_bits(), want[(i, j)].to_bits(), "level {m}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -8,23 +8,12 @@
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, Freeplay, Friction, Nonlinearities};
 
-use super::{Output, ReproError};
+use super::{record, Output, ReproError};
 use crate::plot::line_plot_svg;
-use crate::report::Record;
 use crate::sweep::{sweep, Case, Classification, Parameter, Point, RunSettings};
 
 fn sweep_err(e: crate::sweep::SweepError) -> ReproError {
     ReproError::Integration(e.to_string())
-}
-
-fn record(
-    id: &str,
-    source: &str,
-    thesis: Option<f64>,
-    ours: f64,
-    unit: &str,
-) -> Result<Record, ReproError> {
-    Ok(Record::new(id, source, thesis, ours, unit)?)
 }
 
 fn svg(

@@ -55,7 +55,7 @@ use henon::{
     StopReason, Surface, SurfaceHandling, Switching,
 };
 
-use super::{Output, ReproError};
+use super::{record, Output, ReproError};
 use crate::plot::line_plot_svg;
 use crate::report::Record;
 
@@ -558,16 +558,6 @@ fn friction_models(model: &AeroelasticModel, records: &mut Vec<Record>) -> Resul
         )?);
     }
     Ok(())
-}
-
-fn record(
-    id: &str,
-    source: &str,
-    thesis: Option<f64>,
-    ours: f64,
-    unit: &str,
-) -> Result<Record, ReproError> {
-    Ok(Record::new(id, source, thesis, ours, unit)?)
 }
 
 fn missing(id: &str, why: impl Into<String>) -> ReproError {

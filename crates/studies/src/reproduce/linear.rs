@@ -8,7 +8,7 @@
 use aeromodel::{AeroConfig, Preset, RfaSettings, TypicalSection};
 use dynsys::{AeroelasticModel, Crossing, Direction, FlutterAnalysis, SweepSettings};
 
-use super::{Output, ReproError};
+use super::{record, Output, ReproError};
 use crate::plot::{vgf_svg_grid, VgfFigure, VgfMarker, VgfPoint, VgfSeries};
 use crate::report::Record;
 
@@ -26,16 +26,6 @@ fn model(preset: Preset, aero: &AeroConfig) -> Result<AeroelasticModel, ReproErr
 fn sweep(v_min: f64, v_max: f64) -> SweepSettings {
     let n = ((v_max - v_min) / SPEED_STEP).round() as usize + 1;
     SweepSettings::new(v_min, v_max, n)
-}
-
-fn record(
-    id: &str,
-    source: &str,
-    thesis: Option<f64>,
-    ours: f64,
-    unit: &str,
-) -> Result<Record, ReproError> {
-    Ok(Record::new(id, source, thesis, ours, unit)?)
 }
 
 fn flutter<'a>(id: &str, fa: &'a FlutterAnalysis) -> Result<&'a Crossing, ReproError> {

@@ -6,6 +6,7 @@
 
 pub mod ch3;
 pub mod ch4;
+pub mod ch4_time;
 pub mod ch5;
 pub mod integration;
 pub mod linear;
@@ -54,6 +55,17 @@ pub enum ReproError {
     /// Unknown target name.
     #[error("unknown reproduction target {0:?}: allowed {ALL_TARGETS:?}")]
     UnknownTarget(String),
+}
+
+/// A record, with [`ReportError`] (non-finite value) mapped into [`ReproError`].
+pub(crate) fn record(
+    id: &str,
+    source: &str,
+    thesis: Option<f64>,
+    ours: f64,
+    unit: &str,
+) -> Result<Record, ReproError> {
+    Ok(Record::new(id, source, thesis, ours, unit)?)
 }
 
 /// Every target, in the order `all` runs them.

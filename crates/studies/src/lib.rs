@@ -1,6 +1,7 @@
 //! Scenario drivers and thesis reproductions (thesis chapters 2–5).
 
 pub mod plot;
+pub mod poincare;
 pub mod report;
 pub mod reproduce;
 pub mod spectrum;

@@ -7,14 +7,38 @@
 //! 13.05 m/s). Runs use the exact propagator (the thesis used RK + Hénon; the exact solution
 //! removes the step size from the comparison). "Simple LCO" means two inversion points per
 //! period on every observed hinge (§5.3).
+//!
+//! Beyond the sweeps (all with [`crate::poincare`], exact event states):
+//! - **Fig. 40** (§5.3.1): scenario *ii*, Poincaré sections α̇ = 0 with α > 0 (α̇ crossing 0
+//!   downwards, i.e. α at a maximum, and only α > 0 kept) at 4 grid speeds spread over
+//!   (V_F2^γ, V_F3^γ) = (5.56, 13.74) m/s, each from the initial condition the increasing
+//!   sweep used there, 300 s, last 200 s. Records `A3.ch5.fig40.V{v}.n_distinct_points`.
+//! - **Fig. 41** (§5.3.1): scenario *iii* with δ^β = 0.2°, δ^γ = R δ^β, R ∈ {0.25, 2, 4}, at 5
+//!   speeds in the same window, 300 s, last 200 s, initial conditions following the
+//!   decreasing direction. The caption's section "β̇ = δ^β and β̇ > 0" is read as
+//!   **β = δ^β crossed with β̇ > 0** (a rate cannot equal a gap; the freeplay boundary crossed
+//!   outwards is the natural section). Records `A3.ch5.fig41.R{R}.V{v}.n_distinct_points`:
+//!   section points clustered on (h, α, β, γ) to 1e-6 rad (an LCO gives 1 or a few,
+//!   quasi-periodic or chaotic motion many).
+//! - **Fig. 43, 45** (§5.3.2): scenario *ii* from each structural mode of the nominal A(V)
+//!   at every 4th grid speed and every grid speed in 21–26 % V_F, 200 s per run, in
+//!   parallel; distinct LCOs per speed (`A3.ch5.ii.modal_ic.n_distinct_lcos.V{v}`), and
+//!   whether an LCO on neither sweep branch exists in 21–26 % V_F
+//!   (`A3.ch5.ii.modal_ic.extra_lco_found_21_26`, thesis: yes).
 
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, Freeplay, Nonlinearities, SweepSettings};
 
 use super::{Output, ReproError};
 use crate::plot::scatter_svg;
+use crate::poincare::{
+    distinct_points, phase_portrait, project, run_section, Section, SectionEnd, SectionPoint,
+    SectionRun, SectionSettings,
+};
 use crate::report::Record;
-use crate::sweep::{sweep_both, Case, Classification, Parameter, Point, RunSettings};
+use crate::sweep::{
+    independent_runs, sweep_both, Case, Classification, Parameter, Point, RunSettings,
+};
 
 fn record(
     id: &str,
@@ -389,5 +413,669 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         out.files
             .push((format!("figures/ch5_fig44_{name}.svg"), svg.into_bytes()));
     }
+
+    let ctx = Ctx {
+        model: &model,
+        speeds: &speeds,
+        vf,
+        x_g: &scenarios[1].x0,
+    };
+    let (_, up2, down2) = &results[1];
+    progress("Fig. 40: scenario ii Poincaré sections (300 s, last 200 s)");
+    fig40(&ctx, up2, &mut out)?;
+    progress("Fig. 41: scenario iii Poincaré sections for R = 0.25, 2, 4 (300 s, last 200 s)");
+    fig41(&ctx, &mut out)?;
+    progress("§5.3.2: scenario ii from modal initial conditions (parallel)");
+    modal_ic(&ctx, up2, down2, &s, &mut out)?;
     Ok(out)
+}
+
+/// `V_F2^γ` of the inner-of-tab sub-linear system with our RFA grid (k ∈ [0, 2]; Table 5
+/// prints 5.47 m/s, shared/SPEC-NOTES.md explains the difference; the `linear` target
+/// computes it).
+const V_F2_GAMMA: f64 = 5.56;
+/// `V_F3^γ` of the inner-of-tab sub-linear system (Table 5: 13.73 m/s; ours 13.74 m/s).
+const V_F3_GAMMA: f64 = 13.74;
+/// Distinct section points / LCOs are told apart at this distance [rad] (or [m] for h).
+const DISTINCT_TOL: f64 = 1e-6;
+
+/// What the §5.3.1–5.3.2 studies share.
+struct Ctx<'a> {
+    model: &'a AeroelasticModel,
+    /// The sweep grid.
+    speeds: &'a [f64],
+    vf: f64,
+    /// `γ⁰ = 0.5°`, the other states zero.
+    x_g: &'a [f64],
+}
+
+impl Ctx<'_> {
+    fn pct(&self, v: f64) -> f64 {
+        100.0 * v / self.vf
+    }
+
+    /// Index of the grid speed nearest to `v`.
+    fn nearest(&self, v: f64) -> usize {
+        (0..self.speeds.len())
+            .min_by(|&a, &b| {
+                (self.speeds[a] - v)
+                    .abs()
+                    .total_cmp(&(self.speeds[b] - v).abs())
+            })
+            .unwrap_or(0)
+    }
+
+    /// `n` grid speeds spread evenly inside `(V_F2^γ, V_F3^γ)` (midpoints of `n` equal parts,
+    /// snapped to the grid), ascending.
+    fn window(&self, n: usize) -> Vec<usize> {
+        let w = V_F3_GAMMA - V_F2_GAMMA;
+        let mut idx: Vec<usize> = (0..n)
+            .map(|j| self.nearest(V_F2_GAMMA + w * (j as f64 + 0.5) / n as f64))
+            .collect();
+        idx.dedup();
+        idx
+    }
+
+    fn index(&self, l: usize) -> Result<usize, ReproError> {
+        self.model
+            .displacement_index(l)
+            .ok_or_else(|| ReproError::Integration(format!("DOF {l} is not a state")))
+    }
+
+    fn rate(&self, l: usize) -> Result<usize, ReproError> {
+        self.model
+            .velocity_index(l)
+            .ok_or_else(|| ReproError::Integration(format!("DOF {l} is not a state")))
+    }
+
+    /// The displacement states `(h, α, β, γ)`: section points are clustered on these.
+    fn displacements(&self) -> Result<Vec<usize>, ReproError> {
+        (0..4).map(|l| self.index(l)).collect()
+    }
+
+    fn case(&self, freeplays: Vec<Freeplay>, observe: Vec<usize>, speed: f64) -> Case {
+        Case {
+            model: self.model.clone(),
+            speed,
+            nonlinearities: Nonlinearities {
+                freeplays,
+                ..Default::default()
+            },
+            observe,
+        }
+    }
+}
+
+fn section_settings() -> SectionSettings {
+    // §5.3.1: "a time equal to 300 s … the last 200 s of data".
+    SectionSettings {
+        t_end: 300.0,
+        t_from: 100.0,
+        ..Default::default()
+    }
+}
+
+fn plot_err(name: &str) -> impl FnOnce(crate::plot::PlotError) -> ReproError + '_ {
+    move |source| ReproError::Plot {
+        name: name.to_string(),
+        source,
+    }
+}
+
+/// Fig. 40: scenario *ii*, Poincaré sections α̇ = 0 with α > 0 (α at a maximum: α̇ crosses 0
+/// downwards) at 4 speeds between V_F2^γ and V_F3^γ, each started from the initial condition
+/// the increasing sweep used at that speed (the previous speed's final state), 300 s, last
+/// 200 s. Plotted on (γ, γ̇), the freeplay hinge (the thesis' axes are not in its text).
+fn fig40(ctx: &Ctx, up2: &[Point], out: &mut Output) -> Result<(), ReproError> {
+    use rayon::prelude::*;
+    let deg = |d: f64| d.to_radians();
+    let (ka, kg, vg) = (ctx.index(1)?, ctx.index(3)?, ctx.rate(3)?);
+    let section = Section {
+        surface: henon::Surface::coordinate(ctx.rate(1)?, 0.0)
+            .map_err(|e| ReproError::Integration(e.to_string()))?,
+        direction: henon::Direction::Decreasing,
+    };
+    let idx = ctx.window(4);
+    let runs: Vec<(usize, SectionRun)> = idx
+        .par_iter()
+        .map(|&i| {
+            let x0 = if i == 0 {
+                ctx.x_g.to_vec()
+            } else {
+                up2[i - 1].x_end.clone()
+            };
+            let case = ctx.case(
+                vec![Freeplay::symmetric(3, deg(0.4))],
+                vec![3],
+                ctx.speeds[i],
+            );
+            run_section(&case, &x0, &section, &section_settings()).map(|r| (i, r))
+        })
+        .collect::<Result<_, _>>()
+        .map_err(sweep_err)?;
+    let disp = ctx.displacements()?;
+    let mut series = Vec::new();
+    let mut data =
+        String::from("speed_m_s,V_over_VF_pct,t_s,alpha_deg,gamma_deg,gamma_dot_deg_s\n");
+    for (i, run) in &runs {
+        let v = ctx.speeds[*i];
+        let pts: Vec<SectionPoint> = run
+            .points
+            .iter()
+            .filter(|p| p.x[ka] > 0.0)
+            .cloned()
+            .collect();
+        out.records.push(record(
+            &format!("A3.ch5.fig40.V{v:.2}.n_distinct_points"),
+            "§5.3.1 Fig. 40 (ours: section points clustered to 1e-6 rad; LCO = 1)",
+            None,
+            distinct_points(&pts, &disp, DISTINCT_TOL) as f64,
+            "-",
+        )?);
+        for p in &pts {
+            data.push_str(&format!(
+                "{v},{},{},{},{},{}\n",
+                ctx.pct(v),
+                p.t,
+                p.x[ka].to_degrees(),
+                p.x[kg].to_degrees(),
+                p.x[vg].to_degrees()
+            ));
+        }
+        series.push((
+            format!("V/V_F = {:.1} %", ctx.pct(v)),
+            project(&pts, kg, vg, 180.0 / std::f64::consts::PI),
+        ));
+    }
+    let title =
+        "Fig. 40: scenario ii, Poincaré sections (alpha' = 0, alpha > 0), increasing-sweep ICs";
+    let svg =
+        scatter_svg(title, "gamma [deg]", "gamma' [deg/s]", &series).map_err(plot_err(title))?;
+    out.files
+        .push(("figures/ch5_fig40_ii_poincare.svg".into(), svg.into_bytes()));
+    out.files
+        .push(("data/ch5_fig40_ii_poincare.csv".into(), data.into_bytes()));
+    Ok(())
+}
+
+/// Fig. 41: scenario *iii* with δ^β = 0.2° and δ^γ = R δ^β, R ∈ {0.25, 2, 4}, Poincaré sections
+/// at ~5 speeds between V_F2^γ and V_F3^γ, 300 s, last 200 s.
+///
+/// The thesis' caption reads "β̇ = δ^β and β̇ > 0"; a rate equal to a gap size is not
+/// dimensionally meaningful, so, as shared/SPEC-NOTES.md does for other typos, we read it as
+/// the CS freeplay boundary **β = δ^β crossed with β̇ > 0** (β increasing through δ^β).
+///
+/// Initial conditions follow the decreasing direction: each R's chain starts at the first grid
+/// speed above V_F3^γ from γ⁰ = 0.5° (a 300 s seed run, not plotted) and goes down through the
+/// window speeds, each from the previous run's final state. Plotted on (γ, γ̇).
+fn fig41(ctx: &Ctx, out: &mut Output) -> Result<(), ReproError> {
+    use rayon::prelude::*;
+    let d_beta = 0.2f64.to_radians();
+    let (kb, kg, vg) = (ctx.index(2)?, ctx.index(3)?, ctx.rate(3)?);
+    let section = Section {
+        surface: henon::Surface::coordinate(kb, d_beta)
+            .map_err(|e| ReproError::Integration(e.to_string()))?,
+        direction: henon::Direction::Increasing,
+    };
+    let mut chain: Vec<usize> = ctx.window(5);
+    let seed = ctx
+        .speeds
+        .iter()
+        .position(|&v| v > V_F3_GAMMA)
+        .unwrap_or(ctx.speeds.len() - 1);
+    chain.push(seed);
+    chain.reverse();
+    let ratios = [0.25, 2.0, 4.0];
+    let runs: Vec<Vec<(usize, SectionRun)>> = ratios
+        .par_iter()
+        .map(|&r| {
+            let case0 = ctx.case(
+                vec![
+                    Freeplay::symmetric(2, d_beta),
+                    Freeplay::symmetric(3, r * d_beta),
+                ],
+                vec![2, 3],
+                0.0,
+            );
+            let mut x = ctx.x_g.to_vec();
+            let mut res = Vec::new();
+            for &i in &chain {
+                let case = Case {
+                    speed: ctx.speeds[i],
+                    ..case0.clone()
+                };
+                let run = run_section(&case, &x, &section, &section_settings())?;
+                x = if run.end == SectionEnd::Diverged {
+                    ctx.x_g.to_vec()
+                } else {
+                    run.x_end.clone()
+                };
+                res.push((i, run));
+            }
+            Ok(res)
+        })
+        .collect::<Result<_, crate::sweep::SweepError>>()
+        .map_err(sweep_err)?;
+    let disp = ctx.displacements()?;
+    let mut data =
+        String::from("R,speed_m_s,V_over_VF_pct,t_s,beta_dot_deg_s,gamma_deg,gamma_dot_deg_s\n");
+    let vb = ctx.rate(2)?;
+    for (r, runs) in ratios.iter().zip(&runs) {
+        let mut series = Vec::new();
+        // The seed run (first of the chain) is not part of the figure.
+        for (i, run) in runs.iter().skip(1) {
+            let v = ctx.speeds[*i];
+            out.records.push(record(
+                &format!("A3.ch5.fig41.R{r}.V{v:.2}.n_distinct_points"),
+                "§5.3.1 Fig. 41 (ours: section beta = delta^beta, beta' > 0; points clustered to 1e-6 rad; LCO = 1 or a few)",
+                None,
+                distinct_points(&run.points, &disp, DISTINCT_TOL) as f64,
+                "-",
+            )?);
+            for p in &run.points {
+                data.push_str(&format!(
+                    "{r},{v},{},{},{},{},{}\n",
+                    ctx.pct(v),
+                    p.t,
+                    p.x[vb].to_degrees(),
+                    p.x[kg].to_degrees(),
+                    p.x[vg].to_degrees()
+                ));
+            }
+            series.push((
+                format!("V/V_F = {:.1} %", ctx.pct(v)),
+                project(&run.points, kg, vg, 180.0 / std::f64::consts::PI),
+            ));
+        }
+        let title = format!(
+            "Fig. 41: scenario iii, R = {r}, Poincaré sections (beta = delta^beta, beta' > 0), decreasing ICs"
+        );
+        let svg = scatter_svg(&title, "gamma [deg]", "gamma' [deg/s]", &series)
+            .map_err(plot_err(&title))?;
+        out.files.push((
+            format!("figures/ch5_fig41_iii_poincare_R{r}.svg"),
+            svg.into_bytes(),
+        ));
+    }
+    out.files
+        .push(("data/ch5_fig41_iii_poincare.csv".into(), data.into_bytes()));
+    Ok(())
+}
+
+/// Inversion points of every observed DOF, each sorted: an LCO's identity, independent of
+/// where its period starts.
+fn signature(p: &Point) -> Vec<Vec<f64>> {
+    p.extremes
+        .iter()
+        .map(|e| {
+            let mut e = e.clone();
+            e.sort_by(f64::total_cmp);
+            e
+        })
+        .collect()
+}
+
+/// The mirror image of an LCO (every extreme negated).
+fn mirror(sig: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    sig.iter()
+        .map(|e| {
+            let mut e: Vec<f64> = e.iter().map(|v| -v).collect();
+            e.sort_by(f64::total_cmp);
+            e
+        })
+        .collect()
+}
+
+fn same_signature(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| {
+            x.len() == y.len() && x.iter().zip(y).all(|(u, v)| (u - v).abs() < DISTINCT_TOL)
+        })
+}
+
+/// The initial states of §5.3.2: one per oscillatory mode (Im λ > 0) of the nominal `A(V)`,
+/// `x⁰ = Re(φ e^{-iθ})·(0.5°/|φ_γ|)` with θ the phase of the eigenvector's γ entry, i.e. the
+/// real modal motion whose hinge amplitude is γ = 0.5° (the thesis puts 1 on the mode's
+/// conjugate pair in modal coordinates, `x = φ + φ̄ = 2 Re φ`; only the scale differs). A mode
+/// with no γ motion (|φ_γ| < 1e-9 |φ|) is scaled on its largest displacement instead.
+fn modal_states(ctx: &Ctx, v: f64) -> Result<Vec<(f64, Vec<f64>)>, ReproError> {
+    let kg = ctx.index(3)?;
+    let disp = ctx.displacements()?;
+    let a = ctx.model.dynamic_matrix(v)?;
+    let modes = dynsys::oscillatory_modes(&a, v, 1e-8)?;
+    Ok(modes
+        .into_iter()
+        .map(|m| {
+            let pick = if m.vector[kg].norm() > 1e-9 {
+                kg
+            } else {
+                *disp
+                    .iter()
+                    .max_by(|&&i, &&j| m.vector[i].norm().total_cmp(&m.vector[j].norm()))
+                    .unwrap_or(&kg)
+            };
+            let z = m.vector[pick];
+            let rot = z.conj() / z.norm();
+            let scale = 0.5f64.to_radians() / z.norm();
+            (
+                m.freq_hz,
+                m.vector.iter().map(|c| (c * rot).re * scale).collect(),
+            )
+        })
+        .collect())
+}
+
+/// Run time of each modal-IC run [s]. Longer than the sweeps' 70 s: the LCO that neither
+/// sweep finds (12 Hz, γ ≈ 0.65–0.7°, 21–26 % V_F) converges to Eq. 15's ε_LCO = 1e-10 only
+/// after ~100 s; with 70 s every run there is classified quasi-periodic.
+const MODAL_T_MAX: f64 = 200.0;
+
+/// Whether the modal-IC LCO `lco` is the motion of sweep point `branch` (or its mirror image):
+/// same sorted inversion points to 1e-6 rad when the branch point is an LCO; when it is
+/// quasi-periodic (not converged within the sweep's 70 s), the same extreme γ values to
+/// 1e-4 rad and the same f₁ to 1 %.
+fn on_branch(branch: &Point, lco: &Point) -> bool {
+    let sg = signature(lco);
+    match branch.class {
+        Classification::Lco => {
+            let b = signature(branch);
+            same_signature(&b, &sg) || same_signature(&mirror(&b), &sg)
+        }
+        Classification::QuasiPeriodicOrChaotic => {
+            let range = |e: &[f64]| {
+                e.iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                        (a.min(v), b.max(v))
+                    })
+            };
+            let (Some(be), Some(le)) = (branch.extremes.first(), lco.extremes.first()) else {
+                return false;
+            };
+            let ((b0, b1), (l0, l1)) = (range(be), range(le));
+            let close = |a: f64, b: f64| (a - b).abs() < 1e-4;
+            (close(b0, l0) && close(b1, l1) || close(b0, -l1) && close(b1, -l0))
+                && (branch.f1_hz - lco.f1_hz).abs() < 0.01 * lco.f1_hz
+        }
+        _ => false,
+    }
+}
+
+/// §5.3.2, Fig. 43 and 45: scenario *ii* from modal initial conditions at every 4th grid speed
+/// and at every grid speed with 21 % ≤ V/V_F ≤ 26 % (where the thesis reports an LCO that
+/// neither sweep finds), [`MODAL_T_MAX`] per run, all runs in parallel
+/// ([`independent_runs`]).
+///
+/// Distinct LCOs: the runs classified LCO, told apart by their sorted inversion points
+/// (γ and β) to 1e-6 rad; an LCO and its mirror image are counted as two (the number of such
+/// mirror pairs is in the summary file). An LCO is *new* when it is on neither sweep branch
+/// at that speed nor on their mirror images ([`on_branch`]).
+fn modal_ic(
+    ctx: &Ctx,
+    up2: &[Point],
+    down2: &[Point],
+    s: &RunSettings,
+    out: &mut Output,
+) -> Result<(), ReproError> {
+    let deg = |d: f64| d.to_radians();
+    let band = |i: usize| (21.0..=26.0).contains(&ctx.pct(ctx.speeds[i]));
+    let idx: Vec<usize> = (0..ctx.speeds.len())
+        .filter(|&i| i % 4 == 0 || band(i))
+        .collect();
+    let mut jobs = Vec::new();
+    let mut meta = Vec::new();
+    for &i in &idx {
+        for (mode, (f, x0)) in modal_states(ctx, ctx.speeds[i])?.into_iter().enumerate() {
+            jobs.push((ctx.speeds[i], x0));
+            meta.push((i, mode, f));
+        }
+    }
+    // γ drives the detector, β is observed too (as in the scenario ii sweeps).
+    let fp = vec![Freeplay::symmetric(3, deg(0.4))];
+    let case = ctx.case(fp.clone(), vec![3, 2], ctx.speeds[0]);
+    let rs = RunSettings {
+        t_max: MODAL_T_MAX,
+        ..s.clone()
+    };
+    let pts = independent_runs(&case, Parameter::Airspeed, &jobs, &rs).map_err(sweep_err)?;
+    let mut data = String::from(
+        "speed_m_s,V_over_VF_pct,mode,mode_freq_hz,class,n_extremes_gamma,max_abs_gamma_deg,f1_hz,new_lco\n",
+    );
+    let mut summary =
+        String::from("speed_m_s,V_over_VF_pct,n_runs,n_distinct_lcos,n_mirror_pairs,n_new_lcos\n");
+    let mut new_lcos: Vec<(usize, &Point)> = Vec::new();
+    for &i in &idx {
+        let v = ctx.speeds[i];
+        let mut distinct: Vec<Vec<Vec<f64>>> = Vec::new();
+        let mut n_new = 0usize;
+        for (p, &(_, mode, f)) in pts.iter().zip(&meta).filter(|(_, m)| m.0 == i) {
+            let is_lco = p.class == Classification::Lco;
+            let new = is_lco && !on_branch(&up2[i], p) && !on_branch(&down2[i], p);
+            let sg = signature(p);
+            if is_lco && !distinct.iter().any(|d| same_signature(d, &sg)) {
+                distinct.push(sg);
+                if new {
+                    n_new += 1;
+                    new_lcos.push((i, p));
+                }
+            }
+            data.push_str(&format!(
+                "{v},{},{mode},{f},{:?},{},{},{},{}\n",
+                ctx.pct(v),
+                p.class,
+                p.extremes.first().map_or(0, |e| e.len()),
+                amplitude(p, 0).unwrap_or(f64::NAN),
+                p.f1_hz,
+                u8::from(new)
+            ));
+        }
+        let pairs = distinct
+            .iter()
+            .enumerate()
+            .filter(|(k, d)| {
+                distinct[k + 1..]
+                    .iter()
+                    .any(|e| same_signature(e, &mirror(d)))
+            })
+            .count();
+        summary.push_str(&format!(
+            "{v},{},{},{},{pairs},{n_new}\n",
+            ctx.pct(v),
+            meta.iter().filter(|m| m.0 == i).count(),
+            distinct.len()
+        ));
+        out.records.push(record(
+            &format!("A3.ch5.ii.modal_ic.n_distinct_lcos.V{v:.2}"),
+            "§5.3.2 (ours: LCOs from the modal ICs, 200 s runs, distinct to 1e-6 rad, mirror images counted separately)",
+            None,
+            distinct.len() as f64,
+            "-",
+        )?);
+    }
+    let extra_21_26 = new_lcos.iter().any(|&(i, _)| band(i));
+    out.records.push(record(
+        "A3.ch5.ii.modal_ic.extra_lco_found_21_26",
+        "§5.3.2 (\"a different LCO present in 21 % < V/V_F < 26 % not identified in any of those branches\"; 1 = found)",
+        Some(1.0),
+        f64::from(u8::from(extra_21_26)),
+        "-",
+    )?);
+    let mut speeds_new: Vec<usize> = new_lcos.iter().map(|&(i, _)| i).collect();
+    speeds_new.dedup();
+    out.records.push(record(
+        "A3.ch5.ii.modal_ic.n_speeds_with_new_lco",
+        "§5.3.2 (ours: modal-IC speeds with an LCO on neither sweep branch nor its mirror)",
+        None,
+        speeds_new.len() as f64,
+        "-",
+    )?);
+    if let Some(&(i, p)) = new_lcos.iter().find(|&&(i, _)| band(i)) {
+        out.records.push(record(
+            "A3.ch5.ii.modal_ic.extra_lco_21_26.V_over_VF",
+            "§5.3.2 (ours: lowest speed of the band with a new LCO)",
+            None,
+            ctx.pct(ctx.speeds[i]),
+            "%",
+        )?);
+        out.records.push(record(
+            "A3.ch5.ii.modal_ic.extra_lco_21_26.f1_hz",
+            "§5.3.2 (ours: its fundamental frequency)",
+            None,
+            p.f1_hz,
+            "Hz",
+        )?);
+        out.records.push(record(
+            "A3.ch5.ii.modal_ic.extra_lco_21_26.gamma_amp_deg",
+            "§5.3.2 (ours: its largest |gamma| inversion point)",
+            None,
+            amplitude(p, 0).unwrap_or(f64::NAN),
+            "deg",
+        )?);
+    }
+
+    let branch = |b: &[Point]| -> Vec<(f64, f64)> {
+        b.iter()
+            .filter(|p| !matches!(p.class, Classification::Divergent | Classification::Decay))
+            .flat_map(|p| {
+                p.extremes[0]
+                    .iter()
+                    .map(move |e| (ctx.pct(p.value), e.to_degrees()))
+            })
+            .collect()
+    };
+    let new_pts: Vec<(f64, f64)> = new_lcos
+        .iter()
+        .flat_map(|&(i, p)| {
+            p.extremes[0]
+                .iter()
+                .map(move |e| (ctx.pct(ctx.speeds[i]), e.to_degrees()))
+        })
+        .collect();
+    let title = "Fig. 43/45: scenario ii, gamma inversion points with new LCOs from modal ICs";
+    let svg = scatter_svg(
+        title,
+        "V/V_F [%]",
+        "gamma [deg]",
+        &[
+            ("increasing".into(), branch(up2)),
+            ("decreasing".into(), branch(down2)),
+            ("modal IC, new LCO".into(), new_pts),
+        ],
+    )
+    .map_err(plot_err(title))?;
+    out.files
+        .push(("figures/ch5_fig43_ii_modal_ic.svg".into(), svg.into_bytes()));
+
+    // Fig. 43a: phase portraits (γ, γ̇) at the band speed with a new LCO nearest 25 % V_F:
+    // both sweep branches and the new LCOs, 1 s from each run's final state.
+    let near25 = new_lcos
+        .iter()
+        .filter(|&&(i, _)| band(i))
+        .map(|&(i, _)| i)
+        .min_by(|&a, &b| {
+            (ctx.pct(ctx.speeds[a]) - 25.0)
+                .abs()
+                .total_cmp(&(ctx.pct(ctx.speeds[b]) - 25.0).abs())
+        });
+    if let Some(i) = near25 {
+        let v = ctx.speeds[i];
+        let (kg, vg) = (ctx.index(3)?, ctx.rate(3)?);
+        let section = Section {
+            surface: henon::Surface::coordinate(vg, 0.0)
+                .map_err(|e| ReproError::Integration(e.to_string()))?,
+            direction: henon::Direction::Both,
+        };
+        let ss = SectionSettings {
+            t_end: 1.0,
+            t_from: 0.0,
+            sample_dt: Some(1e-3),
+            ..Default::default()
+        };
+        let case = ctx.case(fp, vec![3, 2], v);
+        let mut curves = Vec::new();
+        let mut starts: Vec<(String, &Point)> = vec![
+            (format!("increasing ({:?})", up2[i].class), &up2[i]),
+            (format!("decreasing ({:?})", down2[i].class), &down2[i]),
+        ];
+        for (k, &(_, p)) in new_lcos.iter().filter(|&&(j, _)| j == i).enumerate() {
+            starts.push((format!("modal IC, new LCO {}", k + 1), p));
+        }
+        for (label, p) in starts {
+            let run = run_section(&case, &p.x_end, &section, &ss).map_err(sweep_err)?;
+            curves.push((
+                label,
+                phase_portrait(&run, kg, vg, 180.0 / std::f64::consts::PI),
+            ));
+        }
+        let title = format!(
+            "Fig. 43a: scenario ii, phase portraits at V/V_F = {:.1} %",
+            ctx.pct(v)
+        );
+        let svg = crate::plot::line_plot_svg(
+            &title,
+            "gamma [deg]",
+            "gamma' [deg/s]",
+            &curves,
+            false,
+            false,
+        )
+        .map_err(plot_err(&title))?;
+        out.files.push((
+            "figures/ch5_fig43a_ii_phase_portraits.svg".into(),
+            svg.into_bytes(),
+        ));
+    }
+    out.files
+        .push(("data/ch5_ii_modal_ic_runs.csv".into(), data.into_bytes()));
+    out.files.push((
+        "data/ch5_ii_modal_ic_summary.csv".into(),
+        summary.into_bytes(),
+    ));
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lco(extremes: Vec<f64>, class: Classification, f1_hz: f64) -> Point {
+        Point {
+            value: 6.0,
+            class,
+            extremes: vec![extremes, vec![0.1, -0.1]],
+            f1_hz,
+            harmonics: vec![],
+            mean: 0.0,
+            lco_frequency_hz: None,
+            t_stop: 0.0,
+            x_end: vec![],
+        }
+    }
+
+    /// LCO identity: order-free, mirror images distinct but recognised, QP branch points
+    /// matched by range and frequency.
+    #[test]
+    fn lcos_are_told_apart_and_mirrors_paired() {
+        let a = lco(vec![0.01, -0.008], Classification::Lco, 12.0);
+        let shifted = lco(vec![-0.008, 0.01 + 1e-8], Classification::Lco, 12.0);
+        let m = lco(vec![-0.01, 0.008], Classification::Lco, 12.0);
+        assert!(same_signature(&signature(&a), &signature(&shifted)));
+        assert!(!same_signature(&signature(&a), &signature(&m)));
+        assert!(same_signature(&mirror(&signature(&a)), &signature(&m)));
+        assert!(on_branch(&a, &m) && on_branch(&m, &a));
+        let other = lco(vec![0.012, -0.008], Classification::Lco, 12.0);
+        assert!(!on_branch(&a, &other));
+        let qp = lco(
+            vec![0.01, -0.007, 0.009, -0.008],
+            Classification::QuasiPeriodicOrChaotic,
+            12.05,
+        );
+        assert!(on_branch(&qp, &a));
+        let qp_slow = lco(
+            vec![0.01, -0.008],
+            Classification::QuasiPeriodicOrChaotic,
+            3.0,
+        );
+        assert!(!on_branch(&qp_slow, &a));
+        assert!(!on_branch(&lco(vec![], Classification::Decay, 0.0), &a));
+    }
 }

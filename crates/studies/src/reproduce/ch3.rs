@@ -10,6 +10,7 @@ use dynsys::{AeroelasticModel, Freeplay, Friction, Nonlinearities};
 
 use super::{record, Output, ReproError};
 use crate::plot::line_plot_svg;
+use crate::spectrum::{amplitude_spectrum, harmonics};
 use crate::sweep::{sweep, Case, Classification, Parameter, Point, RunSettings};
 
 fn sweep_err(e: crate::sweep::SweepError) -> ReproError {
@@ -62,6 +63,38 @@ fn csv(points: &[Point], param: &str) -> String {
         ));
     }
     s
+}
+
+/// β(t), β̇(t) [deg, deg/s] sampled every `sample_dt` over `[t_from, t_end]` from `x0`
+/// (exact propagator, Δt = 1e-3 s).
+fn history(
+    case: &Case,
+    x0: &[f64],
+    t_end: f64,
+    t_from: f64,
+    sample_dt: f64,
+) -> Result<Vec<(f64, f64, f64)>, ReproError> {
+    use henon::Integrator;
+    let m = &case.model;
+    let (k, kv) = match (m.displacement_index(2), m.velocity_index(2)) {
+        (Some(k), Some(v)) => (k, v),
+        _ => return Err(ReproError::Integration("beta is not a state".into())),
+    };
+    let sys = dynsys::AeroPiecewise::new(m, case.speed, &case.nonlinearities)?;
+    let dt = 1e-3;
+    let st = henon::Settings::new(dt, t_end)
+        .map_err(|e| ReproError::Integration(e.to_string()))?
+        .with_sampling((sample_dt / dt).round().max(1.0) as usize)
+        .with_event_recording(false);
+    let out = henon::ExactAffine::new(&sys)
+        .and_then(|mut ex| ex.integrate(0.0, x0, &st, &[]))
+        .map_err(|e| ReproError::Integration(e.to_string()))?;
+    Ok(out
+        .samples
+        .iter()
+        .filter(|s| s.t >= t_from)
+        .map(|s| (s.t, s.x[k].to_degrees(), s.x[kv].to_degrees()))
+        .collect())
 }
 
 /// Runs the target.
@@ -346,6 +379,95 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         "bool",
     )?);
 
+    // Fig. 9: LCO time histories for δ = 0.5°, 1°, 2° at 30 m/s.
+    progress("Fig. 9: LCO time histories, V = 30 m/s");
+    let mut s9 = Vec::new();
+    for d in [0.5, 1.0, 2.0] {
+        let c = case(Freeplay::symmetric(2, deg(d)), None, 30.0);
+        let h = history(&c, &x0, 40.0, 38.0, 1e-3)?;
+        s9.push((
+            format!("delta = {d} deg"),
+            h.iter().map(|&(t, b, _)| (t, b)).collect::<Vec<_>>(),
+        ));
+    }
+    // Fig. 15: time response, phase portrait and spectrum at 20 and 46 m/s per friction level.
+    progress("Fig. 15: responses, portraits and spectra at 20 and 46 m/s");
+    let mut s15 = Vec::new();
+    for v in [20.0, 46.0] {
+        let (mut resp, mut port, mut spec) = (Vec::new(), Vec::new(), Vec::new());
+        for &cf in &torques {
+            let c = case(
+                Freeplay::symmetric(2, deg(0.5)),
+                (cf > 0.0).then_some(cf),
+                v,
+            );
+            let h = history(&c, &x0, 120.0, 80.0, 1e-3)?;
+            let beta: Vec<f64> = h.iter().map(|p| p.1).collect();
+            let hm =
+                harmonics(&beta, 1e-3, 8).map_err(|e| ReproError::Integration(e.to_string()))?;
+            let label = format!("C = {cf:.2e}");
+            resp.push((
+                label.clone(),
+                h.iter()
+                    .filter(|p| p.0 >= 118.0)
+                    .map(|p| (p.0, p.1))
+                    .collect::<Vec<_>>(),
+            ));
+            port.push((
+                label.clone(),
+                h.iter()
+                    .filter(|p| p.0 >= 115.0)
+                    .map(|p| (p.1, p.2))
+                    .collect::<Vec<_>>(),
+            ));
+            let sp = amplitude_spectrum(&beta, 1e-3)
+                .map_err(|e| ReproError::Integration(e.to_string()))?;
+            if hm.f1_hz > 0.0 {
+                spec.push((
+                    label.clone(),
+                    sp.iter()
+                        .skip(1)
+                        .filter(|(f, _)| *f <= 8.0 * hm.f1_hz)
+                        .map(|(f, a)| (f / hm.f1_hz, *a))
+                        .collect::<Vec<_>>(),
+                ));
+                let ratio = |n: usize| hm.amplitudes[n - 1] / hm.amplitudes[0];
+                let vt = v as i64;
+                r.push(record(
+                    &format!("A1.ch3.fig15.V{vt}.C{cf:.2e}.f1_hz"),
+                    "Fig. 15 (ours)",
+                    None,
+                    hm.f1_hz,
+                    "Hz",
+                )?);
+                for n in 2..=6 {
+                    r.push(record(&format!("A1.ch3.fig15.V{vt}.C{cf:.2e}.U{n}_over_U1"), "Fig. 15 (thesis: at 46 m/s C = 5e-3 adds the 3rd harmonic, C = 3.75e-3 the 2nd, 5th, 6th)", None, ratio(n), "-")?);
+                }
+            }
+        }
+        s15.push((v, resp, port, spec));
+    }
+    // Fig. 16: LCO vs friction torque at 10, 20, 30, 40 m/s.
+    let cs: Vec<f64> = (0..=20).map(|i| 2.5e-4 * i as f64).collect();
+    let mut f16 = Vec::new();
+    for v in [10.0, 20.0, 30.0, 40.0] {
+        progress(&format!("Fig. 16: LCO vs C, V = {v} m/s"));
+        let c = case(Freeplay::symmetric(2, deg(0.5)), Some(0.0), v);
+        let pts = sweep(
+            &c,
+            Parameter::FrictionTorque { index: 0 },
+            &cs,
+            &x0,
+            &s,
+            &quiet,
+        )
+        .map_err(sweep_err)?;
+        out.files.push((
+            format!("data/ch3_fig16_V{}.csv", v as i64),
+            csv(&pts, "C_Nm_per_m").into_bytes(),
+        ));
+        f16.push((v, pts));
+    }
     progress("figures");
     let branch = |pts: &[Point], f: &dyn Fn(&Point) -> Option<f64>| -> Vec<(f64, f64)> {
         pts.iter()
@@ -482,6 +604,70 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         "V [m/s]",
         "xi_eq [-]",
         &s17,
+    )?;
+    svg(
+        &mut out,
+        "ch3_fig9_lco_time_histories.svg",
+        "Fig. 9: A1 LCO, V = 30 m/s",
+        "t [s]",
+        "beta [deg]",
+        &s9,
+    )?;
+    for (v, resp, port, spec) in &s15 {
+        let vt = *v as i64;
+        svg(
+            &mut out,
+            &format!("ch3_fig15_V{vt}_response.svg"),
+            &format!("Fig. 15: beta(t), V = {v} m/s"),
+            "t [s]",
+            "beta [deg]",
+            resp,
+        )?;
+        svg(
+            &mut out,
+            &format!("ch3_fig15_V{vt}_portrait.svg"),
+            &format!("Fig. 15: phase portrait, V = {v} m/s"),
+            "beta [deg]",
+            "beta_dot [deg/s]",
+            port,
+        )?;
+        svg(
+            &mut out,
+            &format!("ch3_fig15_V{vt}_spectrum.svg"),
+            &format!("Fig. 15: spectrum, V = {v} m/s"),
+            "f / f1 [-]",
+            "amplitude [deg]",
+            spec,
+        )?;
+    }
+    let s16a: Vec<_> = f16
+        .iter()
+        .map(|(v, pts)| {
+            (
+                format!("V = {v} m/s"),
+                branch(pts, &|p| inversion(p).map(|x| x.0)),
+            )
+        })
+        .collect();
+    let s16b: Vec<_> = f16
+        .iter()
+        .map(|(v, pts)| (format!("V = {v} m/s"), freq(pts)))
+        .collect();
+    svg(
+        &mut out,
+        "ch3_fig16_amplitude_vs_C.svg",
+        "Fig. 16 (left): beta_R vs friction torque",
+        "C [N m/m]",
+        "beta_R [deg]",
+        &s16a,
+    )?;
+    svg(
+        &mut out,
+        "ch3_fig16_frequency_vs_C.svg",
+        "Fig. 16 (right): fundamental frequency vs friction torque",
+        "C [N m/m]",
+        "f1 [Hz]",
+        &s16b,
     )?;
     Ok(out)
 }

@@ -543,6 +543,40 @@ mod tests {
         assert_eq!(p.class, Classification::Divergent);
     }
 
+    /// Known answer from the thesis (§5.3): with tab freeplay only (A3, δ^γ = 0.4°), between
+    /// V_F1^γ = 2.13 and V_F2^γ = 5.47 m/s the motion is quasi-periodic, not an LCO nor a decay.
+    #[test]
+    fn tab_freeplay_between_vf1_and_vf2_is_quasi_periodic() {
+        let m = AeroelasticModel::from_section(
+            &TypicalSection::new(Preset::A3.params()).unwrap(),
+            &AeroConfig::default(),
+        )
+        .unwrap();
+        let mut x = vec![0.0; m.n_states()];
+        x[m.displacement_index(3).unwrap()] = 0.5f64.to_radians();
+        let c = Case {
+            model: m,
+            speed: 3.3,
+            nonlinearities: Nonlinearities {
+                freeplays: vec![Freeplay::symmetric(3, 0.4f64.to_radians())],
+                ..Default::default()
+            },
+            observe: vec![3],
+        };
+        let p = run_point(
+            &c,
+            3.3,
+            &x,
+            &RunSettings {
+                t_max: 30.0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(p.class, Classification::QuasiPeriodicOrChaotic, "{p:?}");
+        assert!(p.extremes[0].len() > 50);
+    }
+
     /// Parallel independent runs equal the serial loop bit for bit.
     #[test]
     fn parallel_runs_equal_serial_runs() {

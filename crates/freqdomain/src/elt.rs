@@ -3,8 +3,9 @@
 //!
 //! For each `p = k̂/k` of a grid in `(0, 1)`, the hinge stiffness of DOF `l` is replaced by
 //! `p·k_l` ([`AeroelasticModel::with_hinge_stiffness`]) and the V-g-f analysis of that linear
-//! equivalent system (MAC-tracked sweep, every `g = 0` crossing refined in `V`,
-//! [`AeroelasticModel::flutter_analysis`]) gives every marginally stable condition
+//! equivalent system (MAC-tracked sweep [`dynsys::vgf_sweep`], every `g = 0` crossing refined
+//! in `V` — what [`AeroelasticModel::flutter_analysis`] does, with the faster Illinois
+//! refinement of `refine.rs`, same crossings to ~1e-8 m/s) gives every marginally stable condition
 //! `(V_{g=0}, f_{g=0})` (association I of Table 3). Each is a possible LCO of amplitude
 //! `U₁ = δ·Ū₁(p)` from the inverse of Eq. 16 (association II).
 //!
@@ -303,9 +304,12 @@ fn analyse_p(
     s: &EltSettings,
 ) -> Result<Vec<EltPoint>, FreqError> {
     let mp = model.with_hinge_stiffness(s.dof, p * k)?;
-    let fa = mp.flutter_analysis(&s.sweep, s.speed_tol)?;
+    // `mp.flutter_analysis` with the faster refinement of [`crate::refine`].
+    let system = |v: f64| mp.dynamic_matrix(v);
+    let sweep = vgf_sweep(system, &s.sweep)?;
+    let crossings = crate::refine::crossings(&system, &sweep, s.speed_tol)?;
     let u1 = amplitude_ratio(p)?;
-    fa.crossings
+    crossings
         .iter()
         .map(|c| {
             let st = crossing_stability(model, s.dof, k, p, c.speed, c.lambda, s.stability_step)?;

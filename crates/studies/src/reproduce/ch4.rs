@@ -13,18 +13,33 @@
 //! then 8 whole periods sampled 256 times per period; `U_n` by direct quadrature of the Fourier
 //! integrals ([`freqdomain::fourier`], no FFT).
 //!
+//! **Fig. 21 (A1) and Fig. 30 (A2), time-domain part**: a decreasing airspeed sweep
+//! ([`crate::sweep::sweep`], each point from the previous one's final state, exact propagator,
+//! Δt = 1e-3 s, up to 70 s per point, U₁…U₆ from the steady window; A1 57 → 2 m/s in 1 m/s
+//! steps, A2 18.5 → 2 m/s in 0.5 m/s steps) next to the ELT/DF branches and HB3 along them; at
+//! every time-domain LCO speed the ELT root of the same mode (nearest in frequency, within
+//! 10 %) is compared: `{A1.fig21, A2.fig30}.max_rel_diff_{U1,f}_df_vs_td`.
+//!
+//! **Fig. 35**: decreasing time-domain sweeps over 45, 40, …, 15 m/s with freeplay and
+//! friction `C ∈ {0, 1.25, 2.5, 3.75, 5}·10⁻³` N m/m on β, with the stick friction model
+//! ([`FrictionModel::Stick`]): the thesis' slip-only Eq. 2 chatters at a finite step
+//! (docs/theory/time-integration.md), so its time-domain reference is not reproducible as
+//! such. Against them the iterative ELT of the same C, interpolated in V along the branch of
+//! the time-domain LCO's mode: `A1.fig35.C{c}.V{v}.U1_deg.{td,elt}`.
+//!
 //! **A2 at 0.44 V_F** (Fig. 26–27): as shared/SPEC-NOTES.md explains, the thesis' k̂ = 0.097584
 //! Nm/rad/m is Eq. 16 at the first-harmonic amplitude of the time-domain LCO; we compute it the
 //! same way (`V = 0.44·V_F` with our V_F) and report the ELT root at that speed beside it.
 //!
 //! **HB3** ([`freqdomain::hb3`]): Newton (ε = 1e-10) with natural continuation in `p` on the
 //! branch continuing the classic DF. **Iterative ELT** ([`freqdomain::iterative_elt`]): A1 with
-//! `C = 1.25e-3` and `3.75e-3` N m/m (§4.3), `ΔV = 0.5` m/s, `ε = 1e-6` rad/s, 50 iterations.
+//! `C = 0` and the four torques of [`FRICTION`] (§4.3), `ΔV = 0.5` m/s, `ε = 1e-6` rad/s, 50
+//! iterations.
 
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{
-    AeroPiecewise, AeroelasticModel, Direction, FlutterAnalysis, Freeplay, Nonlinearities,
-    SweepSettings,
+    AeroPiecewise, AeroelasticModel, Direction, FlutterAnalysis, Freeplay, Friction, FrictionModel,
+    Nonlinearities, SweepSettings,
 };
 use freqdomain::fourier::harmonic_amplitude;
 use freqdomain::{
@@ -35,13 +50,25 @@ use henon::{ExactAffine, Integrator, LcoSettings, Observer, Settings, StopReason
 
 use super::linear::figure;
 use super::{Output, ReproError};
-use crate::plot::{line_plot_svg, vgf_svg_grid};
+use crate::plot::{line_plot_svg, scatter_svg, vgf_svg_grid};
 use crate::report::Record;
+use crate::sweep::{sweep as td_sweep, Case, Classification, Parameter, Point, RunSettings};
 
 /// Freeplay half gap of every case [deg] (§4.3).
 pub const DELTA_DEG: f64 = 0.5;
-/// Friction torques of the iterative ELT [N m/m] (§4.3, Fig. 33–35).
-pub const FRICTION: [f64; 2] = [1.25e-3, 3.75e-3];
+/// Friction torques of the iterative ELT [N m/m] (§4.3, Fig. 33–35: the thesis shows 1.25e-3
+/// and 3.75e-3; 2.5e-3 and 5e-3 are the other levels of its Fig. 14).
+pub const FRICTION: [f64; 4] = [1.25e-3, 2.5e-3, 3.75e-3, 5e-3];
+/// Speeds of the Fig. 35 time-domain runs with friction [m/s] (one decreasing sweep per C).
+pub const FIG35_SPEEDS: [f64; 7] = [45.0, 40.0, 35.0, 30.0, 25.0, 20.0, 15.0];
+/// A1 decreasing time-domain airspeed sweep of Fig. 21 [m/s]: 57, 56, …, 2.
+pub fn fig21_speeds() -> Vec<f64> {
+    (2..=57).rev().map(f64::from).collect()
+}
+/// A2 decreasing time-domain airspeed sweep of Fig. 30 [m/s]: 18.5, 18, …, 2.
+pub fn fig30_speeds() -> Vec<f64> {
+    (4..=37).rev().map(|i| 0.5 * f64::from(i)).collect()
+}
 /// Speeds of the A1 DF / time-domain comparison [m/s] (single-harmonic LCOs).
 pub const A1_TD_SPEEDS: [f64; 6] = [20.0, 25.0, 30.0, 35.0, 40.0, 44.0];
 /// Sweep step of every ELT sweep [m/s] (before refinement).
@@ -144,6 +171,379 @@ pub fn time_domain_lco(m: &AeroelasticModel, speed: f64) -> Result<Option<TdLco>
         extremes_per_period: r.extremes_per_period,
         max: r.max,
     }))
+}
+
+/// A decreasing time-domain airspeed sweep ([`crate::sweep::sweep`], each point from the last
+/// state of the previous one) of `m` with `δ = 0.5°` on β — and Coulomb friction `C` on β when
+/// given, with the stick model ([`FrictionModel::Stick`], see docs/theory/time-integration.md:
+/// the thesis' slip-only Eq. 2 chatters at a finite step) — from `β⁰ = 1°`, with
+/// [`RunSettings::default`] (exact propagator, Δt = 1e-3 s, up to 70 s per point, U₁…U₆ from
+/// the steady window).
+fn td_speed_sweep(
+    m: &AeroelasticModel,
+    speeds: &[f64],
+    torque: Option<f64>,
+) -> Result<Vec<Point>, ReproError> {
+    let k = m.displacement_index(2).ok_or_else(|| ReproError::Missing {
+        id: "beta".into(),
+        why: "beta is not a state".into(),
+    })?;
+    let mut x0 = vec![0.0; m.n_states()];
+    x0[k] = 1f64.to_radians();
+    let case = Case {
+        model: m.clone(),
+        speed: speeds.first().copied().unwrap_or(0.0),
+        nonlinearities: Nonlinearities {
+            freeplays: vec![Freeplay::symmetric(2, DELTA_DEG.to_radians())],
+            frictions: torque
+                .map(|c| vec![Friction { dof: 2, torque: c }])
+                .unwrap_or_default(),
+            friction_model: FrictionModel::Stick,
+        },
+        observe: vec![2],
+    };
+    td_sweep(
+        &case,
+        Parameter::Airspeed,
+        speeds,
+        &x0,
+        &RunSettings::default(),
+        &|_, _| {},
+    )
+    .map_err(|e| ReproError::Integration(e.to_string()))
+}
+
+/// Whether a sweep point carries a steady oscillation with harmonics (LCO or quasi-periodic).
+fn oscillates(p: &Point) -> bool {
+    matches!(
+        p.class,
+        Classification::Lco | Classification::QuasiPeriodicOrChaotic
+    ) && p.harmonics.first().is_some_and(|u| *u > 0.0)
+}
+
+/// Largest relative frequency difference for which a DF root is taken as the same mode as a
+/// time-domain LCO (the A1 modes are 3–5 Hz, 5.6 Hz and 13–15.4 Hz apart).
+const SAME_MODE_REL_F: f64 = 0.1;
+
+/// Fig. 21 (A1) / Fig. 30 (A2): a decreasing time-domain airspeed sweep next to the ELT/DF
+/// branches and HB3 along them. For every speed where the time domain finds an LCO, the ELT
+/// root at that speed of the same mode (nearest in frequency, within [`SAME_MODE_REL_F`]) gives
+/// the DF U₁ and f, and HB3 at the root's p the HB3 U₁, U₃; records
+/// `{tag}.{fig}.max_rel_diff_U1_df_vs_td` and `…_f_df_vs_td` over those speeds.
+fn td_vs_df_figure(
+    out: &mut Output,
+    tag: &str,
+    fig: &str,
+    m: &AeroelasticModel,
+    elt: &Elt,
+    speeds: &[f64],
+    delta: f64,
+) -> Result<(), ReproError> {
+    let pts = td_speed_sweep(m, speeds, None)?;
+    // DF root of the same mode at each LCO speed.
+    let mut rows = Vec::new();
+    for q in &pts {
+        if q.class != Classification::Lco {
+            rows.push((q, None));
+            continue;
+        }
+        let roots = roots_at_speed(m, 2, q.value, 1e-3, 0.995, 200, 1e-10).map_err(fq)?;
+        let r = nearest_root(&roots, q.f1_hz)
+            .filter(|r| (r.freq_hz - q.f1_hz).abs() < SAME_MODE_REL_F * q.f1_hz)
+            .cloned();
+        rows.push((q, r));
+    }
+    // HB3 along the ELT grid and at every root p (one continuation over the merged grid).
+    let mut grid: Vec<f64> = elt.settings.p_values.clone();
+    grid.extend(rows.iter().filter_map(|(_, r)| r.as_ref().map(|r| r.p)));
+    grid.sort_by(f64::total_cmp);
+    grid.dedup();
+    let hb = hb3::universal_curves(&grid, &NewtonSettings::default()).map_err(fq)?;
+    let hb_at = |p: f64| {
+        grid.binary_search_by(|g| g.total_cmp(&p))
+            .ok()
+            .map(|i| &hb[i])
+            .filter(|h| h.stop == hb3::NewtonStop::Converged)
+    };
+    let deg = |x: f64| x.to_degrees();
+    let mut csv = String::from(
+        "speed_m_s,td_class,td_u1_deg,td_u2_deg,td_u3_deg,td_f1_hz,df_u1_deg,df_f_hz,df_p,df_stable,df_others_stable,hb3_u1_deg,hb3_u3_deg\n",
+    );
+    let (mut du, mut df, mut v_du, mut n) = (0.0f64, 0.0f64, f64::NAN, 0usize);
+    for (q, r) in &rows {
+        let h = |i: usize| q.harmonics.get(i).copied().unwrap_or(f64::NAN);
+        let (ru, rf, rp, rs, ro, h1, h3) = match r {
+            Some(r) => {
+                let hh = hb_at(r.p);
+                (
+                    deg(delta * r.u1_over_delta),
+                    r.freq_hz,
+                    r.p,
+                    r.stable().to_string(),
+                    r.others_stable.to_string(),
+                    hh.map_or(f64::NAN, |h| deg(delta * h.u1)),
+                    hh.map_or(f64::NAN, |h| deg(delta * h.u3)),
+                )
+            }
+            None => (
+                f64::NAN,
+                f64::NAN,
+                f64::NAN,
+                String::new(),
+                String::new(),
+                f64::NAN,
+                f64::NAN,
+            ),
+        };
+        csv.push_str(&format!(
+            "{},{:?},{},{},{},{},{ru},{rf},{rp},{rs},{ro},{h1},{h3}\n",
+            q.value,
+            q.class,
+            deg(h(0)),
+            deg(h(1)),
+            deg(h(2)),
+            q.f1_hz
+        ));
+        if r.is_some() {
+            n += 1;
+            let e = ((ru - deg(h(0))) / deg(h(0))).abs();
+            if e > du {
+                du = e;
+                v_du = q.value;
+            }
+            df = df.max(((rf - q.f1_hz) / q.f1_hz).abs());
+        }
+    }
+    out.files
+        .push((format!("data/{tag}_{fig}_td_vs_df.csv"), csv.into_bytes()));
+    let src = format!("{fig} (DF vs time domain, decreasing sweep, ours)");
+    let n_lco = pts
+        .iter()
+        .filter(|q| q.class == Classification::Lco)
+        .count();
+    for (id, v, unit) in [
+        ("n_td_lco", n_lco as f64, "count"),
+        ("n_compared", n as f64, "count"),
+        ("max_rel_diff_U1_df_vs_td", du, "-"),
+        ("speed_of_max_rel_diff_U1", v_du, "m/s"),
+        ("max_rel_diff_f_df_vs_td", df, "-"),
+    ] {
+        if n == 0 && id != "n_td_lco" && id != "n_compared" {
+            continue;
+        }
+        out.records
+            .push(rec(&format!("{tag}.{fig}.{id}"), &src, None, v, unit)?);
+    }
+    // Figures: ELT branches by class, HB3 at the observable branch points, time domain.
+    let td_line = |y: &dyn Fn(&Point) -> f64| -> Vec<(f64, f64)> {
+        let mut v: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|q| {
+                if q.class == Classification::Lco {
+                    (q.value, y(q))
+                } else {
+                    (f64::NAN, f64::NAN)
+                }
+            })
+            .collect();
+        v.reverse();
+        v
+    };
+    let hb_series = |third: bool| -> Vec<(f64, f64)> {
+        let mut v = Vec::new();
+        for b in &elt.branches {
+            for q in b.points.iter().filter(|q| q.observable()) {
+                if let Some(h) = hb_at(q.p) {
+                    v.push((q.speed, deg(delta * if third { h.u3 } else { h.u1 })));
+                }
+            }
+            v.push((f64::NAN, f64::NAN));
+        }
+        v
+    };
+    let mut amp = class_series(elt, |q| deg(delta * q.u1_over_delta));
+    amp.push(("HB3 U1 (observable ELT points)".into(), hb_series(false)));
+    amp.push(("HB3 U3 (observable ELT points)".into(), hb_series(true)));
+    amp.push((
+        "time domain U1".into(),
+        td_line(&|q| deg(q.harmonics.first().copied().unwrap_or(f64::NAN))),
+    ));
+    amp.push((
+        "time domain U3".into(),
+        td_line(&|q| deg(q.harmonics.get(2).copied().unwrap_or(f64::NAN))),
+    ));
+    svg(
+        out,
+        &format!("{fig}_{tag}_td_vs_df_amplitude.svg"),
+        line_plot_svg(
+            &format!("{fig}: {tag} LCO amplitude, ELT/DF, HB3 and time domain (decreasing V)"),
+            "V [m/s]",
+            "U_n [deg]",
+            &amp,
+            false,
+            false,
+        ),
+    )?;
+    let mut fr = class_series(elt, |q| q.freq_hz);
+    fr.push(("time domain f1".into(), td_line(&|q| q.f1_hz)));
+    svg(
+        out,
+        &format!("{fig}_{tag}_td_vs_df_frequency.svg"),
+        line_plot_svg(
+            &format!("{fig}: {tag} LCO frequency, ELT/DF and time domain"),
+            "V [m/s]",
+            "f [Hz]",
+            &fr,
+            false,
+            false,
+        ),
+    )
+}
+
+/// `(U₁, f)` of the iterative ELT at speed `v` on the mode of frequency `f_ref` (within
+/// [`SAME_MODE_REL_F`]): linear interpolation in V between converged points of consecutive p
+/// values with the same direction that bracket `v`, or — across a fold in p, where the
+/// destabilising and the stabilising crossing of the last p of the mode bracket `v` (the next
+/// p has no crossing of that mode) — the U₁ of that p (the tip lies between it and the next
+/// p, so this slightly underestimates U₁ there). Of several
+/// candidates, the one whose frequency is nearest `f_ref`.
+fn iterative_at_speed(r: &IterativeElt, v: f64, f_ref: f64) -> Option<(f64, f64)> {
+    let close = |a: &freqdomain::IterativePoint, b: &freqdomain::IterativePoint| {
+        (a.freq_hz - b.freq_hz).abs() < SAME_MODE_REL_F * a.freq_hz
+            && (a.speed - v) * (b.speed - v) <= 0.0
+            && a.speed != b.speed
+    };
+    let mut cands: Vec<(f64, f64)> = Vec::new();
+    for (j, pts) in r.per_p.iter().enumerate() {
+        for a in pts.iter().filter(|a| a.converged) {
+            for b in pts.iter().filter(|b| b.converged) {
+                let tip = r.per_p.get(j + 1).is_some_and(|next| {
+                    !next.iter().any(|c| {
+                        c.converged && (c.freq_hz - a.freq_hz).abs() < SAME_MODE_REL_F * a.freq_hz
+                    })
+                });
+                if tip
+                    && a.direction == Direction::Destabilising
+                    && b.direction == Direction::Stabilising
+                    && close(a, b)
+                {
+                    let t = (v - a.speed) / (b.speed - a.speed);
+                    cands.push((a.u1, a.freq_hz + t * (b.freq_hz - a.freq_hz)));
+                }
+            }
+            let Some(next) = r.per_p.get(j + 1) else {
+                continue;
+            };
+            for b in next.iter().filter(|b| b.converged) {
+                if a.direction == b.direction && close(a, b) {
+                    let t = (v - a.speed) / (b.speed - a.speed);
+                    cands.push((
+                        a.u1 + t * (b.u1 - a.u1),
+                        a.freq_hz + t * (b.freq_hz - a.freq_hz),
+                    ));
+                }
+            }
+        }
+    }
+    cands
+        .into_iter()
+        .filter(|c| (c.1 - f_ref).abs() < SAME_MODE_REL_F * f_ref)
+        .min_by(|x, y| (x.1 - f_ref).abs().total_cmp(&(y.1 - f_ref).abs()))
+}
+
+/// Fig. 35: time-domain runs with freeplay and friction (decreasing sweeps over
+/// [`FIG35_SPEEDS`], stick model) against the iterative ELT of the same C.
+fn fig35(
+    out: &mut Output,
+    a1: &AeroelasticModel,
+    runs: &[(f64, IterativeElt)],
+) -> Result<(), ReproError> {
+    let mut csv = String::from(
+        "torque,speed_m_s,td_class,td_u1_deg,td_u3_deg,td_f1_hz,elt_u1_deg,elt_f_hz\n",
+    );
+    let (mut amp, mut fr) = (Vec::new(), Vec::new());
+    let mut f_free: Vec<(f64, f64)> = Vec::new();
+    for (c, r) in runs {
+        let pts = td_speed_sweep(a1, &FIG35_SPEEDS, (*c > 0.0).then_some(*c))?;
+        let label = if *c == 0.0 {
+            "C = 0".to_string()
+        } else {
+            format!("C = {c:e}")
+        };
+        let (mut ta, mut tf, mut ea, mut ef) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for q in &pts {
+            let v = q.value;
+            let osc = oscillates(q);
+            if *c == 0.0 && osc {
+                f_free.push((v, q.f1_hz));
+            }
+            // The mode: the time-domain LCO's, else the friction-free LCO's at this speed.
+            let f_ref = if osc {
+                Some(q.f1_hz)
+            } else {
+                f_free.iter().find(|(w, _)| *w == v).map(|(_, f)| *f)
+            };
+            let e = f_ref.and_then(|f| iterative_at_speed(r, v, f));
+            let u = |i: usize| q.harmonics.get(i).copied().unwrap_or(f64::NAN).to_degrees();
+            let (eu, ev) = e.map_or((f64::NAN, f64::NAN), |(a, b)| (a.to_degrees(), b));
+            csv.push_str(&format!(
+                "{c},{v},{:?},{},{},{},{eu},{ev}\n",
+                q.class,
+                u(0),
+                u(2),
+                q.f1_hz
+            ));
+            let id = format!("A1.fig35.C{c:e}.V{v}.U1_deg");
+            let src = "Fig. 35 (time domain: exact propagator, stick friction; ours)";
+            if osc {
+                out.records
+                    .push(rec(&format!("{id}.td"), src, None, u(0), "deg")?);
+                ta.push((v, u(0)));
+                tf.push((v, q.f1_hz));
+            }
+            if e.is_some() {
+                out.records.push(rec(
+                    &format!("{id}.elt"),
+                    "Fig. 35 (iterative ELT, interpolated in V; ours)",
+                    None,
+                    eu,
+                    "deg",
+                )?);
+            }
+        }
+        for q in r.points().filter(|q| q.converged) {
+            ea.push((q.speed, q.u1.to_degrees()));
+            ef.push((q.speed, q.freq_hz));
+        }
+        amp.push((format!("iterative ELT, {label}"), ea));
+        amp.push((format!("time domain, {label}"), ta));
+        fr.push((format!("iterative ELT, {label}"), ef));
+        fr.push((format!("time domain, {label}"), tf));
+    }
+    out.files.push((
+        "data/A1_fig35_td_vs_iterative_elt.csv".into(),
+        csv.into_bytes(),
+    ));
+    svg(
+        out,
+        "fig35_A1_iterative_vs_td_amplitude.svg",
+        scatter_svg(
+            "Fig. 35: A1 LCO amplitude, iterative ELT and time domain (stick friction)",
+            "V [m/s]",
+            "U1 [deg]",
+            &amp,
+        ),
+    )?;
+    svg(
+        out,
+        "fig35_A1_iterative_vs_td_frequency.svg",
+        scatter_svg(
+            "Fig. 35: A1 LCO frequency, iterative ELT and time domain (stick friction)",
+            "V [m/s]",
+            "f [Hz]",
+            &fr,
+        ),
+    )
 }
 
 fn flutter_records(
@@ -443,6 +843,16 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     }
     out.files
         .push(("data/A1_df_vs_td.csv".into(), csv.into_bytes()));
+    progress("A1: Fig. 21, decreasing time-domain airspeed sweep against the ELT/DF and HB3");
+    td_vs_df_figure(
+        &mut out,
+        "A1",
+        "fig21",
+        &a1,
+        &a1_elt,
+        &fig21_speeds(),
+        delta,
+    )?;
 
     // ---- A2: nominal flutter, ELT (Fig. 28), the 0.44 V_F case (Fig. 26–27).
     progress("A2: nominal flutter, classic ELT, time domain at 0.44 V_F");
@@ -456,6 +866,16 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         "data/A2_elt.csv".into(),
         elt_csv(&a2_elt, delta).into_bytes(),
     ));
+    progress("A2: Fig. 30, decreasing time-domain airspeed sweep against the ELT/DF and HB3");
+    td_vs_df_figure(
+        &mut out,
+        "A2",
+        "fig30",
+        &a2,
+        &a2_elt,
+        &fig30_speeds(),
+        delta,
+    )?;
     let v44 = 0.44 * vf2;
     let td = time_domain_lco(&a2, v44)?.ok_or_else(|| ReproError::Missing {
         id: "A2.k_hat_at_0.44VF".into(),
@@ -702,7 +1122,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     )?;
 
     // ---- Iterative ELT (Fig. 33–35).
-    progress("A1: iterative ELT with friction (two torques)");
+    progress("A1: iterative ELT with friction (four torques)");
     let mut runs: Vec<(f64, IterativeElt)> = Vec::new();
     for &c in [0.0].iter().chain(FRICTION.iter()) {
         let s = IterativeSettings::new(2, delta, c, 0.5, 55.0, SPEED_STEP);
@@ -826,6 +1246,9 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         ),
     )?;
 
+    progress("A1: Fig. 35, time-domain runs with friction against the iterative ELT");
+    fig35(&mut out, &a1, &runs)?;
+
     // Reference for the docs: how many A1 points lie beyond the RFA grid (k > 2).
     let beyond = a1_elt
         .points()
@@ -849,5 +1272,9 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         destab as f64,
         "count",
     )?);
+    // The A2 time-domain bifurcation study of §4.3 (Fig. 30–32 ids of issue 5).
+    let td = super::ch4_time::a2_time_domain(progress)?;
+    out.records.extend(td.records);
+    out.files.extend(td.files);
     Ok(out)
 }

@@ -94,6 +94,16 @@ pub fn a2_time_domain(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
             )?);
         }
     }
+    // Fig. 31: at V/V_F = 0.16 "no LCO is identified" (increasing sweep).
+    if let Some(i16) = ratios.iter().position(|r| (r - 0.16).abs() < 1e-9) {
+        records.push(record(
+            "A2.ch4.lco_at_0.16VF",
+            "Fig. 31 (\"no LCO identified\")",
+            Some(0.0),
+            if lco(&up[i16]) { 1.0 } else { 0.0 },
+            "bool",
+        )?);
+    }
     let i44 = ratios
         .iter()
         .position(|r| (r - 0.44).abs() < 1e-9)

@@ -348,6 +348,76 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         }
     }
 
+    // Fig. 48: the three scenarios together (both directions; chaotic/quasi-periodic points
+    // omitted as in the thesis): CS and tab inversion points and f₁ against V/V_F.
+    {
+        let lco_pts = |name: &str, j: usize| -> Vec<(f64, f64)> {
+            results
+                .iter()
+                .filter(|(n, _, _)| *n == name)
+                .flat_map(|(_, up, down)| up.iter().chain(down.iter()))
+                .filter(|p| p.class == Classification::Lco)
+                .flat_map(|p| {
+                    p.extremes
+                        .get(j)
+                        .into_iter()
+                        .flatten()
+                        .map(move |e| (pct(p.value), e.to_degrees()))
+                })
+                .collect()
+        };
+        let lco_f = |name: &str| -> Vec<(f64, f64)> {
+            results
+                .iter()
+                .filter(|(n, _, _)| *n == name)
+                .flat_map(|(_, up, down)| up.iter().chain(down.iter()))
+                .filter(|p| p.class == Classification::Lco)
+                .map(|p| (pct(p.value), p.f1_hz))
+                .collect()
+        };
+        // Observed hinges: i [β], ii [γ, β], iii [β, γ].
+        for (fig, title, series) in [
+            (
+                "ch5_fig48_cs_inversion_points.svg",
+                "Fig. 48: CS inversion points, LCOs of scenarios i, ii, iii",
+                vec![
+                    ("i".to_string(), lco_pts("i", 0)),
+                    ("ii".to_string(), lco_pts("ii", 1)),
+                    ("iii".to_string(), lco_pts("iii", 0)),
+                ],
+            ),
+            (
+                "ch5_fig48_tab_inversion_points.svg",
+                "Fig. 48: tab inversion points, LCOs of scenarios ii, iii",
+                vec![
+                    ("ii".to_string(), lco_pts("ii", 0)),
+                    ("iii".to_string(), lco_pts("iii", 1)),
+                ],
+            ),
+            (
+                "ch5_fig48_frequency.svg",
+                "Fig. 48: fundamental frequency of the LCOs",
+                vec![
+                    ("i".to_string(), lco_f("i")),
+                    ("ii".to_string(), lco_f("ii")),
+                    ("iii".to_string(), lco_f("iii")),
+                ],
+            ),
+        ] {
+            let ylabel = if fig.contains("frequency") {
+                "f1 [Hz]"
+            } else {
+                "inversion points [deg]"
+            };
+            let svg = scatter_svg(title, "V/V_F [%]", ylabel, &series).map_err(|source| {
+                ReproError::Plot {
+                    name: fig.into(),
+                    source,
+                }
+            })?;
+            out.files.push((format!("figures/{fig}"), svg.into_bytes()));
+        }
+    }
     progress("figures");
     for (name, up, down) in &results {
         let n_obs = up.first().map_or(0, |p| p.extremes.len());

@@ -49,9 +49,8 @@ use freqdomain::{
 use henon::{ExactAffine, Integrator, LcoSettings, Observer, Settings, StopReason};
 
 use super::linear::figure;
-use super::{Output, ReproError};
+use super::{record as rec, Output, ReproError};
 use crate::plot::{line_plot_svg, scatter_svg, vgf_svg_grid};
-use crate::report::Record;
 use crate::sweep::{sweep as td_sweep, Case, Classification, Parameter, Point, RunSettings};
 
 /// Freeplay half gap of every case [deg] (§4.3).
@@ -85,16 +84,6 @@ fn model(preset: Preset) -> Result<AeroelasticModel, ReproError> {
 fn sweep(v_min: f64, v_max: f64) -> SweepSettings {
     let n = ((v_max - v_min) / SPEED_STEP).round() as usize + 1;
     SweepSettings::new(v_min, v_max, n)
-}
-
-fn rec(
-    id: &str,
-    source: &str,
-    thesis: Option<f64>,
-    ours: f64,
-    unit: &str,
-) -> Result<Record, ReproError> {
-    Ok(Record::new(id, source, thesis, ours, unit)?)
 }
 
 fn fq(e: freqdomain::FreqError) -> ReproError {

@@ -29,26 +29,15 @@
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, Freeplay, Nonlinearities, SweepSettings};
 
-use super::{Output, ReproError};
+use super::{record, Output, ReproError};
 use crate::plot::scatter_svg;
 use crate::poincare::{
     distinct_points, phase_portrait, project, run_section, Section, SectionEnd, SectionPoint,
     SectionRun, SectionSettings,
 };
-use crate::report::Record;
 use crate::sweep::{
     independent_runs, sweep_both, Case, Classification, Parameter, Point, RunSettings,
 };
-
-fn record(
-    id: &str,
-    source: &str,
-    thesis: Option<f64>,
-    ours: f64,
-    unit: &str,
-) -> Result<Record, ReproError> {
-    Ok(Record::new(id, source, thesis, ours, unit)?)
-}
 
 fn sweep_err(e: crate::sweep::SweepError) -> ReproError {
     ReproError::Integration(e.to_string())

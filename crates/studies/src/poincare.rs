@@ -17,11 +17,10 @@
 
 use dynsys::AeroPiecewise;
 use henon::{
-    ButcherTableau, Direction, EventKind, ExactAffine, Integrator, Observer, Outcome,
-    PiecewiseAffine, PiecewiseRhs, RkHenon, Settings, StopReason, Surface,
+    Direction, EventKind, Observer, PiecewiseAffine, PiecewiseRhs, Settings, StopReason, Surface,
 };
 
-use crate::sweep::{Case, Method, SweepError};
+use crate::sweep::{integrate, Case, Method, SweepError};
 
 /// Settings of one section run.
 #[derive(Debug, Clone, PartialEq)]
@@ -110,31 +109,6 @@ fn bad(field: &str, value: f64, allowed: &str) -> SweepError {
 
 fn integ_err(e: henon::HenonError) -> SweepError {
     SweepError::Integration(e.to_string())
-}
-
-/// Integrates `sys` from `x0` at `t = 0` with the section as the one observer.
-fn integrate<S>(
-    sys: &S,
-    method: Method,
-    x0: &[f64],
-    settings: &Settings,
-    obs: &[Observer],
-) -> Result<Outcome, SweepError>
-where
-    S: PiecewiseAffine + PiecewiseRhs + ?Sized,
-{
-    match method {
-        Method::Exact => ExactAffine::new(sys)
-            .map_err(integ_err)?
-            .integrate(0.0, x0, settings, obs),
-        Method::Rk4Henon => {
-            RkHenon::new(sys, ButcherTableau::rk4()).integrate(0.0, x0, settings, obs)
-        }
-        Method::Rk5Henon => {
-            RkHenon::new(sys, ButcherTableau::rk5()).integrate(0.0, x0, settings, obs)
-        }
-    }
-    .map_err(integ_err)
 }
 
 /// [`run_section`] for any piecewise-affine system (the aeroelastic one or a synthetic test

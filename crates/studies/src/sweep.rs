@@ -242,14 +242,18 @@ impl Case {
     }
 }
 
-fn integrate(
-    sys: &AeroPiecewise,
-    s: &RunSettings,
+/// Integrates `sys` from `x0` at `t = 0` with `method` (shared with [`crate::poincare`]).
+pub(crate) fn integrate<S>(
+    sys: &S,
+    method: Method,
     x0: &[f64],
     settings: &Settings,
     obs: &[Observer],
-) -> Result<henon::Outcome, SweepError> {
-    match s.method {
+) -> Result<henon::Outcome, SweepError>
+where
+    S: henon::PiecewiseAffine + henon::PiecewiseRhs + ?Sized,
+{
+    match method {
         Method::Exact => ExactAffine::new(sys)
             .map_err(integ_err)?
             .integrate(0.0, x0, settings, obs),
@@ -306,7 +310,7 @@ pub fn run_point(
         .map_err(integ_err)?
         .with_sampling(stride)
         .with_lco(lco);
-    let out = integrate(&sys, s, x0, &settings, &obs)?;
+    let out = integrate(&sys, s.method, x0, &settings, &obs)?;
     let extremes_between = |events: &[henon::Event], t_from: f64, t_to: f64| -> Vec<Vec<f64>> {
         (0..idx.len())
             .map(|j| {
@@ -338,7 +342,7 @@ pub fn run_point(
             let more = Settings::new(s.dt, t_more)
                 .map_err(integ_err)?
                 .with_sampling(stride);
-            let cont = integrate(&sys, s, &out.x, &more, &obs)?;
+            let cont = integrate(&sys, s.method, &out.x, &more, &obs)?;
             // Exactly one period, half-open, ending one tenth of a period before the end so
             // that an extreme at the window edge is neither counted twice nor lost.
             let t_to = t_more - 0.1 * r.period;

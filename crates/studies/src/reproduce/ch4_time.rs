@@ -9,9 +9,9 @@
 //! harmonics at all: they appear when the orbit loses its half-wave symmetry).
 
 use aeromodel::{AeroConfig, Preset, TypicalSection};
-use dynsys::{AeroelasticModel, Freeplay, Nonlinearities, SweepSettings};
+use dynsys::{AeroelasticModel, Freeplay, Nonlinearities};
 
-use super::{record, Output, ReproError};
+use super::{flutter_speed, record, Output, ReproError};
 use crate::plot::scatter_svg;
 use crate::sweep::{sweep_both, Case, Classification, Parameter, Point, RunSettings};
 
@@ -21,14 +21,7 @@ pub fn a2_time_domain(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         &TypicalSection::new(Preset::A2.params()).map_err(dynsys::DynError::from)?,
         &AeroConfig::default(),
     )?;
-    let vf = model
-        .flutter_analysis(&SweepSettings::new(0.1, 40.0, 400), 1e-6)?
-        .flutter()
-        .map(|c| c.speed)
-        .ok_or_else(|| ReproError::Missing {
-            id: "A2.V_F".into(),
-            why: "no flutter crossing".into(),
-        })?;
+    let vf = flutter_speed(&model, "A2.V_F")?;
     let ratios: Vec<f64> = (10..=99).map(|i| i as f64 / 100.0).collect();
     let speeds: Vec<f64> = ratios.iter().map(|r| r * vf).collect();
     let k = model

@@ -27,9 +27,9 @@
 //!   (`A3.ch5.ii.modal_ic.extra_lco_found_21_26`, thesis: yes).
 
 use aeromodel::{AeroConfig, Preset, TypicalSection};
-use dynsys::{AeroelasticModel, Freeplay, Nonlinearities, SweepSettings};
+use dynsys::{AeroelasticModel, Freeplay, Nonlinearities};
 
-use super::{record, Output, ReproError};
+use super::{flutter_speed, record, Output, ReproError};
 use crate::plot::scatter_svg;
 use crate::poincare::{
     distinct_points, phase_portrait, project, run_section, Section, SectionEnd, SectionPoint,
@@ -89,14 +89,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         &TypicalSection::new(Preset::A3.params()).map_err(dynsys::DynError::from)?,
         &AeroConfig::default(),
     )?;
-    let vf = model
-        .flutter_analysis(&SweepSettings::new(0.1, 40.0, 400), 1e-6)?
-        .flutter()
-        .map(|c| c.speed)
-        .ok_or_else(|| ReproError::Missing {
-            id: "A3.V_F".into(),
-            why: "no flutter crossing".into(),
-        })?;
+    let vf = flutter_speed(&model, "A3.V_F")?;
     let speeds: Vec<f64> = (0..)
         .map(|k| 0.05 + 0.25 * k as f64)
         .take_while(|&v| v < vf)

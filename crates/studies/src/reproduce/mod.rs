@@ -68,6 +68,19 @@ pub(crate) fn record(
     Ok(Record::new(id, source, thesis, ours, unit)?)
 }
 
+/// The nominal flutter speed of `model` (lowest destabilising crossing in 0.1–40 m/s, refined
+/// to 1e-6 m/s), the reference of the `V/V_F` axes; `id` names the record that needs it.
+pub(crate) fn flutter_speed(model: &dynsys::AeroelasticModel, id: &str) -> Result<f64, ReproError> {
+    model
+        .flutter_analysis(&dynsys::SweepSettings::new(0.1, 40.0, 400), 1e-6)?
+        .flutter()
+        .map(|c| c.speed)
+        .ok_or_else(|| ReproError::Missing {
+            id: id.into(),
+            why: "no flutter crossing in 0.1–40 m/s".into(),
+        })
+}
+
 /// Every target, in the order `all` runs them.
 pub const ALL_TARGETS: &[&str] = &["linear", "integration", "ch3", "ch4", "ch5"];
 

@@ -97,10 +97,49 @@ pub fn a2_time_domain(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
             "bool",
         )?);
     }
+    let mut extra_files: Vec<(String, Vec<u8>)> = Vec::new();
+    // Fig. 26: displacement and restoring-torque spectra of the steady LCO at 0.44 V_F:
+    // F_n/U_n is not one constant k̂ (the premise that Eq. 17 relaxes).
     let i44 = ratios
         .iter()
         .position(|r| (r - 0.44).abs() < 1e-9)
         .unwrap_or(34);
+    if lco(&up[i44]) {
+        let c44 = case
+            .with(Parameter::Airspeed, speeds[i44])
+            .map_err(|e| ReproError::Integration(e.to_string()))?;
+        let h = super::beta_history(&c44, &up[i44].x_end, 20.0, 0.0, 1e-3)?;
+        let beta: Vec<f64> = h.iter().map(|p| p.1.to_radians()).collect();
+        let fp = c44.nonlinearities.freeplays[0];
+        let kb = c44.model.hinge_stiffness()[2];
+        let torque: Vec<f64> = beta.iter().map(|&b| fp.force(b, kb)).collect();
+        let f1 = up[i44].f1_hz;
+        let mut csv = String::from("n,U_n_rad,F_n_Nm_per_m,F_n_over_U_n\n");
+        for n in 1..=7usize {
+            let u = crate::spectrum::fourier_amplitude(&beta, 1e-3, f1, n);
+            let f = crate::spectrum::fourier_amplitude(&torque, 1e-3, f1, n);
+            csv.push_str(&format!("{n},{u},{f},{}\n", f / u));
+            if n % 2 == 1 {
+                let thesis = (n == 1).then_some(0.097584);
+                let src = if n == 1 {
+                    "Fig. 26 (F₁/U₁ = k̂ = 0.097584)"
+                } else {
+                    "Fig. 26 (\"F_n/U_n is not a constant\")"
+                };
+                records.push(record(
+                    &format!("A2.ch4.fig26.F{n}_over_U{n}"),
+                    src,
+                    thesis,
+                    f / u,
+                    "Nm/rad/m",
+                )?);
+            }
+        }
+        extra_files.push((
+            "data/ch4_fig26_a2_spectra.csv".to_string(),
+            csv.into_bytes(),
+        ));
+    }
     for (tag, branch) in [("", &up), (".decreasing_sweep", &down)] {
         let p = &branch[i44];
         if lco(p) {
@@ -149,6 +188,7 @@ pub fn a2_time_domain(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         }
     }
     let mut files = vec![("data/ch4_a2_time_domain.csv".to_string(), csv.into_bytes())];
+    files.append(&mut extra_files);
     let series: Vec<(String, Vec<(f64, f64)>)> = (0..6)
         .map(|n| {
             let pts = ratios

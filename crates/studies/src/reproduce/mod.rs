@@ -81,6 +81,38 @@ pub(crate) fn flutter_speed(model: &dynsys::AeroelasticModel, id: &str) -> Resul
         })
 }
 
+/// β(t), β̇(t) [deg, deg/s] sampled every `sample_dt` over `[t_from, t_end]` from `x0`
+/// (exact propagator, Δt = 1e-3 s).
+pub(crate) fn beta_history(
+    case: &crate::sweep::Case,
+    x0: &[f64],
+    t_end: f64,
+    t_from: f64,
+    sample_dt: f64,
+) -> Result<Vec<(f64, f64, f64)>, ReproError> {
+    use henon::Integrator;
+    let m = &case.model;
+    let (k, kv) = match (m.displacement_index(2), m.velocity_index(2)) {
+        (Some(k), Some(v)) => (k, v),
+        _ => return Err(ReproError::Integration("beta is not a state".into())),
+    };
+    let sys = dynsys::AeroPiecewise::new(m, case.speed, &case.nonlinearities)?;
+    let dt = 1e-3;
+    let st = henon::Settings::new(dt, t_end)
+        .map_err(|e| ReproError::Integration(e.to_string()))?
+        .with_sampling((sample_dt / dt).round().max(1.0) as usize)
+        .with_event_recording(false);
+    let out = henon::ExactAffine::new(&sys)
+        .and_then(|mut ex| ex.integrate(0.0, x0, &st, &[]))
+        .map_err(|e| ReproError::Integration(e.to_string()))?;
+    Ok(out
+        .samples
+        .iter()
+        .filter(|s| s.t >= t_from)
+        .map(|s| (s.t, s.x[k].to_degrees(), s.x[kv].to_degrees()))
+        .collect())
+}
+
 /// Every target, in the order `all` runs them.
 pub const ALL_TARGETS: &[&str] = &["linear", "integration", "ch3", "ch4", "ch5"];
 

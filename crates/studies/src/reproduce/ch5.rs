@@ -400,6 +400,91 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
             out.files.push((format!("figures/{fig}"), svg.into_bytes()));
         }
     }
+    // Fig. 38 / 39: scenario i portraits and spectra from the sweeps' final states —
+    // 30 % V_F on both branches (Fig. 38), and the increasing branch at higher speeds (Fig. 39).
+    {
+        let (_, up1, down1) = &results[0];
+        let near = |branch: &[Point], target: f64| -> Option<Point> {
+            branch
+                .iter()
+                .min_by(|a, b| {
+                    (pct(a.value) - target)
+                        .abs()
+                        .total_cmp(&(pct(b.value) - target).abs())
+                })
+                .cloned()
+        };
+        let case_i = Case {
+            model: model.clone(),
+            speed: speeds[0],
+            nonlinearities: Nonlinearities {
+                freeplays: vec![Freeplay::symmetric(2, deg(0.2))],
+                ..Default::default()
+            },
+            observe: vec![2],
+        };
+        let mut portraits = Vec::new();
+        let mut spectra = Vec::new();
+        let picks: Vec<(String, Option<Point>)> = vec![
+            ("30% decreasing".into(), near(down1, 30.0)),
+            ("30% increasing".into(), near(up1, 30.0)),
+            ("46% increasing".into(), near(up1, 46.0)),
+            ("70% increasing".into(), near(up1, 70.0)),
+            ("95% increasing".into(), near(up1, 95.0)),
+        ];
+        for (label, p) in picks {
+            let Some(p) = p else { continue };
+            if matches!(p.class, Classification::Divergent) {
+                continue;
+            }
+            let c = case_i
+                .with(Parameter::Airspeed, p.value)
+                .map_err(sweep_err)?;
+            let h = super::beta_history(&c, &p.x_end, 20.0, 0.0, 1e-3)?;
+            let beta: Vec<f64> = h.iter().map(|q| q.1).collect();
+            let label = format!("{label} ({:.2} m/s, {:?})", p.value, p.class);
+            portraits.push((
+                label.clone(),
+                h.iter()
+                    .filter(|q| q.0 >= 18.0)
+                    .map(|q| (q.1, q.2))
+                    .collect::<Vec<_>>(),
+            ));
+            let sp = crate::spectrum::amplitude_spectrum(&beta, 1e-3)
+                .map_err(|e| ReproError::Integration(e.to_string()))?;
+            spectra.push((
+                label,
+                sp.into_iter()
+                    .skip(1)
+                    .filter(|(f, _)| *f <= 60.0)
+                    .collect::<Vec<_>>(),
+            ));
+        }
+        for (fig, title, x, y, series) in [
+            (
+                "ch5_fig38_39_i_portraits.svg",
+                "Fig. 38/39: scenario i phase portraits (last 2 s)",
+                "beta [deg]",
+                "beta_dot [deg/s]",
+                &portraits,
+            ),
+            (
+                "ch5_fig38_39_i_spectra.svg",
+                "Fig. 38/39: scenario i spectra of beta (20 s)",
+                "f [Hz]",
+                "amplitude [deg]",
+                &spectra,
+            ),
+        ] {
+            let svg = crate::plot::line_plot_svg(title, x, y, series, false, false).map_err(
+                |source| ReproError::Plot {
+                    name: fig.into(),
+                    source,
+                },
+            )?;
+            out.files.push((format!("figures/{fig}"), svg.into_bytes()));
+        }
+    }
     progress("figures");
     for (name, up, down) in &results {
         let n_obs = up.first().map_or(0, |p| p.extremes.len());

@@ -125,7 +125,9 @@ impl AeroelasticModel {
             });
         }
         let ct = |x: &Mat<f64>| P.transpose() * x * P;
-        let mut rfa = aeromodel::RogerRfa {
+        // The congruence-transformed coefficients; no fit was made in these coordinates, so
+        // the report is empty.
+        let rfa = aeromodel::RogerRfa {
             Q: self.Q.iter().map(ct).collect(),
             lags: self.lags.clone(),
             report: aeromodel::FitReport {
@@ -134,7 +136,6 @@ impl AeroelasticModel {
                 rel_rms_error: Mat::zeros(0, 0),
             },
         };
-        rfa.report.k.clear();
         Self::from_parts(
             ct(&self.M),
             ct(&self.D),

@@ -260,15 +260,19 @@ impl AeroelasticModel {
     /// In model coordinates this is the rank-one update `K + (k − k_l) T_lᵀ T_l`, with `T_l`
     /// the row of `T` that reads DOF `l`.
     pub fn with_hinge_stiffness(&self, l: usize, k: f64) -> Result<Self, DynError> {
+        let mut out = self.clone();
+        out.set_hinge_stiffness(l, k)?;
+        Ok(out)
+    }
+
+    pub(crate) fn set_hinge_stiffness(&mut self, l: usize, k: f64) -> Result<(), DynError> {
         self.check_dof(l)?;
         if !(k.is_finite() && k >= 0.0) {
             return Err(out_of_range("stiffness", k, "finite k >= 0"));
         }
-        let dk = k - self.k_phys[l];
-        let mut out = self.clone();
-        out.rank_one(l, dk, true);
-        out.k_phys[l] = k;
-        Ok(out)
+        self.rank_one(l, k - self.k_phys[l], true);
+        self.k_phys[l] = k;
+        Ok(())
     }
 
     /// The same model with the structural damping of physical DOF `l` replaced by `d` (the
@@ -290,7 +294,7 @@ impl AeroelasticModel {
     pub fn with_zero_stiffness(&self, dofs: &[usize]) -> Result<Self, DynError> {
         let mut out = self.clone();
         for &l in dofs {
-            out = out.with_hinge_stiffness(l, 0.0)?;
+            out.set_hinge_stiffness(l, 0.0)?;
         }
         Ok(out)
     }

@@ -116,19 +116,29 @@ impl Friction {
 }
 
 impl AeroelasticModel {
+    /// `c·{M_a⁻¹ Tᵀ w_l, 0, …}`: a hinge load of `c` on physical DOF `l` as a state-space input.
+    fn scaled_hinge_load(&self, l: usize, c: f64) -> Result<Vec<f64>, DynError> {
+        Ok(self
+            .hinge_load_vector(l)?
+            .into_iter()
+            .map(|x| x * c)
+            .collect())
+    }
+
+    /// Nominal hinge stiffness `k_l` of physical DOF `l`.
+    fn nominal_stiffness(&self, l: usize) -> Result<f64, DynError> {
+        self.hinge_stiffness()
+            .get(l)
+            .copied()
+            .ok_or_else(|| out_of_range("dof", l as f64, format!("dof < {}", self.n_phys())))
+    }
+
     /// Eq. 11: `b^δ_l(u_l) = {M_a⁻¹ w_l f^δ_l(u_l), 0, …}`, with the nominal hinge stiffness
     /// of the model's DOF (`ẋ = A_l x − b^δ_l`, `A_l` with zero stiffness on `l`).
     pub fn freeplay_forcing(&self, fp: &Freeplay, u: f64) -> Result<Vec<f64>, DynError> {
         fp.validate()?;
-        let k = *self.hinge_stiffness().get(fp.dof).ok_or_else(|| {
-            out_of_range("dof", fp.dof as f64, format!("dof < {}", self.n_phys()))
-        })?;
-        let f = fp.force(u, k);
-        Ok(self
-            .hinge_load_vector(fp.dof)?
-            .into_iter()
-            .map(|x| x * f)
-            .collect())
+        let k = self.nominal_stiffness(fp.dof)?;
+        self.scaled_hinge_load(fp.dof, fp.force(u, k))
     }
 
     /// Eq. 11: `b^C_l(u̇_l) = {M_a⁻¹ w_l f^C_l, 0, …}`.
@@ -140,12 +150,7 @@ impl AeroelasticModel {
         freeplay: Option<&Freeplay>,
     ) -> Result<Vec<f64>, DynError> {
         fr.validate()?;
-        let f = fr.force(u, udot, freeplay);
-        Ok(self
-            .hinge_load_vector(fr.dof)?
-            .into_iter()
-            .map(|x| x * f)
-            .collect())
+        self.scaled_hinge_load(fr.dof, fr.force(u, udot, freeplay))
     }
 
     /// §5.2: the state-independent forcing `b̄^δ_l` of one freeplay zone, so that in that zone
@@ -154,16 +159,9 @@ impl AeroelasticModel {
     /// on `fp.dof`.
     pub fn freeplay_affine_forcing(&self, fp: &Freeplay, zone: Zone) -> Result<Vec<f64>, DynError> {
         fp.validate()?;
-        let k = *self.hinge_stiffness().get(fp.dof).ok_or_else(|| {
-            out_of_range("dof", fp.dof as f64, format!("dof < {}", self.n_phys()))
-        })?;
+        let k = self.nominal_stiffness(fp.dof)?;
         // ẋ = A_l x − M_a⁻¹w (k u + offset) = A x − M_a⁻¹w·offset: the k u part lives in A.
-        let c = -fp.offset(zone, k);
-        Ok(self
-            .hinge_load_vector(fp.dof)?
-            .into_iter()
-            .map(|x| x * c)
-            .collect())
+        self.scaled_hinge_load(fp.dof, -fp.offset(zone, k))
     }
 }
 

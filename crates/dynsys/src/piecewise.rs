@@ -95,6 +95,15 @@ pub struct Nonlinearities {
     pub friction_model: FrictionModel,
 }
 
+impl Nonlinearities {
+    /// Whether `fr` transmits no torque in `zones` (Eq. 2: none inside the gap of its own DOF,
+    /// and none at all when `C = 0`).
+    fn friction_free(&self, fr: &Friction, zones: &[Zone]) -> bool {
+        let gap = self.freeplays.iter().position(|f| f.dof == fr.dof);
+        gap.is_some_and(|i| zones[i] == Zone::Inside) || fr.torque == 0.0
+    }
+}
+
 struct Region {
     key: RegionKey,
     a: Mat<f64>,
@@ -229,8 +238,7 @@ impl AeroPiecewise {
                 .frictions
                 .iter()
                 .map(|fr| {
-                    let gap = nl.freeplays.iter().position(|f| f.dof == fr.dof);
-                    if gap.is_some_and(|i| zones[i] == Zone::Inside) || fr.torque == 0.0 {
+                    if nl.friction_free(fr, &zones) {
                         vec![FrictionState::Free]
                     } else if nl.friction_model == FrictionModel::Stick {
                         vec![
@@ -436,8 +444,7 @@ impl AeroPiecewise {
             .iter()
             .enumerate()
             .map(|(j, fr)| {
-                let gap = self.nl.freeplays.iter().position(|f| f.dof == fr.dof);
-                if gap.is_some_and(|i| zones[i] == Zone::Inside) || fr.torque == 0.0 {
+                if self.nl.friction_free(fr, &zones) {
                     FrictionState::Free
                 } else if x[self.vel[j]] >= 0.0 {
                     FrictionState::Positive
@@ -491,24 +498,14 @@ impl AeroPiecewise {
     /// and at the start).
     fn friction_states(&self, key: &mut RegionKey, x: &[f64]) {
         for j in 0..self.nl.frictions.len() {
-            let fr = self.nl.frictions[j];
-            let gap = self.nl.freeplays.iter().position(|f| f.dof == fr.dof);
-            let inside = gap.is_some_and(|i| key.zones[i] == Zone::Inside);
-            if inside || fr.torque == 0.0 {
+            if self.nl.friction_free(&self.nl.frictions[j], &key.zones) {
                 key.friction[j] = FrictionState::Free;
                 continue;
             }
             let v = x[self.vel[j]];
             key.friction[j] = match key.friction[j] {
-                FrictionState::Stick => {
-                    // Still stuck only if the new region can hold the hinge.
-                    let st = self.at_rest(key, j, x, Side::Above);
-                    if st == FrictionState::Stick {
-                        FrictionState::Stick
-                    } else {
-                        st
-                    }
-                }
+                // Still stuck only if the new region can hold the hinge.
+                FrictionState::Stick => self.at_rest(key, j, x, Side::Above),
                 _ if v > 0.0 => FrictionState::Positive,
                 _ if v < 0.0 => FrictionState::Negative,
                 _ => self.at_rest(key, j, x, Side::Above),

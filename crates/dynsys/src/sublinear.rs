@@ -52,7 +52,7 @@ impl AeroelasticModel {
         let mut bbar = vec![0.0; self.n_states()];
         for (fp, &z) in fps.iter().zip(zones) {
             if z == Zone::Inside {
-                model = model.with_hinge_stiffness(fp.dof, 0.0)?;
+                model.set_hinge_stiffness(fp.dof, 0.0)?;
             } else {
                 let b = self.freeplay_affine_forcing(fp, z)?;
                 bbar.iter_mut().zip(b).for_each(|(x, y)| *x += y);

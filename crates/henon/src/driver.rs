@@ -531,13 +531,24 @@ fn hermite_critical_points(ya: f64, ga: f64, yb: f64, gb: f64) -> [Option<f64>; 
     [inside(r1), inside(r2)]
 }
 
-fn hermite(ya: f64, ga: f64, yb: f64, gb: f64, u: f64) -> f64 {
+/// Cubic Hermite interpolant on `u ∈ [0, 1]` from end values `ya, yb` and end slopes `ga, gb`
+/// (slopes per unit `u`, i.e. rates times the interval length).
+pub(crate) fn hermite(ya: f64, ga: f64, yb: f64, gb: f64, u: f64) -> f64 {
     let u2 = u * u;
     let u3 = u2 * u;
     ya * (2.0 * u3 - 3.0 * u2 + 1.0)
         + ga * (u3 - 2.0 * u2 + u)
         + yb * (-2.0 * u3 + 3.0 * u2)
         + gb * (u3 - u2)
+}
+
+/// `d/du` of [`hermite`].
+pub(crate) fn hermite_slope(ya: f64, ga: f64, yb: f64, gb: f64, u: f64) -> f64 {
+    let u2 = u * u;
+    ya * (6.0 * u2 - 6.0 * u)
+        + ga * (3.0 * u2 - 4.0 * u + 1.0)
+        + yb * (-6.0 * u2 + 6.0 * u)
+        + gb * (3.0 * u2 - 2.0 * u)
 }
 
 /// Classifies `[a, b]` for a surface on side `sigma` at `a` (`y = σ s` ≥ 0 on that side).

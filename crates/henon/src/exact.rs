@@ -25,7 +25,9 @@
 use faer::traits::pulp::{Arch, Simd, WithSimd};
 use faer::{Mat, MatRef};
 
-use crate::driver::{bracketed_root_from, Integrator, Landed, LandingProblem};
+use crate::driver::{
+    bracketed_root, bracketed_root_from, hermite, hermite_slope, Integrator, Landed, LandingProblem,
+};
 use crate::error::HenonError;
 use crate::expm::{expm_halvings, norm1};
 use crate::system::{check_matrix_finite, PiecewiseAffine};
@@ -424,40 +426,19 @@ fn hermite_root(lo: f64, hi: f64, s_a: f64, d_a: f64, s_b: f64, d_b: f64) -> Opt
         return None;
     }
     let (ga, gb) = (d_a * h, d_b * h);
-    let p = |u: f64| {
-        let (u2, u3) = (u * u, u * u * u);
-        let v = (2.0 * u3 - 3.0 * u2 + 1.0) * s_a
-            + (u3 - 2.0 * u2 + u) * ga
-            + (-2.0 * u3 + 3.0 * u2) * s_b
-            + (u3 - u2) * gb;
-        let dv = (6.0 * u2 - 6.0 * u) * s_a
-            + (3.0 * u2 - 4.0 * u + 1.0) * ga
-            + (-6.0 * u2 + 6.0 * u) * s_b
-            + (3.0 * u2 - 2.0 * u) * gb;
-        (v, dv)
-    };
-    let (mut a, mut b, mut va) = (0.0, 1.0, s_a);
-    let mut u = s_a / (s_a - s_b);
-    for _ in 0..30 {
-        let (v, dv) = p(u);
-        if (v < 0.0) == (va < 0.0) {
-            a = u;
-            va = v;
-        } else {
-            b = u;
-        }
-        let un = u - v / dv;
-        let next = if un.is_finite() && un > a && un < b {
-            un
-        } else {
-            0.5 * (a + b)
-        };
-        if (next - u).abs() <= 1e-15 {
-            u = next;
-            break;
-        }
-        u = next;
-    }
+    // The driver's safeguarded Newton on the cubic itself (cheap: scalar polynomial).
+    let u = bracketed_root(
+        |u| {
+            (
+                hermite(s_a, ga, s_b, gb, u),
+                hermite_slope(s_a, ga, s_b, gb, u),
+            )
+        },
+        0.0,
+        1.0,
+        s_a,
+        s_b,
+    );
     Some(lo + u * h)
 }
 

@@ -279,10 +279,15 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     let mut f14 = Vec::new();
     for &cf in &torques {
         progress(&format!("Fig. 14: LCO vs airspeed, C = {cf:.2e} N m/m"));
-        let c = case(Freeplay::symmetric(2, deg(0.5)), Some(cf), 30.0);
-        let mut desc = speeds.clone();
-        desc.reverse();
-        let pts = sweep(&c, Parameter::Airspeed, &desc, &x0, &s, &quiet).map_err(sweep_err)?;
+        // C = 0 is Fig. 11's symmetric sweep (same case, same speeds): reuse it.
+        let pts = if cf == 0.0 {
+            f11[1].1.clone()
+        } else {
+            let c = case(Freeplay::symmetric(2, deg(0.5)), Some(cf), 30.0);
+            let mut desc = speeds.clone();
+            desc.reverse();
+            sweep(&c, Parameter::Airspeed, &desc, &x0, &s, &quiet).map_err(sweep_err)?
+        };
         out.files.push((
             format!("data/ch3_fig14_C{cf:.2e}.csv"),
             csv(&pts, "speed_m_s").into_bytes(),

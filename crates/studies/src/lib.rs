@@ -4,5 +4,6 @@ pub mod plot;
 pub mod poincare;
 pub mod report;
 pub mod reproduce;
+pub mod scenario;
 pub mod spectrum;
 pub mod sweep;

@@ -1,0 +1,68 @@
+//! Scenario files for the `freeplay` program: a user's own typical section (Table 1, a
+//! Table 2 preset, or parts by Eq. 26–30), its hinge nonlinearities (Eq. 1–2) and a list of
+//! analyses — flutter (§4.1.2), time histories and bifurcation sweeps (§3.3), Poincaré
+//! sections (§5.3.1), and the describing-function methods of chapter 4.
+//!
+//! The pipeline: [`parse`] (serde, with the JSON path of each problem) → [`validate`] (every
+//! problem at once) → [`build`] (the library objects; the lower crates' typed errors mapped
+//! onto JSON paths) → [`run`] (results as JSON values and files, failures recorded per
+//! analysis) → [`output`] (the whole directory replaced atomically). [`load`] and [`check`]
+//! chain the first stages. docs/scenario-reference.md documents the format and the results.
+
+pub mod build;
+pub mod output;
+pub mod parse;
+pub mod run;
+pub mod schema;
+pub mod spec;
+pub mod validate;
+
+pub use build::Built;
+pub use run::{NoProgress, Progress, Results, RunOutput};
+pub use spec::Scenario;
+
+/// One problem with a scenario: where (a JSON path such as `nonlinearities[1].delta_left_deg`,
+/// `$` for the whole file) and what, with the value and what is allowed.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct Problem {
+    /// JSON path of the offending field.
+    pub path: String,
+    /// What is wrong, with the value and the allowed range.
+    pub message: String,
+}
+
+impl Problem {
+    /// A problem at `path`.
+    pub fn new(path: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            path: path.into(),
+            message: message.into(),
+        }
+    }
+}
+
+impl std::fmt::Display for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.path, self.message)
+    }
+}
+
+/// Parses and validates a scenario file's text; every problem found, or the scenario.
+pub fn load(text: &str) -> Result<Scenario, Vec<Problem>> {
+    let s = parse::parse(text)?;
+    let problems = validate::validate(&s);
+    if problems.is_empty() {
+        Ok(s)
+    } else {
+        Err(problems)
+    }
+}
+
+/// [`load`], then builds the model and the piecewise system (what `freeplay check` does):
+/// physically impossible sections (mass matrix not positive definite, `M_a` singular) are
+/// caught here without running an analysis.
+pub fn check(text: &str) -> Result<(Scenario, Built), Vec<Problem>> {
+    let s = load(text)?;
+    let b = build::build(&s).map_err(|p| vec![p])?;
+    Ok((s, b))
+}

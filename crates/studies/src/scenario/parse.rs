@@ -1,0 +1,295 @@
+//! Parsing a scenario file into [`Scenario`], reporting the JSON path of every problem.
+//!
+//! serde stops at the first error, so the file is parsed in two stages: the top level (with
+//! each section kept as a raw JSON value), then every section and every list item on its own,
+//! so that one bad analysis does not hide a bad nonlinearity. Each serde error carries the
+//! path `serde_path_to_error` recorded, prefixed with the section's own path.
+
+use serde::de::DeserializeOwned;
+use serde::Deserialize;
+use serde_json::Value;
+
+use super::spec::{
+    Aerodynamics, Airfoil, Analysis, AnalysisSpec, BifurcationSpec, EltSpec, FlutterSpec,
+    FreeplaySpec, FrictionModelSpec, FrictionSpec, IterativeSpec, Nonlinearity, PoincareSpec,
+    Scenario, SimulateSpec, ANALYSIS_KINDS, VERSION,
+};
+use super::Problem;
+
+/// The top level, each section still raw.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Raw {
+    version: Value,
+    #[serde(default)]
+    name: Option<String>,
+    #[serde(default)]
+    description: Option<String>,
+    airfoil: Value,
+    #[serde(default)]
+    structural_damping: Option<Value>,
+    #[serde(default)]
+    aerodynamics: Option<Value>,
+    #[serde(default)]
+    nonlinearities: Option<Vec<Value>>,
+    #[serde(default)]
+    friction_model: Option<Value>,
+    analyses: Vec<Value>,
+}
+
+/// Joins a prefix and a `serde_path_to_error` path into `a.b[2].c`.
+fn join(prefix: &str, path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut s = prefix.to_string();
+    for seg in path {
+        match seg {
+            Segment::Seq { index } => s.push_str(&format!("[{index}]")),
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(key);
+            }
+            Segment::Unknown => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push('?');
+            }
+        }
+    }
+    s
+}
+
+/// The name between the first pair of backticks of a serde message.
+fn quoted(msg: &str) -> Option<&str> {
+    let start = msg.find('`')? + 1;
+    let len = msg[start..].find('`')?;
+    Some(&msg[start..start + len])
+}
+
+/// One serde error as a [`Problem`]. serde reports an unknown or missing field at its parent
+/// object; the field itself is the more useful path.
+fn serde_problem(prefix: &str, e: serde_path_to_error::Error<serde_json::Error>) -> Problem {
+    let mut path = join(prefix, e.path());
+    let message = e.into_inner().to_string();
+    let named = ["unknown field", "missing field", "duplicate field"];
+    if named.iter().any(|n| message.starts_with(n)) {
+        if let Some(f) = quoted(&message) {
+            // Unknown fields are recorded at the field already when serde read the key.
+            if !path.ends_with(f) {
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(f);
+            }
+        }
+    }
+    if message.starts_with("unknown variant") {
+        if let Some(v) = quoted(&message) {
+            if path.ends_with(v) {
+                path.truncate(path.len() - v.len());
+                while path.ends_with('.') {
+                    path.pop();
+                }
+            }
+        }
+    }
+    Problem::new(if path.is_empty() { "$" } else { &path }, message)
+}
+
+/// Deserializes `v` as `T`, naming problems below `prefix`.
+fn section<T: DeserializeOwned>(prefix: &str, v: Value) -> Result<T, Problem> {
+    serde_path_to_error::deserialize(v).map_err(|e| serde_problem(prefix, e))
+}
+
+/// Takes the `kind` (and optionally `name`) out of a list item.
+fn tagged(
+    prefix: &str,
+    v: Value,
+    allowed: &[&str],
+    with_name: bool,
+) -> Result<(String, Option<String>, Value), Problem> {
+    let Value::Object(mut map) = v else {
+        return Err(Problem::new(
+            prefix,
+            format!("invalid type: {}, expected an object", kind_of(&v)),
+        ));
+    };
+    let kind = match map.remove("kind") {
+        Some(Value::String(k)) if allowed.contains(&k.as_str()) => k,
+        Some(Value::String(k)) => {
+            return Err(Problem::new(
+                format!("{prefix}.kind"),
+                format!("unknown kind {k:?}: allowed {}", allowed.join(", ")),
+            ))
+        }
+        Some(other) => {
+            return Err(Problem::new(
+                format!("{prefix}.kind"),
+                format!("invalid type: {}, expected a string", kind_of(&other)),
+            ))
+        }
+        None => {
+            return Err(Problem::new(
+                format!("{prefix}.kind"),
+                format!("missing field `kind`: allowed {}", allowed.join(", ")),
+            ))
+        }
+    };
+    let name = if with_name {
+        match map.remove("name") {
+            None | Some(Value::Null) => None,
+            Some(Value::String(s)) => Some(s),
+            Some(other) => {
+                return Err(Problem::new(
+                    format!("{prefix}.name"),
+                    format!("invalid type: {}, expected a string", kind_of(&other)),
+                ))
+            }
+        }
+    } else {
+        None
+    };
+    Ok((kind, name, Value::Object(map)))
+}
+
+fn kind_of(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "boolean",
+        Value::Number(_) => "number",
+        Value::String(_) => "string",
+        Value::Array(_) => "array",
+        Value::Object(_) => "object",
+    }
+}
+
+fn nonlinearity(i: usize, v: Value) -> Result<Nonlinearity, Problem> {
+    let prefix = format!("nonlinearities[{i}]");
+    let (kind, _, rest) = tagged(&prefix, v, &["freeplay", "friction"], false)?;
+    match kind.as_str() {
+        "freeplay" => section::<FreeplaySpec>(&prefix, rest).map(Nonlinearity::Freeplay),
+        _ => section::<FrictionSpec>(&prefix, rest).map(Nonlinearity::Friction),
+    }
+}
+
+fn analysis(i: usize, v: Value) -> Result<(Option<String>, AnalysisSpec), Problem> {
+    let prefix = format!("analyses[{i}]");
+    let (kind, name, rest) = tagged(&prefix, v, ANALYSIS_KINDS, true)?;
+    let spec = match kind.as_str() {
+        "flutter" => AnalysisSpec::Flutter(section::<FlutterSpec>(&prefix, rest)?),
+        "simulate" => AnalysisSpec::Simulate(section::<SimulateSpec>(&prefix, rest)?),
+        "bifurcation" => AnalysisSpec::Bifurcation(section::<BifurcationSpec>(&prefix, rest)?),
+        "poincare" => AnalysisSpec::Poincare(section::<PoincareSpec>(&prefix, rest)?),
+        "describing-function" => {
+            AnalysisSpec::DescribingFunction(section::<EltSpec>(&prefix, rest)?)
+        }
+        "hb3" => AnalysisSpec::Hb3(section::<EltSpec>(&prefix, rest)?),
+        _ => AnalysisSpec::IterativeElt(section::<IterativeSpec>(&prefix, rest)?),
+    };
+    Ok((name, spec))
+}
+
+fn keep<T>(r: Result<T, Problem>, problems: &mut Vec<Problem>) -> Option<T> {
+    match r {
+        Ok(v) => Some(v),
+        Err(p) => {
+            problems.push(p);
+            None
+        }
+    }
+}
+
+/// Parses a scenario file's text. Syntax errors and top-level problems stop the parse (one
+/// problem); below the top level every section and list item reports its own problem.
+pub fn parse(text: &str) -> Result<Scenario, Vec<Problem>> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    let raw: Raw = serde_path_to_error::deserialize(de).map_err(|e| vec![serde_problem("", e)])?;
+    let mut problems = Vec::new();
+    let version = match &raw.version {
+        Value::Number(n) if n.as_u64() == Some(u64::from(VERSION)) => Some(VERSION),
+        other => {
+            problems.push(Problem::new(
+                "version",
+                format!("= {other} is not supported: allowed {VERSION}"),
+            ));
+            None
+        }
+    };
+    let airfoil = keep(section::<Airfoil>("airfoil", raw.airfoil), &mut problems);
+    let damping = match raw.structural_damping {
+        None => Some(None),
+        Some(v) => keep(section("structural_damping", v), &mut problems).map(Some),
+    };
+    let aero = match raw.aerodynamics {
+        None => Some(Aerodynamics::default()),
+        Some(v) => keep(section::<Aerodynamics>("aerodynamics", v), &mut problems),
+    };
+    let friction_model = match raw.friction_model {
+        None => Some(FrictionModelSpec::default()),
+        Some(v) => keep(section("friction_model", v), &mut problems),
+    };
+    let mut nonlinearities = Vec::new();
+    for (i, v) in raw
+        .nonlinearities
+        .unwrap_or_default()
+        .into_iter()
+        .enumerate()
+    {
+        if let Some(n) = keep(nonlinearity(i, v), &mut problems) {
+            nonlinearities.push(n);
+        }
+    }
+    let mut analyses = Vec::new();
+    for (i, v) in raw.analyses.into_iter().enumerate() {
+        if let Some(a) = keep(analysis(i, v), &mut problems) {
+            analyses.push(a);
+        }
+    }
+    if !problems.is_empty() {
+        return Err(problems);
+    }
+    let (Some(version), Some(airfoil), Some(structural_damping), Some(aerodynamics)) =
+        (version, airfoil, damping, aero)
+    else {
+        return Err(problems);
+    };
+    let friction_model = friction_model.unwrap_or_default();
+    let analyses = default_names(analyses);
+    Ok(Scenario {
+        version,
+        name: raw.name,
+        description: raw.description,
+        airfoil,
+        structural_damping,
+        aerodynamics,
+        nonlinearities,
+        friction_model,
+        analyses,
+    })
+}
+
+/// Unnamed analyses are named after their kind, numbered when the kind repeats.
+fn default_names(analyses: Vec<(Option<String>, AnalysisSpec)>) -> Vec<Analysis> {
+    let kinds: Vec<&str> = analyses.iter().map(|a| a.1.kind()).collect();
+    let named: Vec<Analysis> = analyses
+        .iter()
+        .enumerate()
+        .map(|(i, (name, spec))| {
+            let k = kinds[i];
+            let name = name.clone().unwrap_or_else(|| {
+                if kinds.iter().filter(|&&x| x == k).count() > 1 {
+                    format!("{k}-{}", i + 1)
+                } else {
+                    k.to_string()
+                }
+            });
+            Analysis {
+                name,
+                spec: spec.clone(),
+            }
+        })
+        .collect();
+    named
+}

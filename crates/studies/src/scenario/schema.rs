@@ -1,0 +1,336 @@
+//! The JSON Schema (draft 2020-12) of scenario files, version 1, printed by `freeplay schema`.
+//!
+//! Written by hand next to [`super::spec`] (no schema-derive dependency); the tests check that
+//! every example scenario validates against it, so a field added to the types but not here
+//! fails a test. Ranges that depend on other fields (`v_max > v_min`, a DOF that exists) are
+//! left to the program's own validation.
+
+use serde_json::{json, Value};
+
+fn num(desc: &str) -> Value {
+    json!({"type": "number", "description": desc})
+}
+fn num_d(desc: &str, default: f64) -> Value {
+    json!({"type": "number", "description": desc, "default": default})
+}
+fn pos(desc: &str) -> Value {
+    json!({"type": "number", "exclusiveMinimum": 0, "description": desc})
+}
+fn pos_d(desc: &str, default: f64) -> Value {
+    json!({"type": "number", "exclusiveMinimum": 0, "description": desc, "default": default})
+}
+fn nonneg(desc: &str) -> Value {
+    json!({"type": "number", "minimum": 0, "description": desc})
+}
+fn nonneg_d(desc: &str, default: f64) -> Value {
+    json!({"type": "number", "minimum": 0, "description": desc, "default": default})
+}
+fn int(desc: &str, min: u64) -> Value {
+    json!({"type": "integer", "minimum": min, "description": desc})
+}
+fn int_d(desc: &str, min: u64, default: u64) -> Value {
+    json!({"type": "integer", "minimum": min, "description": desc, "default": default})
+}
+fn dof() -> Value {
+    json!({"type": "integer", "minimum": 0, "maximum": 3, "description": "physical DOF: 0 h (plunge), 1 alpha (pitch), 2 beta (control surface), 3 gamma (tab)"})
+}
+fn strs(values: &[&str], desc: &str, default: Option<&str>) -> Value {
+    let mut v = json!({"type": "string", "enum": values, "description": desc});
+    if let Some(d) = default {
+        v["default"] = json!(d);
+    }
+    v
+}
+fn arr(items: Value, desc: &str) -> Value {
+    json!({"type": "array", "items": items, "description": desc})
+}
+fn obj(props: Value, required: &[&str], desc: &str) -> Value {
+    json!({"type": "object", "properties": props, "required": required, "additionalProperties": false, "description": desc})
+}
+
+fn table1() -> Value {
+    obj(
+        json!({
+            "span": pos("span [m] (informational)"),
+            "b": pos("semi-chord [m]"),
+            "a": num("elastic axis [semi-chords from mid-chord], -1 < a < 1"),
+            "c": num("control-surface hinge [semi-chords from mid-chord], -1 < c < 1"),
+            "m": pos("total mass [kg/m]"),
+            "i_alpha": pos("pitch inertia about the elastic axis [kg m^2/m]"),
+            "i_beta": pos("CS inertia about its hinge [kg m^2/m]"),
+            "s_alpha": num("pitch static moment [kg m/m]"),
+            "s_beta": num("CS static moment [kg m/m]"),
+            "k_h": nonneg("plunge stiffness [N/m/m]"),
+            "k_alpha": nonneg("pitch stiffness [N m/rad/m]"),
+            "k_beta": nonneg("CS hinge stiffness [N m/rad/m]"),
+            "tab": obj(json!({
+                "d": num("tab hinge [semi-chords], c < d < 1"),
+                "i_gamma": pos("tab inertia [kg m^2/m]"),
+                "s_gamma": num("tab static moment [kg m/m]"),
+                "k_gamma": nonneg("tab hinge stiffness [N m/rad/m]"),
+            }), &["d", "i_gamma", "s_gamma", "k_gamma"], "tab (4-DOF section)"),
+            "damping": damping(),
+        }),
+        &[
+            "span", "b", "a", "c", "m", "i_alpha", "i_beta", "s_alpha", "s_beta", "k_h", "k_alpha",
+            "k_beta",
+        ],
+        "every Table 1 parameter, SI per unit span",
+    )
+}
+
+fn damping() -> Value {
+    obj(
+        json!({
+            "d_h": nonneg_d("plunge damping [N s/m/m]", 0.0),
+            "d_alpha": nonneg_d("pitch damping [N m s/rad/m]", 0.0),
+            "d_beta": nonneg_d("CS damping [N m s/rad/m]", 0.0),
+            "d_gamma": nonneg_d("tab damping [N m s/rad/m]", 0.0),
+        }),
+        &[],
+        "structural viscous damping per DOF",
+    )
+}
+
+fn parts() -> Value {
+    obj(
+        json!({
+            "span": pos("span [m]"),
+            "b": pos("semi-chord [m]"),
+            "a": num("elastic axis [semi-chords]"),
+            "c": num("CS hinge [semi-chords]"),
+            "d": num("tab hinge [semi-chords] (with a tab part)"),
+            "masses": obj(json!({
+                "m_w": pos("wing mass [kg/m]"),
+                "g_w": num("elastic axis to wing CG [semi-chords]"),
+                "i_w": nonneg("wing inertia about its CG [kg m^2/m]"),
+                "m_cs": pos("CS mass [kg/m]"),
+                "g_cs": num("CS hinge to CS CG [semi-chords]"),
+                "i_cs": nonneg("CS inertia about its CG [kg m^2/m]"),
+                "tab": obj(json!({
+                    "m_t": pos("tab mass [kg/m]"),
+                    "g_t": num("tab hinge to tab CG [semi-chords]"),
+                    "i_t": nonneg("tab inertia about its CG [kg m^2/m]"),
+                }), &["m_t", "g_t", "i_t"], "tab part"),
+            }), &["m_w", "g_w", "i_w", "m_cs", "g_cs", "i_cs"], "part masses (Eq. 26-30)"),
+            "frequencies_hz": arr(nonneg("Hz"), "uncoupled frequencies per DOF [Hz]"),
+            "stiffness": arr(nonneg("stiffness"), "stiffnesses per DOF"),
+        }),
+        &["span", "b", "a", "c", "masses"],
+        "airfoil from part masses and geometry",
+    )
+}
+
+fn initial_conditions() -> Value {
+    arr(
+        obj(
+            json!({
+                "dof": dof(),
+                "displacement_deg": num("rotation [deg]"),
+                "velocity_deg_s": num("rotation rate [deg/s]"),
+                "displacement_m": num("plunge [m]"),
+                "velocity_m_s": num("plunge rate [m/s]"),
+            }),
+            &["dof"],
+            "initial condition of one DOF",
+        ),
+        "initial conditions",
+    )
+}
+
+fn integration() -> Value {
+    obj(
+        json!({
+            "method": strs(&["exact", "rk4-henon", "rk5-henon"], "integration method", Some("exact")),
+            "dt_s": pos_d("time step [s]", 1e-3),
+            "divergence_bound": pos_d("max |x| beyond which a run is divergent", 10.0),
+        }),
+        &[],
+        "time integration",
+    )
+}
+
+fn lco() -> Value {
+    obj(
+        json!({
+            "package": int_d("extremes per package (Eq. 15)", 2, 50),
+            "tolerance": pos_d("epsilon_LCO of Eq. 15", 1e-10),
+            "identical_packages": int_d("identical consecutive packages", 1, 4),
+            "n_harmonics": int_d("harmonics U1..Un reported", 1, 6),
+            "sample_dt_s": pos_d("spectrum sampling interval [s]", 1e-3),
+        }),
+        &[],
+        "LCO detection",
+    )
+}
+
+fn kind(k: &str) -> Value {
+    json!({"const": k})
+}
+fn name() -> Value {
+    json!({"type": "string", "pattern": "^[A-Za-z0-9_-]{1,64}$", "description": "analysis name (output file prefix)"})
+}
+fn dofs(desc: &str) -> Value {
+    arr(dof(), desc)
+}
+
+fn analyses() -> Value {
+    let flutter = obj(
+        json!({
+            "kind": kind("flutter"), "name": name(),
+            "v_min_m_s": nonneg_d("first speed [m/s]", 0.1),
+            "v_max_m_s": nonneg_d("last speed [m/s]", 80.0),
+            "speed_step_m_s": pos_d("grid step [m/s]", 0.1),
+            "n_points": int("number of grid speeds (overrides speed_step_m_s)", 2),
+            "speed_tol_m_s": pos_d("crossing refinement tolerance [m/s]", 1e-6),
+            "zero_stiffness_dofs": dofs("DOFs with zero hinge stiffness (inside their freeplay)"),
+        }),
+        &["kind"],
+        "V-g-f sweep and every g = 0 crossing",
+    );
+    let simulate = obj(
+        json!({
+            "kind": kind("simulate"), "name": name(),
+            "speed_m_s": nonneg("airspeed [m/s]"),
+            "t_end_s": pos_d("end time [s]", 20.0),
+            "sample_dt_s": pos_d("time-history sampling [s]", 5e-3),
+            "initial_conditions": initial_conditions(),
+            "observe": dofs("observed DOFs (the first drives the LCO detector)"),
+            "integration": integration(),
+            "lco": lco(),
+        }),
+        &["kind", "speed_m_s"],
+        "one time history",
+    );
+    let bifurcation = obj(
+        json!({
+            "kind": kind("bifurcation"), "name": name(),
+            "parameter": strs(&["airspeed", "freeplay-size", "asymmetry-ratio", "friction-torque", "freeplay-ratio"], "swept quantity", None),
+            "nonlinearity": int("index in nonlinearities the parameter acts on", 0),
+            "reference": int("reference freeplay index (freeplay-ratio)", 0),
+            "total_deg": pos("total gap delta_L + delta_R [deg] (asymmetry-ratio)"),
+            "values": arr(num("value"), "explicit values"),
+            "from": num("first value"),
+            "to": num("last value"),
+            "n_points": int("number of values", 1),
+            "speed_m_s": nonneg("airspeed [m/s] (not for airspeed sweeps)"),
+            "direction": strs(&["up", "down", "both"], "sweep direction", Some("up")),
+            "t_max_s": pos_d("maximum time per point [s]", 30.0),
+            "initial_conditions": initial_conditions(),
+            "modal_initial_conditions": {"type": "boolean", "default": false, "description": "also run from every mode of A(V) (§5.3.2)"},
+            "modal_amplitude": pos_d("modal IC amplitude on the first observed DOF [deg or m]", 0.5),
+            "observe": dofs("observed DOFs"),
+            "integration": integration(),
+            "lco": lco(),
+        }),
+        &["kind", "parameter"],
+        "bifurcation sweep",
+    );
+    let poincare = obj(
+        json!({
+            "kind": kind("poincare"), "name": name(),
+            "speed_m_s": nonneg("airspeed [m/s]"),
+            "section": obj(json!({
+                "dof": dof(),
+                "quantity": strs(&["displacement", "velocity"], "what the surface cuts", None),
+                "value": num_d("level [deg, deg/s, m or m/s]", 0.0),
+                "direction": strs(&["increasing", "decreasing", "both"], "crossing direction kept", Some("increasing")),
+            }), &["dof", "quantity"], "section surface"),
+            "t_end_s": pos_d("run length [s]", 300.0),
+            "t_from_s": nonneg_d("crossings before this are dropped [s]", 100.0),
+            "plot_dof": dof(),
+            "initial_conditions": initial_conditions(),
+            "integration": integration(),
+        }),
+        &["kind", "speed_m_s", "section"],
+        "Poincaré section",
+    );
+    let elt_props = |k: &str| {
+        json!({
+            "kind": kind(k), "name": name(),
+            "dof": dof(),
+            "v_min_m_s": nonneg_d("first speed [m/s]", 0.5),
+            "v_max_m_s": nonneg("last speed [m/s]"),
+            "speed_step_m_s": pos_d("speed step [m/s]", 0.5),
+            "p_count": int_d("number of p = k_hat/k values", 1, 100),
+        })
+    };
+    let df = obj(
+        elt_props("describing-function"),
+        &["kind", "v_max_m_s"],
+        "classic ELT (Eq. 16)",
+    );
+    let hb = obj(
+        elt_props("hb3"),
+        &["kind", "v_max_m_s"],
+        "ELT with HB3 amplitudes",
+    );
+    let mut it_props = elt_props("iterative-elt");
+    it_props["omega_tol_rad_s"] = pos_d("frequency tolerance [rad/s]", 1e-6);
+    it_props["max_iter"] = int_d("frequency updates per crossing", 1, 50);
+    let it = obj(
+        it_props,
+        &["kind", "v_max_m_s"],
+        "iterative ELT with friction",
+    );
+    arr(
+        json!({"oneOf": [flutter, simulate, bifurcation, poincare, df, hb, it]}),
+        "analyses, run in order",
+    )
+}
+
+/// The schema as a JSON value.
+pub fn schema() -> Value {
+    let freeplay = obj(
+        json!({
+            "kind": kind("freeplay"),
+            "dof": dof(),
+            "delta_deg": nonneg("symmetric gap [deg]"),
+            "delta_left_deg": nonneg("delta_L [deg]"),
+            "delta_right_deg": nonneg("delta_R [deg]"),
+            "delta_m": nonneg("symmetric plunge gap [m]"),
+            "delta_left_m": nonneg("plunge delta_L [m]"),
+            "delta_right_m": nonneg("plunge delta_R [m]"),
+        }),
+        &["kind", "dof"],
+        "freeplay (Eq. 1)",
+    );
+    let friction = obj(
+        json!({
+            "kind": kind("friction"),
+            "dof": dof(),
+            "torque_nm_per_m": nonneg("friction torque C [N m/m]"),
+            "force_n_per_m": nonneg("friction force on the plunge [N/m]"),
+        }),
+        &["kind", "dof"],
+        "Coulomb friction (Eq. 2)",
+    );
+    let mut s = obj(
+        json!({
+            "version": {"const": 1, "description": "scenario format version"},
+            "name": {"type": "string"},
+            "description": {"type": "string"},
+            "airfoil": {"oneOf": [
+                obj(json!({"preset": strs(&["A1", "A2", "A3"], "Table 2 airfoil", None)}), &["preset"], "built-in airfoil"),
+                obj(json!({"table1": table1()}), &["table1"], "Table 1 parameters"),
+                obj(json!({"parts": parts()}), &["parts"], "part masses"),
+            ]},
+            "structural_damping": damping(),
+            "aerodynamics": obj(json!({
+                "rho_kg_m3": pos_d("air density [kg/m^3]", 1.225),
+                "lags": arr(pos("lag"), "Roger lag parameters (default the seven of §2.4)"),
+                "k_max": pos_d("largest reduced frequency of the fit", 2.0),
+                "n_k": int_d("reduced frequencies in [0, k_max]", 4, 100),
+                "k_values": arr(nonneg("k"), "explicit reduced-frequency grid"),
+            }), &[], "air density and Roger fit"),
+            "nonlinearities": arr(json!({"oneOf": [freeplay, friction]}), "freeplays and frictions"),
+            "friction_model": strs(&["stick", "slip-only"], "friction at zero velocity", Some("stick")),
+            "analyses": analyses(),
+        }),
+        &["version", "airfoil", "analyses"],
+        "freeplay scenario, version 1 (docs/scenario-reference.md)",
+    );
+    s["$schema"] = json!("https://json-schema.org/draft/2020-12/schema");
+    s["title"] = json!("freeplay scenario");
+    s
+}

@@ -326,9 +326,11 @@ fn first_crossing(
     Ok(None)
 }
 
+/// Steps 1–9 for one `p` and one torque `s.torque`: `mp` is the model with `k̂ = p k` on the
+/// DOF and `free` its friction-free crossings ([`all_crossings`]).
 fn analyse_p(
-    model: &AeroelasticModel,
-    k: f64,
+    mp: &AeroelasticModel,
+    free: &[(f64, Crossing)],
     d0: f64,
     inertia: f64,
     p: f64,
@@ -336,7 +338,6 @@ fn analyse_p(
 ) -> Result<Vec<IterativePoint>, FreqError> {
     let l = s.dof;
     let u1 = s.delta * amplitude_ratio(p)?; // step 1
-    let mp = model.with_hinge_stiffness(l, p * k)?;
     let mut out = Vec::new();
     let mut v0 = s.v_start; // step 2
     let mut floor = f64::NEG_INFINITY;
@@ -346,8 +347,7 @@ fn analyse_p(
         (s.v_start + i * s.dv).min(s.v_stop)
     };
     // Step 3: ω⁰ from the next crossing of the friction-free linear equivalent system.
-    let free = all_crossings(&mp, s)?;
-    while let Some(c0) = first_listed(&free, v0, floor) {
+    while let Some(c0) = first_listed(free, v0, floor) {
         let mut omega = 2.0 * PI * c0.freq_hz; // step 4
         let mut iterations = 0;
         let mut scan_from = v0;
@@ -405,6 +405,34 @@ pub fn iterative_elt(
     model: &AeroelasticModel,
     settings: &IterativeSettings,
 ) -> Result<IterativeElt, FreqError> {
+    let mut runs = iterative_elt_torques(model, settings, &[settings.torque])?;
+    Ok(runs.remove(0))
+}
+
+/// [`iterative_elt`] for several friction torques at once (the settings' own `torque` is
+/// ignored; result `i` is torque `torques[i]`, identical to a separate run).
+///
+/// Why: step 3's `ω⁰` comes from the *friction-free* system of each `p`, whose scan over the
+/// whole `ΔV` lattice does not depend on the torque and was more than half of a run's
+/// eigen-decompositions (A1, 100 `p`, ΔV = 0.5 m/s); it is done once per `p` for all torques.
+///
+/// # Errors
+/// As [`iterative_elt`]; a negative or non-finite torque.
+pub fn iterative_elt_torques(
+    model: &AeroelasticModel,
+    settings: &IterativeSettings,
+    torques: &[f64],
+) -> Result<Vec<IterativeElt>, FreqError> {
+    let per_torque: Vec<IterativeSettings> = torques
+        .iter()
+        .map(|&torque| IterativeSettings {
+            torque,
+            ..settings.clone()
+        })
+        .collect();
+    for s in &per_torque {
+        s.validate()?;
+    }
     settings.validate()?;
     let l = settings.dof;
     let k = nominal_stiffness(model, l)?;
@@ -425,24 +453,36 @@ pub fn iterative_elt(
         Some(d) => d,
         None => diag("nominal damping", damp)?,
     };
-    let run = |&p: &f64| analyse_p(model, k, d0, inertia, p, settings);
-    let per_p = if settings.parallel {
+    // For one p: the points of every torque.
+    let run = |&p: &f64| -> Result<Vec<Vec<IterativePoint>>, FreqError> {
+        let mp = model.with_hinge_stiffness(l, p * k)?;
+        let free = all_crossings(&mp, settings)?;
+        per_torque
+            .iter()
+            .map(|s| analyse_p(&mp, &free, d0, inertia, p, s))
+            .collect()
+    };
+    let per_p: Vec<Vec<Vec<IterativePoint>>> = if settings.parallel {
         settings
             .p_values
             .par_iter()
             .map(run)
-            .collect::<Result<Vec<_>, _>>()?
+            .collect::<Result<_, _>>()?
     } else {
         settings
             .p_values
             .iter()
             .map(run)
-            .collect::<Result<Vec<_>, _>>()?
+            .collect::<Result<_, _>>()?
     };
-    Ok(IterativeElt {
-        settings: settings.clone(),
-        per_p,
-    })
+    Ok(per_torque
+        .into_iter()
+        .enumerate()
+        .map(|(i, s)| IterativeElt {
+            settings: s,
+            per_p: per_p.iter().map(|t| t[i].clone()).collect(),
+        })
+        .collect())
 }
 
 #[cfg(test)]
@@ -492,7 +532,7 @@ mod tests {
             assert!((a.speed - b.speed).abs() < 1e-8, "{a:?} {b:?}");
             assert!((a.freq_hz - b.freq_hz).abs() < 1e-8, "{a:?} {b:?}");
             assert_eq!((a.direction, a.branch), (b.direction, b.branch));
-            assert!(b.bracket <= 1e-6);
+            assert!(b.bracket <= 1e-6, "{b:?}");
         }
         assert!(2 * n_ours < n_ref, "{n_ours} vs {n_ref} evaluations");
     }

@@ -29,4 +29,6 @@ pub use elt::{
 };
 pub use error::FreqError;
 pub use hb3::{universal_curves, Hb3Point, NewtonSettings, NewtonStop};
-pub use iterative::{iterative_elt, IterativeElt, IterativePoint, IterativeSettings};
+pub use iterative::{
+    iterative_elt, iterative_elt_torques, IterativeElt, IterativePoint, IterativeSettings,
+};

@@ -200,3 +200,27 @@ fn iterative_elt_limits() {
     assert!(bounded.n_unconverged() > 0);
     assert!(bounded.points().all(|q| q.iterations == 1));
 }
+
+/// Several torques in one run (the friction-free scan shared) give exactly the separate runs.
+#[test]
+fn iterative_elt_torques_equal_separate_runs() {
+    let m = a1();
+    let mut s = IterativeSettings::new(2, 0.5f64.to_radians(), 0.0, 10.0, 50.0, 1.0);
+    s.p_values = vec![0.25, 0.5, 0.75];
+    let torques = [0.0, 1.25e-3, 5e-3];
+    let together = freqdomain::iterative_elt_torques(&m, &s, &torques).unwrap();
+    assert_eq!(together.len(), torques.len());
+    for (c, t) in torques.iter().zip(&together) {
+        let alone = iterative_elt(
+            &m,
+            &IterativeSettings {
+                torque: *c,
+                ..s.clone()
+            },
+        )
+        .unwrap();
+        assert_eq!(&alone, t);
+        assert!(t.points().count() > 0);
+    }
+    assert!(freqdomain::iterative_elt_torques(&m, &s, &[-1e-3]).is_err());
+}

@@ -73,17 +73,44 @@ fn check(y: &[f64], dt: f64, min: usize) -> Result<(), SpectrumError> {
 /// Magnitude of the Hann-windowed discrete-time Fourier coefficient at `f`, mean removed
 /// (used to refine `f₁` between FFT bins; the window keeps the negative-frequency image and
 /// the other harmonics from biasing the peak).
-fn dtft(y: &[f64], mean: f64, dt: f64, f: f64) -> f64 {
-    let w = 2.0 * std::f64::consts::PI * f * dt;
-    let n = y.len() as f64;
-    let (mut re, mut im) = (0.0, 0.0);
-    for (i, v) in y.iter().enumerate() {
-        let a = w * i as f64;
-        let hann = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / (n - 1.0)).cos();
-        re += hann * (v - mean) * a.cos();
-        im -= hann * (v - mean) * a.sin();
-    }
+fn dtft(windowed: &[f64], dt: f64, f: f64) -> f64 {
+    let (re, im) = phasor_sum(windowed, 2.0 * std::f64::consts::PI * f * dt, 0);
     (re * re + im * im).sqrt()
+}
+
+/// `Σᵢ yᵢ (cos(w(i₀ + i)), sin(w(i₀ + i)))`. The phasor is advanced by a complex rotation and
+/// re-seeded from `sin_cos` every [`RESEED`] samples: the sums were most of a bifurcation
+/// point's cost with one `sin`/`cos` pair per sample (profiled), and re-seeding keeps the
+/// rotation's round-off growth below ~1e-13.
+fn phasor_sum(y: &[f64], w: f64, i0: usize) -> (f64, f64) {
+    let (sw, cw) = w.sin_cos();
+    let (mut c, mut s) = (0.0, 0.0);
+    for (b, block) in y.chunks(RESEED).enumerate() {
+        let (mut zs, mut zc) = (w * (i0 + b * RESEED) as f64).sin_cos();
+        for &v in block {
+            c += v * zc;
+            s += v * zs;
+            let nc = zc * cw - zs * sw;
+            zs = zs * cw + zc * sw;
+            zc = nc;
+        }
+    }
+    (c, s)
+}
+
+/// Samples between exact re-seedings of the rotated phasor of [`phasor_sum`].
+const RESEED: usize = 256;
+
+/// `y − mean` times a Hann window (what [`dtft`] transforms).
+fn hann_windowed(y: &[f64], mean: f64) -> Vec<f64> {
+    let n = y.len() as f64;
+    y.iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let hann = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / (n - 1.0)).cos();
+            hann * (v - mean)
+        })
+        .collect()
 }
 
 /// Harmonic content of a steady signal.
@@ -122,6 +149,7 @@ pub fn harmonics(y: &[f64], dt: f64, n_max: usize) -> Result<Harmonics, Spectrum
         });
     }
     let df = spec[1].0;
+    let windowed = hann_windowed(y, mean);
     // Golden-section maximisation of the DTFT magnitude within ±1 bin.
     let (mut a, mut b) = (
         (kbest as f64 - 1.0).max(0.5) * df,
@@ -129,20 +157,20 @@ pub fn harmonics(y: &[f64], dt: f64, n_max: usize) -> Result<Harmonics, Spectrum
     );
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fd) = (dtft(y, mean, dt, c), dtft(y, mean, dt, d));
+    let (mut fc, mut fd) = (dtft(&windowed, dt, c), dtft(&windowed, dt, d));
     for _ in 0..60 {
         if fc > fd {
             b = d;
             d = c;
             fd = fc;
             c = b - g * (b - a);
-            fc = dtft(y, mean, dt, c);
+            fc = dtft(&windowed, dt, c);
         } else {
             a = c;
             c = d;
             fc = fd;
             d = a + g * (b - a);
-            fd = dtft(y, mean, dt, d);
+            fd = dtft(&windowed, dt, d);
         }
         if (b - a) < 1e-12 * b {
             break;
@@ -185,21 +213,28 @@ pub fn fourier_amplitude(y: &[f64], dt: f64, f1: f64, h: usize) -> f64 {
         let s = u - i as f64;
         y[i] * (1.0 - s) + y[i + 1] * s
     };
-    // Integrand points: t0, then every sample after t0, up to t_total.
-    let first = (t0 / dt).ceil() as usize;
-    let mut pts: Vec<(f64, f64)> = Vec::with_capacity(n - first + 1);
-    pts.push((t0, sample(t0)));
-    for (i, &v) in y.iter().enumerate().skip(first) {
-        let t = i as f64 * dt;
-        if t > t0 {
-            pts.push((t, v));
-        }
-    }
+    // Trapezoidal rule on the points t0, then every sample after t0 up to t_total: the
+    // uniform samples weigh h (the last h/2), the first interval [t0, t_first] is added apart.
+    let first = ((t0 / dt).ceil() as usize).min(n - 1);
+    let first = if first as f64 * dt > t0 {
+        first
+    } else {
+        first + 1
+    };
     let (mut c, mut s) = (0.0, 0.0);
-    for p in pts.windows(2) {
-        let h = p[1].0 - p[0].0;
-        c += 0.5 * h * (p[0].1 * (w * p[0].0).cos() + p[1].1 * (w * p[1].0).cos());
-        s += 0.5 * h * (p[0].1 * (w * p[0].0).sin() + p[1].1 * (w * p[1].0).sin());
+    if first < n {
+        let (cu, su) = phasor_sum(&y[first..], w * dt, first);
+        let (sl, cl) = (w * (n - 1) as f64 * dt).sin_cos();
+        let (sf, cf) = (w * first as f64 * dt).sin_cos();
+        // Interior trapezoid weights: dt for every sample, minus dt/2 at both ends.
+        c += dt * (cu - 0.5 * (y[first] * cf + y[n - 1] * cl));
+        s += dt * (su - 0.5 * (y[first] * sf + y[n - 1] * sl));
+        let tf = first as f64 * dt;
+        let h0 = tf - t0;
+        let (s0, c0) = (w * t0).sin_cos();
+        let y0 = sample(t0);
+        c += 0.5 * h0 * (y0 * c0 + y[first] * cf);
+        s += 0.5 * h0 * (y0 * s0 + y[first] * sf);
     }
     let span = periods / f;
     2.0 / span * (c * c + s * s).sqrt()
@@ -226,6 +261,38 @@ mod tests {
         assert!(h.amplitudes[1].abs() < 1e-5, "{h:?}");
         assert!((h.amplitudes[2] - u3).abs() < 1e-5);
         assert!((h.mean - 0.3).abs() < 1e-3);
+    }
+
+    #[test]
+    fn rotated_phasor_sums_match_direct_trigonometry() {
+        let y: Vec<f64> = (0..50_000)
+            .map(|i| ((i * 7919) % 1000) as f64 / 500.0 - 1.0)
+            .collect();
+        let w = 0.0123456;
+        let (c, s) = phasor_sum(&y[17..], w, 17);
+        let (cd, sd) = y[17..]
+            .iter()
+            .enumerate()
+            .fold((0.0, 0.0), |(c, s), (i, v)| {
+                let a = w * (i + 17) as f64;
+                (c + v * a.cos(), s + v * a.sin())
+            });
+        let scale: f64 = y.iter().map(|v| v.abs()).sum();
+        assert!(
+            (c - cd).abs() < 1e-13 * scale && (s - sd).abs() < 1e-13 * scale,
+            "{c} {cd} {s} {sd}"
+        );
+    }
+
+    #[test]
+    fn harmonic_amplitudes_with_a_window_start_between_samples() {
+        // 2.3 Hz over 1.9 s: the last whole period starts between samples.
+        let dt = 1e-3;
+        let y: Vec<f64> = (0..1900)
+            .map(|i| 0.7 * (2.0 * std::f64::consts::PI * 2.3 * i as f64 * dt + 0.2).sin())
+            .collect();
+        assert!((fourier_amplitude(&y, dt, 2.3, 1) - 0.7).abs() < 1e-5);
+        assert!(fourier_amplitude(&y, dt, 2.3, 2).abs() < 1e-5);
     }
 
     #[test]

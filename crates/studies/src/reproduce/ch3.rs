@@ -11,7 +11,7 @@ use dynsys::{AeroelasticModel, Freeplay, Friction, Nonlinearities};
 use super::{beta_history as history, record, Output, ReproError};
 use crate::plot::line_plot_svg;
 use crate::spectrum::{amplitude_spectrum, harmonics};
-use crate::sweep::{sweep, Case, Classification, Parameter, Point, RunSettings};
+use crate::sweep::{sweep, Case, Classification, Parameter, Point};
 
 fn sweep_err(e: crate::sweep::SweepError) -> ReproError {
     ReproError::Integration(e.to_string())
@@ -90,10 +90,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         },
         observe: vec![2],
     };
-    let s = RunSettings {
-        t_max: 70.0,
-        ..Default::default()
-    };
+    let s = super::sweep_settings();
     let quiet = |_: usize, _: usize| {};
     let r = &mut out.records;
 

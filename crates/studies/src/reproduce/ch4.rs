@@ -43,7 +43,7 @@ use dynsys::{
 };
 use freqdomain::fourier::harmonic_amplitude;
 use freqdomain::{
-    amplitude_ratio, classic_elt, hb3, iterative_elt, roots_at_speed, stiffness_ratio, Elt,
+    amplitude_ratio, classic_elt, hb3, iterative_elt_torques, roots_at_speed, stiffness_ratio, Elt,
     EltSettings, IterativeElt, IterativeSettings, NewtonSettings,
 };
 use henon::{ExactAffine, Integrator, LcoSettings, Observer, Settings, StopReason};
@@ -51,7 +51,7 @@ use henon::{ExactAffine, Integrator, LcoSettings, Observer, Settings, StopReason
 use super::linear::figure;
 use super::{record as rec, Output, ReproError};
 use crate::plot::{line_plot_svg, scatter_svg, vgf_svg_grid};
-use crate::sweep::{sweep as td_sweep, Case, Classification, Parameter, Point, RunSettings};
+use crate::sweep::{sweep as td_sweep, Case, Classification, Parameter, Point};
 
 /// Freeplay half gap of every case [deg] (§4.3).
 pub const DELTA_DEG: f64 = 0.5;
@@ -166,7 +166,7 @@ pub fn time_domain_lco(m: &AeroelasticModel, speed: f64) -> Result<Option<TdLco>
 /// state of the previous one) of `m` with `δ = 0.5°` on β — and Coulomb friction `C` on β when
 /// given, with the stick model ([`FrictionModel::Stick`], see docs/theory/time-integration.md:
 /// the thesis' slip-only Eq. 2 chatters at a finite step) — from `β⁰ = 1°`, with
-/// [`RunSettings::default`] (exact propagator, Δt = 1e-3 s, up to 70 s per point, U₁…U₆ from
+/// [`super::sweep_settings`] (exact propagator, Δt = 2e-3 s, up to 70 s per point, U₁…U₆ from
 /// the steady window).
 fn td_speed_sweep(
     m: &AeroelasticModel,
@@ -196,7 +196,7 @@ fn td_speed_sweep(
         Parameter::Airspeed,
         speeds,
         &x0,
-        &RunSettings::default(),
+        &super::sweep_settings(),
         &|_, _| {},
     )
     .map_err(|e| ReproError::Integration(e.to_string()))
@@ -1112,11 +1112,13 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
 
     // ---- Iterative ELT (Fig. 33–35).
     progress("A1: iterative ELT with friction (four torques)");
-    let mut runs: Vec<(f64, IterativeElt)> = Vec::new();
-    for &c in [0.0].iter().chain(FRICTION.iter()) {
-        let s = IterativeSettings::new(2, delta, c, 0.5, 55.0, SPEED_STEP);
-        runs.push((c, iterative_elt(&a1, &s).map_err(fq)?));
-    }
+    let torques: Vec<f64> = [0.0].iter().chain(FRICTION.iter()).copied().collect();
+    let s = IterativeSettings::new(2, delta, 0.0, 0.5, 55.0, SPEED_STEP);
+    let runs: Vec<(f64, IterativeElt)> = torques
+        .iter()
+        .copied()
+        .zip(iterative_elt_torques(&a1, &s, &torques).map_err(fq)?)
+        .collect();
     let mut csv = String::from(
         "torque,p,u1_deg,speed_m_s,freq_hz,direction,d_hat,xi_eq,iterations,converged\n",
     );

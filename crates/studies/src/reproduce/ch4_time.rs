@@ -13,7 +13,7 @@ use dynsys::{AeroelasticModel, Freeplay, Nonlinearities};
 
 use super::{flutter_speed, record, Output, ReproError};
 use crate::plot::scatter_svg;
-use crate::sweep::{sweep_both, Case, Classification, Parameter, Point, RunSettings};
+use crate::sweep::{sweep_both, Case, Classification, Parameter, Point};
 
 /// Records, figures and data of the A2 time-domain study (merged into the `ch4` target).
 pub fn a2_time_domain(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
@@ -39,10 +39,7 @@ pub fn a2_time_domain(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         observe: vec![2],
     };
     progress("A2 time domain: 90 speeds up and down (parallel), 70 s max");
-    let s = RunSettings {
-        t_max: 70.0,
-        ..Default::default()
-    };
+    let s = super::sweep_settings();
     let (up, mut down) = sweep_both(&case, Parameter::Airspeed, &speeds, &x0, &s, &|_, _| {})
         .map_err(|e| ReproError::Integration(e.to_string()))?;
     down.reverse();

@@ -95,10 +95,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         .take_while(|&v| v < vf)
         .collect();
     let deg = |d: f64| d.to_radians();
-    let s = RunSettings {
-        t_max: 70.0,
-        ..Default::default()
-    };
+    let s = super::sweep_settings();
     let quiet = |_: usize, _: usize| {};
     let state = |l: usize| {
         model

@@ -81,6 +81,27 @@ pub(crate) fn flutter_speed(model: &dynsys::AeroelasticModel, id: &str) -> Resul
         })
 }
 
+/// Settings of every bifurcation sweep of chapters 3–5: the exact piecewise-affine propagator
+/// with `Δt = 2e-3` s, up to 70 s per point (§5.3), responses sampled every step.
+///
+/// The thesis integrates with RK4 + Hénon at `Δt = 1e-3` s because RK4's truncation error
+/// needs it. The exact propagator has none: its step only sets how finely switching and
+/// extremum events are *detected* (each is then landed on exactly, and a surface touched and
+/// left inside one step is caught by the driver's Hermite grazing test) and the sampling of
+/// the spectra (Nyquist 250 Hz, far above the sixth harmonic of any LCO here). Against
+/// `Δt = 1e-3`, the LCO amplitudes, frequencies and harmonics of chapters 3 and 4 agree to
+/// ~1e-9 (compared record by record, docs/reproduction.md); what moves are the records of
+/// chaotic bands (§5.3 scenario iii), which any perturbation moves. It halves the time of the
+/// sweeps.
+pub(crate) fn sweep_settings() -> crate::sweep::RunSettings {
+    crate::sweep::RunSettings {
+        dt: 2e-3,
+        sample_dt: 2e-3,
+        t_max: 70.0,
+        ..Default::default()
+    }
+}
+
 /// β(t), β̇(t) [deg, deg/s] sampled every `sample_dt` over `[t_from, t_end]` from `x0`
 /// (exact propagator, Δt = 1e-3 s).
 pub(crate) fn beta_history(

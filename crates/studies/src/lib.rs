@@ -2,6 +2,7 @@
 
 pub mod plot;
 pub mod poincare;
+pub mod progress;
 pub mod report;
 pub mod reproduce;
 pub mod scenario;

@@ -8,18 +8,21 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use studies::progress::Progress;
 use studies::report::markdown_table;
 use studies::reproduce::{run_target, write_output, ALL_TARGETS};
 
 fn main() -> ExitCode {
     faer::set_global_parallelism(faer::Par::Seq);
     let mut json = false;
+    let mut quiet = false;
     let mut out = PathBuf::from("target/reproduction");
     let mut targets = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--json" => json = true,
+            "--quiet" => quiet = true,
             "--out" => match args.next() {
                 Some(d) => out = PathBuf::from(d),
                 None => {
@@ -30,7 +33,7 @@ fn main() -> ExitCode {
             "all" => targets.extend(ALL_TARGETS.iter().map(|s| s.to_string())),
             "-h" | "--help" => {
                 eprintln!(
-                    "usage: reproduce <{}|all> [--json] [--out DIR]",
+                    "usage: reproduce <{}|all> [--json] [--quiet] [--out DIR]",
                     ALL_TARGETS.join("|")
                 );
                 return ExitCode::SUCCESS;
@@ -40,7 +43,7 @@ fn main() -> ExitCode {
     }
     if targets.is_empty() {
         eprintln!(
-            "usage: reproduce <{}|all> [--json] [--out DIR]",
+            "usage: reproduce <{}|all> [--json] [--quiet] [--out DIR]",
             ALL_TARGETS.join("|")
         );
         return ExitCode::from(2);
@@ -52,8 +55,7 @@ fn main() -> ExitCode {
          (ours, thesis, relative difference). Data files are under `data/`.\n",
     );
     for t in &targets {
-        let start = std::time::Instant::now();
-        let progress = |msg: &str| eprintln!("[{t} {:6.2} s] {msg}", start.elapsed().as_secs_f64());
+        let progress = Progress::new(t, quiet);
         match run_target(t, &progress) {
             Ok(o) => {
                 if let Err(e) = write_output(&out, t, &o) {
@@ -77,13 +79,12 @@ fn main() -> ExitCode {
                 } else {
                     println!("## {t}\n\n{}", markdown_table(&o.records));
                 }
-                eprintln!(
-                    "[{t} {:6.2} s] wrote {} records and {} files under {}",
-                    start.elapsed().as_secs_f64(),
+                progress.finish(&format!(
+                    "wrote {} records and {} files under {}",
                     o.records.len(),
                     o.files.len(),
                     out.display()
-                );
+                ));
             }
             Err(e) => {
                 eprintln!("error: {t}: {e}");

@@ -5,6 +5,7 @@
 //! `β̄ = (β_R − β_L)/2`, `δ̄ = (δ_R − δ_L)/2`, `β_tot = β_R + β_L`, `δ_tot = δ_R + δ_L` (§3.2.2).
 //! Every point starts from the previous one's final state (§3.3); the first from β⁰ = 1°.
 
+use crate::progress::Progress;
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, Freeplay, Friction, Nonlinearities};
 
@@ -66,7 +67,7 @@ fn csv(points: &[Point], param: &str) -> String {
 }
 
 /// Runs the target.
-pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
+pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     let model = AeroelasticModel::from_section(
         &TypicalSection::new(Preset::A1.params()).map_err(dynsys::DynError::from)?,
@@ -91,12 +92,15 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         observe: vec![2],
     };
     let s = super::sweep_settings();
-    let quiet = |_: usize, _: usize| {};
+    let tick = progress.ticker();
     let r = &mut out.records;
 
     // Fig. 10a: symmetric freeplay size at 30 m/s — the amplitude grows linearly with δ.
-    progress("Fig. 10a: LCO vs symmetric freeplay, V = 30 m/s");
     let deltas: Vec<f64> = (1..=20).map(|i| deg(0.1 * i as f64)).collect();
+    progress.stage_counted(
+        "Fig. 10a: LCO vs symmetric freeplay, V = 30 m/s",
+        deltas.len() as u64,
+    );
     let c = case(Freeplay::symmetric(2, deg(0.5)), None, 30.0);
     let f10a = sweep(
         &c,
@@ -104,7 +108,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         &deltas,
         &x0,
         &s,
-        &quiet,
+        &tick,
     )
     .map_err(sweep_err)?;
     let ratios: Vec<(f64, f64)> = f10a
@@ -141,7 +145,10 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         .collect();
     let mut f10b = Vec::new();
     for v in [30.0, 46.0] {
-        progress(&format!("Fig. 10b/12b/13b: LCO vs p_R, V = {v} m/s"));
+        progress.stage_counted(
+            &format!("Fig. 10b/12b/13b: LCO vs p_R, V = {v} m/s"),
+            prs.len() as u64,
+        );
         let c = case(Freeplay::symmetric(2, deg(0.5)), None, v);
         let pts = sweep(
             &c,
@@ -152,7 +159,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
             &prs,
             &x0,
             &s,
-            &quiet,
+            &tick,
         )
         .map_err(sweep_err)?;
         let mid: Vec<(f64, f64)> = pts
@@ -213,9 +220,10 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     let speeds: Vec<f64> = (5..=46).map(|v| v as f64).collect();
     let mut f11 = Vec::new();
     for (dr, dl) in [(0.8, 0.2), (0.5, 0.5), (0.2, 0.8)] {
-        progress(&format!(
-            "Fig. 11: LCO vs airspeed, (δ_R, δ_L) = ({dr}°, {dl}°)"
-        ));
+        progress.stage_counted(
+            &format!("Fig. 11: LCO vs airspeed, (δ_R, δ_L) = ({dr}°, {dl}°)"),
+            speeds.len() as u64,
+        );
         let c = case(
             Freeplay {
                 dof: 2,
@@ -227,7 +235,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         );
         let mut desc = speeds.clone();
         desc.reverse();
-        let pts = sweep(&c, Parameter::Airspeed, &desc, &x0, &s, &quiet).map_err(sweep_err)?;
+        let pts = sweep(&c, Parameter::Airspeed, &desc, &x0, &s, &tick).map_err(sweep_err)?;
         out.files.push((
             format!("data/ch3_fig11_dR{dr}_dL{dl}.csv"),
             csv(&pts, "speed_m_s").into_bytes(),
@@ -275,7 +283,10 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     let torques = [0.0, 1.25e-3, 2.5e-3, 3.75e-3, 5e-3];
     let mut f14 = Vec::new();
     for &cf in &torques {
-        progress(&format!("Fig. 14: LCO vs airspeed, C = {cf:.2e} N m/m"));
+        progress.stage_counted(
+            &format!("Fig. 14: LCO vs airspeed, C = {cf:.2e} N m/m"),
+            speeds.len() as u64,
+        );
         // C = 0 is Fig. 11's symmetric sweep (same case, same speeds): reuse it.
         let pts = if cf == 0.0 {
             f11[1].1.clone()
@@ -283,7 +294,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
             let c = case(Freeplay::symmetric(2, deg(0.5)), Some(cf), 30.0);
             let mut desc = speeds.clone();
             desc.reverse();
-            sweep(&c, Parameter::Airspeed, &desc, &x0, &s, &quiet).map_err(sweep_err)?
+            sweep(&c, Parameter::Airspeed, &desc, &x0, &s, &tick).map_err(sweep_err)?
         };
         out.files.push((
             format!("data/ch3_fig14_C{cf:.2e}.csv"),
@@ -350,7 +361,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     )?);
 
     // Fig. 9: LCO time histories for δ = 0.5°, 1°, 2° at 30 m/s.
-    progress("Fig. 9: LCO time histories, V = 30 m/s");
+    progress.stage("Fig. 9: LCO time histories, V = 30 m/s");
     let mut s9 = Vec::new();
     for d in [0.5, 1.0, 2.0] {
         let c = case(Freeplay::symmetric(2, deg(d)), None, 30.0);
@@ -361,7 +372,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         ));
     }
     // Fig. 15: time response, phase portrait and spectrum at 20 and 46 m/s per friction level.
-    progress("Fig. 15: responses, portraits and spectra at 20 and 46 m/s");
+    progress.stage("Fig. 15: responses, portraits and spectra at 20 and 46 m/s");
     let mut s15 = Vec::new();
     for v in [20.0, 46.0] {
         let (mut resp, mut port, mut spec) = (Vec::new(), Vec::new(), Vec::new());
@@ -421,7 +432,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     let cs: Vec<f64> = (0..=20).map(|i| 2.5e-4 * i as f64).collect();
     let mut f16 = Vec::new();
     for v in [10.0, 20.0, 30.0, 40.0] {
-        progress(&format!("Fig. 16: LCO vs C, V = {v} m/s"));
+        progress.stage_counted(&format!("Fig. 16: LCO vs C, V = {v} m/s"), cs.len() as u64);
         let c = case(Freeplay::symmetric(2, deg(0.5)), Some(0.0), v);
         let pts = sweep(
             &c,
@@ -429,7 +440,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
             &cs,
             &x0,
             &s,
-            &quiet,
+            &tick,
         )
         .map_err(sweep_err)?;
         out.files.push((
@@ -438,7 +449,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         ));
         f16.push((v, pts));
     }
-    progress("figures");
+    progress.stage("figures");
     let branch = |pts: &[Point], f: &dyn Fn(&Point) -> Option<f64>| -> Vec<(f64, f64)> {
         pts.iter()
             .filter_map(|p| f(p).map(|y| (p.value, y)))

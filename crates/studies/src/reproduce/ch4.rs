@@ -36,6 +36,7 @@
 //! `C = 0` and the four torques of [`FRICTION`] (§4.3), `ΔV = 0.5` m/s, `ε = 1e-6` rad/s, 50
 //! iterations.
 
+use crate::progress::Progress;
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{
     AeroPiecewise, AeroelasticModel, Direction, FlutterAnalysis, Freeplay, Friction, FrictionModel,
@@ -727,12 +728,12 @@ fn nearest_root(roots: &[freqdomain::SpeedRoot], f: f64) -> Option<&freqdomain::
 }
 
 /// Runs the target.
-pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
+pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     let delta = DELTA_DEG.to_radians();
 
     // ---- A1: nominal flutter, classic ELT (Fig. 20–21).
-    progress("A1: nominal flutter and classic ELT (100 p values, 0.5–60 m/s)");
+    progress.stage("A1: nominal flutter and classic ELT (100 p values, 0.5–60 m/s)");
     let a1 = model(Preset::A1)?;
     let a1_fa = a1.flutter_analysis(&sweep(0.5, 60.0), 1e-6)?;
     flutter_records(&mut out, "A1", &a1_fa, "Fig. 20", (47.09, 5.62))?;
@@ -759,7 +760,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     ));
 
     // ---- A1: DF against the time domain where the LCO is single-harmonic (Fig. 21).
-    progress("A1: DF roots against time-domain LCOs (exact propagator)");
+    progress.stage("A1: DF roots against time-domain LCOs (exact propagator)");
     let mut csv = String::from("speed_m_s,td_u1_deg,td_u3_over_u1,td_f_hz,td_extremes_per_period,df_u1_deg,df_f_hz,df_p,df_stable,df_others_stable\n");
     for &v in &A1_TD_SPEEDS {
         let Some(td) = time_domain_lco(&a1, v)? else {
@@ -832,7 +833,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     }
     out.files
         .push(("data/A1_df_vs_td.csv".into(), csv.into_bytes()));
-    progress("A1: Fig. 21, decreasing time-domain airspeed sweep against the ELT/DF and HB3");
+    progress.stage("A1: Fig. 21, decreasing time-domain airspeed sweep against the ELT/DF and HB3");
     td_vs_df_figure(
         &mut out,
         "A1",
@@ -844,7 +845,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     )?;
 
     // ---- A2: nominal flutter, ELT (Fig. 28), the 0.44 V_F case (Fig. 26–27).
-    progress("A2: nominal flutter, classic ELT, time domain at 0.44 V_F");
+    progress.stage("A2: nominal flutter, classic ELT, time domain at 0.44 V_F");
     let a2 = model(Preset::A2)?;
     let a2_fa = a2.flutter_analysis(&sweep(0.5, 25.0), 1e-6)?;
     let vf2 = flutter_records(&mut out, "A2", &a2_fa, "§4.3", (18.70, 4.99))?;
@@ -855,7 +856,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         "data/A2_elt.csv".into(),
         elt_csv(&a2_elt, delta).into_bytes(),
     ));
-    progress("A2: Fig. 30, decreasing time-domain airspeed sweep against the ELT/DF and HB3");
+    progress.stage("A2: Fig. 30, decreasing time-domain airspeed sweep against the ELT/DF and HB3");
     td_vs_df_figure(
         &mut out,
         "A2",
@@ -960,7 +961,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     }
 
     // ---- HB3 universal curves (Fig. 29) and along A2's branches (Fig. 30).
-    progress("HB3: universal curves by Newton continuation");
+    progress.stage("HB3: universal curves by Newton continuation");
     let ps = freqdomain::elt::uniform_p(99);
     let curves = hb3::universal_curves(&ps, &NewtonSettings::default()).map_err(fq)?;
     let at_half = curves
@@ -1111,7 +1112,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     )?;
 
     // ---- Iterative ELT (Fig. 33–35).
-    progress("A1: iterative ELT with friction (four torques)");
+    progress.stage("A1: iterative ELT with friction (four torques)");
     let torques: Vec<f64> = [0.0].iter().chain(FRICTION.iter()).copied().collect();
     let s = IterativeSettings::new(2, delta, 0.0, 0.5, 55.0, SPEED_STEP);
     let runs: Vec<(f64, IterativeElt)> = torques
@@ -1237,7 +1238,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         ),
     )?;
 
-    progress("A1: Fig. 35, time-domain runs with friction against the iterative ELT");
+    progress.stage("A1: Fig. 35, time-domain runs with friction against the iterative ELT");
     fig35(&mut out, &a1, &runs)?;
 
     // Reference for the docs: how many A1 points lie beyond the RFA grid (k > 2).

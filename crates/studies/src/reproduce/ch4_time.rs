@@ -8,6 +8,7 @@
 //! where (U₂ + U₄)/U₁ > 1e-3 on an LCO (a symmetric LCO of a symmetric freeplay has no even
 //! harmonics at all: they appear when the orbit loses its half-wave symmetry).
 
+use crate::progress::Progress;
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, Freeplay, Nonlinearities};
 
@@ -16,7 +17,7 @@ use crate::plot::scatter_svg;
 use crate::sweep::{sweep_both, Case, Classification, Parameter, Point};
 
 /// Records, figures and data of the A2 time-domain study (merged into the `ch4` target).
-pub fn a2_time_domain(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
+pub fn a2_time_domain(progress: &Progress) -> Result<Output, ReproError> {
     let model = AeroelasticModel::from_section(
         &TypicalSection::new(Preset::A2.params()).map_err(dynsys::DynError::from)?,
         &AeroConfig::default(),
@@ -38,9 +39,13 @@ pub fn a2_time_domain(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         },
         observe: vec![2],
     };
-    progress("A2 time domain: 90 speeds up and down (parallel), 70 s max");
+    progress.stage_counted(
+        "A2 time domain: 90 speeds up and down (parallel), 70 s max",
+        2 * speeds.len() as u64,
+    );
     let s = super::sweep_settings();
-    let (up, mut down) = sweep_both(&case, Parameter::Airspeed, &speeds, &x0, &s, &|_, _| {})
+    let tick = progress.ticker();
+    let (up, mut down) = sweep_both(&case, Parameter::Airspeed, &speeds, &x0, &s, &tick)
         .map_err(|e| ReproError::Integration(e.to_string()))?;
     down.reverse();
     let mut records = Vec::new();

@@ -26,6 +26,7 @@
 //!   whether an LCO on neither sweep branch exists in 21–26 % V_F
 //!   (`A3.ch5.ii.modal_ic.extra_lco_found_21_26`, thesis: yes).
 
+use crate::progress::Progress;
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, Freeplay, Nonlinearities};
 
@@ -83,7 +84,7 @@ fn csv(points: &[Point], vf: f64) -> String {
 }
 
 /// Runs the target.
-pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
+pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     let model = AeroelasticModel::from_section(
         &TypicalSection::new(Preset::A3.params()).map_err(dynsys::DynError::from)?,
@@ -96,7 +97,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         .collect();
     let deg = |d: f64| d.to_radians();
     let s = super::sweep_settings();
-    let quiet = |_: usize, _: usize| {};
+    let tick = progress.ticker();
     let state = |l: usize| {
         model
             .displacement_index(l)
@@ -140,11 +141,14 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     ];
     let mut results = Vec::new();
     for sc in &scenarios {
-        progress(&format!(
-            "scenario {}: {} speeds up and down (parallel), 70 s max",
-            sc.name,
-            speeds.len()
-        ));
+        progress.stage_counted(
+            &format!(
+                "scenario {}: {} speeds up and down (parallel), 70 s max",
+                sc.name,
+                speeds.len()
+            ),
+            2 * speeds.len() as u64,
+        );
         let case = Case {
             model: model.clone(),
             speed: speeds[0],
@@ -154,7 +158,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
             },
             observe: sc.observe.clone(),
         };
-        let (up, mut down) = sweep_both(&case, Parameter::Airspeed, &speeds, &sc.x0, &s, &quiet)
+        let (up, mut down) = sweep_both(&case, Parameter::Airspeed, &speeds, &sc.x0, &s, &tick)
             .map_err(sweep_err)?;
         down.reverse();
         out.files.push((
@@ -482,7 +486,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
             out.files.push((format!("figures/{fig}"), svg.into_bytes()));
         }
     }
-    progress("figures");
+    progress.stage("figures");
     for (name, up, down) in &results {
         let n_obs = up.first().map_or(0, |p| p.extremes.len());
         for j in 0..n_obs {
@@ -555,11 +559,12 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         x_g: &scenarios[1].x0,
     };
     let (_, up2, down2) = &results[1];
-    progress("Fig. 40: scenario ii Poincaré sections (300 s, last 200 s)");
+    progress.stage("Fig. 40: scenario ii Poincaré sections (300 s, last 200 s)");
     fig40(&ctx, up2, &mut out)?;
-    progress("Fig. 41: scenario iii Poincaré sections for R = 0.25, 2, 4 (300 s, last 200 s)");
+    progress
+        .stage("Fig. 41: scenario iii Poincaré sections for R = 0.25, 2, 4 (300 s, last 200 s)");
     fig41(&ctx, &mut out)?;
-    progress("§5.3.2: scenario ii from modal initial conditions (parallel)");
+    progress.stage("§5.3.2: scenario ii from modal initial conditions (parallel)");
     modal_ic(&ctx, up2, down2, &s, &mut out)?;
     Ok(out)
 }

@@ -46,6 +46,7 @@
 //!
 //! Wall-clock times (Fig. 50b) are measured on this machine, serially; they are informative.
 
+use crate::progress::Progress;
 use std::time::Instant;
 
 use aeromodel::{AeroConfig, Preset, TypicalSection};
@@ -235,7 +236,7 @@ pub fn rk_stage(
     x0: &[f64],
     dt: f64,
     k_beta: usize,
-    progress: &dyn Fn(&str),
+    progress: &Progress,
 ) -> Result<Run, ReproError> {
     let start = Instant::now();
     let n = x0.len();
@@ -293,7 +294,7 @@ pub fn rk_stage(
             samples.push(((i + 1) as f64 * dt, x[k_beta]));
         }
         if (i + 1) % report_every == 0 {
-            progress(&format!(
+            progress.stage(&format!(
                 "  RK-stage dt = {dt:e}: {} % ({:.1} s)",
                 100 * (i + 1) / n_steps,
                 start.elapsed().as_secs_f64()
@@ -604,7 +605,7 @@ struct Runs<'a> {
 }
 
 impl Runs<'_> {
-    fn get(&mut self, m: Method, dt: f64, progress: &dyn Fn(&str)) -> Result<&Run, ReproError> {
+    fn get(&mut self, m: Method, dt: f64, progress: &Progress) -> Result<&Run, ReproError> {
         let pos = self
             .done
             .iter()
@@ -657,7 +658,7 @@ fn fmt_opt(e: Option<f64>) -> String {
 }
 
 /// Runs the target.
-pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
+pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     let model = a1()?;
     let k_beta = model
@@ -680,7 +681,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     }
 
     // EXACT reference.
-    progress("EXACT (freeplay) at dt = 1e-3");
+    progress.stage("EXACT (freeplay) at dt = 1e-3");
     let exact = run_henon(
         &mut ExactAffine::new(&sys).map_err(henon_err)?,
         &x0,
@@ -707,10 +708,10 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     all_dts.sort_by(|a, b| b.total_cmp(a));
     all_dts.dedup();
 
-    progress("RK-stage reference at dt = 1e-6 (2e7 steps)");
+    progress.stage("RK-stage reference at dt = 1e-6 (2e7 steps)");
     let rk_ref = runs.get(Method::RkStage, 1e-6, progress)?.clone();
     for m in [Method::Henon, Method::RkFrozen, Method::RkStage] {
-        progress(&format!(
+        progress.stage(&format!(
             "{} on {} steps from 1e-2 to 1e-5",
             m.name(),
             all_dts.len()
@@ -726,7 +727,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         .ok_or_else(|| missing("A1.fig50.err_rk_dt1e-5", "RK-stage run at 1e-5 failed"))?;
 
     // H matching RK-stage at 1e-5: factor-2 grid from 2e-3 down, then bisection.
-    progress("H: largest step matching RK-stage at 1e-5");
+    progress.stage("H: largest step matching RK-stage at 1e-5");
     let mut grid2: Vec<f64> = (0..)
         .map(|k| 2e-3 / 2f64.powi(k))
         .take_while(|d| *d > 1e-5 * 1.0001)
@@ -951,7 +952,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
                 T_END / dt,
                 "steps",
             )?),
-            None => progress(&format!(
+            None => progress.stage(&format!(
                 "{}: error never reaches 1e-6 and is not decreasing: {id} omitted",
                 m.name()
             )),
@@ -967,7 +968,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     )?);
 
     // Fig. 6: with and without freeplay (EXACT).
-    progress("Fig. 6: response without freeplay");
+    progress.stage("Fig. 6: response without freeplay");
     let lin = AeroPiecewise::new(&model, SPEED, &Nonlinearities::default())?;
     let linear = run_henon(
         &mut ExactAffine::new(&lin).map_err(henon_err)?,
@@ -1043,7 +1044,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     }
 
     // Fig. 8: freeplay + friction.
-    progress("Fig. 8: freeplay + friction (stick and slip-only)");
+    progress.stage("Fig. 8: freeplay + friction (stick and slip-only)");
     let mut fig8_series = Vec::new();
     let mut fig8_csv = String::from("friction_model,method,err_vs_exact,err_over_rk\n");
     let mut lag_csv = String::from("friction_model,method,t_ref_s,lag_deg,lag_mod360_deg\n");
@@ -1179,11 +1180,11 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
 
     // Issue 3: A1 at 20 m/s with C = 5e-3 N m/m and δ = 0.5°, where the hinge torque at some
     // turning points is below C: the stick model (default) and the thesis' slip-only law.
-    progress("friction at 20 m/s: stick vs slip-only (300 s)");
+    progress.stage("friction at 20 m/s: stick vs slip-only (300 s)");
     friction_models(&model, &mut out.records)?;
 
     // Figures and data.
-    progress("figures and data");
+    progress.stage("figures and data");
     let named =
         |m: Method, what: &str, c: &[(f64, f64)]| (format!("{} {what}", m.name()), c.to_vec());
     svg(

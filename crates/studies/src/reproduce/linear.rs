@@ -5,6 +5,7 @@
 //! (MAC-tracked V-g-f sweep, every `g = 0` crossing refined to 1e-6 m/s) on the presets with
 //! the default Roger fit (seven lags, `k ∈ [0, 2]`, 100 points).
 
+use crate::progress::Progress;
 use aeromodel::{AeroConfig, Preset, RfaSettings, TypicalSection};
 use dynsys::{AeroelasticModel, Crossing, Direction, FlutterAnalysis, SweepSettings};
 
@@ -104,13 +105,13 @@ fn svg(out: &mut Output, name: &str, figs: &[VgfFigure], columns: usize) -> Resu
 }
 
 /// Runs the target.
-pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
+pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     let aero = AeroConfig::default();
     let mut out = Output::default();
     let r = &mut out.records;
 
     // A1 (Fig. 20): nominal system, and the inside-of-freeplay system k̂_β = 0.
-    progress("A1: V-g-f sweep 0.1–80 m/s");
+    progress.stage("A1: V-g-f sweep 0.1–80 m/s");
     let a1 = model(Preset::A1, &aero)?;
     let a1_fa = a1.flutter_analysis(&sweep(0.1, 80.0), SPEED_TOL)?;
     let f = flutter("A1.V_F", &a1_fa)?;
@@ -128,14 +129,14 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     )?);
 
     // A2 (§4.3).
-    progress("A2: V-g-f sweep 0.1–40 m/s");
+    progress.stage("A2: V-g-f sweep 0.1–40 m/s");
     let a2_fa = model(Preset::A2, &aero)?.flutter_analysis(&sweep(0.1, 40.0), SPEED_TOL)?;
     let f = flutter("A2.V_F", &a2_fa)?;
     r.push(record("A2.V_F", "§4.3", Some(18.70), f.speed, "m/s")?);
     r.push(record("A2.f_F", "§4.3", Some(4.99), f.freq_hz, "Hz")?);
 
     // A3 nominal (Table 5, §5.3.3).
-    progress("A3: V-g-f sweep 0.1–40 m/s, nominal and the sub-linear systems of Table 4");
+    progress.stage("A3: V-g-f sweep 0.1–40 m/s, nominal and the sub-linear systems of Table 4");
     let a3 = model(Preset::A3, &aero)?;
     let a3_fa = a3.flutter_analysis(&sweep(0.1, 40.0), SPEED_TOL)?;
     let f = flutter("A3.V_F", &a3_fa)?;
@@ -212,7 +213,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     // V_F2 of the inner-tab system sits at k ≈ 4, outside the fit grid: its sensitivity to
     // k_max (shared/SPEC-NOTES.md). The default result above is the reproduced value; these
     // show why the thesis' 5.47 m/s is not a hard number.
-    progress("A3 inner tab: V_F2 sensitivity to the RFA grid k_max");
+    progress.stage("A3 inner tab: V_F2 sensitivity to the RFA grid k_max");
     let f2 = tab.crossings.get(1).map(|c| c.freq_hz).unwrap_or(f64::NAN);
     for k_max in [1.5, 1.8, 2.05, 2.2, 3.0, 4.0, 6.0] {
         let cfg = AeroConfig {
@@ -252,7 +253,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
     // The exact Theodorsen flutter determinant (no RFA; dynsys::exact): the model error of
     // the Roger fit behind every number above, and an RFA-free answer for the grid-sensitive
     // V_F2^γ.
-    progress("exact Theodorsen flutter determinant (V-g method) for every system");
+    progress.stage("exact Theodorsen flutter determinant (V-g method) for every system");
     let exact = |p: Preset,
                  zero: &[usize],
                  v_max: f64|
@@ -371,7 +372,7 @@ pub fn run(progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
         &exact(Preset::A3, &[2, 3], vf)?,
     )?;
 
-    progress("figures");
+    progress.stage("figures");
     svg(
         &mut out,
         "A1_vgf.svg",

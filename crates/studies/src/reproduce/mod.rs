@@ -11,6 +11,7 @@ pub mod ch5;
 pub mod integration;
 pub mod linear;
 
+use crate::progress::Progress;
 use std::path::{Path, PathBuf};
 
 use crate::report::{write_atomic, write_jsonl, Record, ReportError};
@@ -147,7 +148,7 @@ pub struct Output {
 }
 
 /// Runs one target (not `all`).
-pub fn run_target(name: &str, progress: &dyn Fn(&str)) -> Result<Output, ReproError> {
+pub fn run_target(name: &str, progress: &Progress) -> Result<Output, ReproError> {
     match name {
         "linear" => linear::run(progress),
         "integration" => integration::run(progress),

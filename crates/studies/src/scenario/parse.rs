@@ -95,7 +95,18 @@ fn serde_problem(prefix: &str, e: serde_path_to_error::Error<serde_json::Error>)
             }
         }
     }
-    Problem::new(if path.is_empty() { "$" } else { &path }, message)
+    let hint = if ["expected value", "number out of range", "invalid number"]
+        .iter()
+        .any(|m| message.starts_with(m))
+    {
+        " (JSON has no NaN or Infinity, and numbers must fit a 64-bit float)"
+    } else {
+        ""
+    };
+    Problem::new(
+        if path.is_empty() { "$" } else { &path },
+        format!("{message}{hint}"),
+    )
 }
 
 /// Deserializes `v` as `T`, naming problems below `prefix`.
@@ -207,12 +218,17 @@ pub fn parse(text: &str) -> Result<Scenario, Vec<Problem>> {
     let de = &mut serde_json::Deserializer::from_str(text);
     let raw: Raw = serde_path_to_error::deserialize(de).map_err(|e| vec![serde_problem("", e)])?;
     let mut problems = Vec::new();
+    // A wrong version number is a validation problem (reported with the others); a version
+    // that is not a number at all is a parse problem.
     let version = match &raw.version {
-        Value::Number(n) if n.as_u64() == Some(u64::from(VERSION)) => Some(VERSION),
+        Value::Number(n) => Some(n.as_u64().and_then(|v| u32::try_from(v).ok()).unwrap_or(0)),
         other => {
             problems.push(Problem::new(
                 "version",
-                format!("= {other} is not supported: allowed {VERSION}"),
+                format!(
+                    "invalid type: {}, expected the integer {VERSION}",
+                    kind_of(other)
+                ),
             ));
             None
         }

@@ -625,11 +625,11 @@ fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
     })
 }
 
+/// Scenario unit → library unit of a swept value.
+type Conversion = Box<dyn Fn(f64) -> f64 + Sync>;
+
 /// The library parameter and the value mapping (scenario unit → library unit).
-fn parameter(
-    ctx: &Ctx,
-    b: &BifurcationSpec,
-) -> Res<(Parameter, Box<dyn Fn(f64) -> f64 + Sync>, &'static str)> {
+fn parameter(ctx: &Ctx, b: &BifurcationSpec) -> Res<(Parameter, Conversion, &'static str)> {
     let idx = |i: Option<usize>| -> Res<(usize, usize)> {
         let i = i.ok_or("missing nonlinearity index")?;
         let (_, k) = *ctx.built.index.get(i).ok_or("bad nonlinearity index")?;
@@ -795,7 +795,7 @@ fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<Produced> {
             .join(",")
     );
     csv.push('\n');
-    let mut inv = format!("branch,mode,value,dof,extreme\n");
+    let mut inv = String::from("branch,mode,value,dof,extreme\n");
     let mut out_branches = Vec::new();
     let mut scatter: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     let mut add = |label: &str,

@@ -833,20 +833,24 @@ fn elt_common(
     }
     match elt_freeplay(nl, dof) {
         None => c.fail(
-            if dof.is_some() { p("dof") } else { "nonlinearities".to_string() },
+            if dof.is_some() { p("dof") } else { pre.to_string() },
             "no freeplay on this DOF: the describing function needs one (nonlinearities, kind freeplay)",
         ),
         Some(i) => {
             if let Nonlinearity::Freeplay(f) = &nl[i] {
-                let pair = (f.delta_left_deg.or(f.delta_left_m), f.delta_right_deg.or(f.delta_right_m));
-                if let (Some(l), Some(r)) = pair {
-                    if l != r {
-                        c.fail(format!("nonlinearities[{i}]"), format!("asymmetric freeplay ({l}, {r}): Eq. 16's describing function needs delta_left = delta_right"));
+                let sides = [f.delta_left_deg.or(f.delta_left_m), f.delta_right_deg.or(f.delta_right_m)];
+                let sym = f.delta_deg.or(f.delta_m);
+                // Bad gap values are the freeplay's own problem, reported there already.
+                let valid = |x: &Option<f64>| x.is_none_or(|v| v.is_finite() && v >= 0.0);
+                if sides.iter().all(valid) && valid(&sym) {
+                    if let [Some(l), Some(r)] = sides {
+                        if l != r {
+                            c.fail(pre, format!("nonlinearities[{i}] is asymmetric ({l}, {r}): Eq. 16's describing function needs delta_left = delta_right"));
+                        }
                     }
-                }
-                let d = f.delta_deg.or(f.delta_m).or(pair.0).unwrap_or(0.0);
-                if d.is_finite() && d <= 0.0 {
-                    c.fail(format!("nonlinearities[{i}]"), "zero freeplay: the describing function needs delta > 0");
+                    if sym.or(sides[0]) == Some(0.0) {
+                        c.fail(pre, format!("nonlinearities[{i}] has zero gap: the describing function needs delta > 0"));
+                    }
                 }
             }
         }
@@ -924,6 +928,16 @@ fn iterative(c: &mut Checker, pre: &str, e: &IterativeSpec, nl: &[Nonlinearity],
 /// Every problem of a parsed scenario (empty: valid).
 pub fn validate(s: &Scenario) -> Vec<Problem> {
     let mut c = Checker::default();
+    if s.version != super::spec::VERSION {
+        c.fail(
+            "version",
+            format!(
+                "value {} is not supported: allowed {}",
+                s.version,
+                super::spec::VERSION
+            ),
+        );
+    }
     airfoil(&mut c, &s.airfoil);
     if let Some(d) = &s.structural_damping {
         damping(&mut c, "structural_damping", d);
@@ -937,8 +951,8 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
         }
     }
     aero(&mut c, &s.aerodynamics);
-    // Without a known DOF count the DOF checks would only repeat the airfoil's problem.
-    let n = n_dof(&s.airfoil).unwrap_or(usize::MAX);
+    // With an unknown preset, only DOFs no airfoil has (≥ 4) are flagged.
+    let n = n_dof(&s.airfoil).unwrap_or(4);
     if let Some(d) = &s.structural_damping {
         if n == 3 && d.d_gamma != 0.0 {
             c.fail(

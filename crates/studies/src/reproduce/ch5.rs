@@ -566,6 +566,26 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     fig41(&ctx, &mut out)?;
     progress.stage("§5.3.2: scenario ii from modal initial conditions (parallel)");
     modal_ic(&ctx, up2, down2, &s, &mut out)?;
+    progress.stage("Fig. 42, 45–47, 49: time solution, portraits, LCO symmetry, zoom");
+    let sweeps = super::ch5_portraits::Sweeps {
+        speeds: &speeds,
+        vf,
+        scenarios: scenarios
+            .iter()
+            .zip(&results)
+            .map(|(sc, (name, up, down))| {
+                (
+                    *name,
+                    ctx.case(sc.freeplays.clone(), sc.observe.clone(), speeds[0]),
+                    up.as_slice(),
+                    down.as_slice(),
+                )
+            })
+            .collect(),
+        v_f2_gamma: V_F2_GAMMA,
+        v_f3_gamma: V_F3_GAMMA,
+    };
+    super::ch5_portraits::figures(&sweeps, &mut out)?;
     Ok(out)
 }
 
@@ -843,7 +863,7 @@ fn fig41(ctx: &Ctx, out: &mut Output) -> Result<(), ReproError> {
 
 /// Inversion points of every observed DOF, each sorted: an LCO's identity, independent of
 /// where its period starts.
-fn signature(p: &Point) -> Vec<Vec<f64>> {
+pub(super) fn signature(p: &Point) -> Vec<Vec<f64>> {
     p.extremes
         .iter()
         .map(|e| {
@@ -855,7 +875,7 @@ fn signature(p: &Point) -> Vec<Vec<f64>> {
 }
 
 /// The mirror image of an LCO (every extreme negated).
-fn mirror(sig: &[Vec<f64>]) -> Vec<Vec<f64>> {
+pub(super) fn mirror(sig: &[Vec<f64>]) -> Vec<Vec<f64>> {
     sig.iter()
         .map(|e| {
             let mut e: Vec<f64> = e.iter().map(|v| -v).collect();
@@ -865,7 +885,7 @@ fn mirror(sig: &[Vec<f64>]) -> Vec<Vec<f64>> {
         .collect()
 }
 
-fn same_signature(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
+pub(super) fn same_signature(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
     a.len() == b.len()
         && a.iter().zip(b).all(|(x, y)| {
             x.len() == y.len() && x.iter().zip(y).all(|(u, v)| (u - v).abs() < DISTINCT_TOL)

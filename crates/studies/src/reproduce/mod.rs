@@ -8,6 +8,7 @@ pub mod ch3;
 pub mod ch4;
 pub mod ch4_time;
 pub mod ch5;
+mod ch5_portraits;
 pub mod integration;
 pub mod linear;
 
@@ -112,11 +113,24 @@ pub(crate) fn beta_history(
     t_from: f64,
     sample_dt: f64,
 ) -> Result<Vec<(f64, f64, f64)>, ReproError> {
+    hinge_history(case, 2, x0, t_end, t_from, sample_dt)
+}
+
+/// `(t, x_l(t), ẋ_l(t))` of physical DOF `l` [s, deg, deg/s] sampled every `sample_dt` over
+/// `[t_from, t_end]` from `x0` (exact propagator, Δt = 1e-3 s).
+pub(crate) fn hinge_history(
+    case: &crate::sweep::Case,
+    l: usize,
+    x0: &[f64],
+    t_end: f64,
+    t_from: f64,
+    sample_dt: f64,
+) -> Result<Vec<(f64, f64, f64)>, ReproError> {
     use henon::Integrator;
     let m = &case.model;
-    let (k, kv) = match (m.displacement_index(2), m.velocity_index(2)) {
+    let (k, kv) = match (m.displacement_index(l), m.velocity_index(l)) {
         (Some(k), Some(v)) => (k, v),
-        _ => return Err(ReproError::Integration("beta is not a state".into())),
+        _ => return Err(ReproError::Integration(format!("DOF {l} is not a state"))),
     };
     let sys = dynsys::AeroPiecewise::new(m, case.speed, &case.nonlinearities)?;
     let dt = 1e-3;
@@ -156,6 +170,33 @@ pub fn run_target(name: &str, progress: &Progress) -> Result<Output, ReproError>
         "ch3" => ch3::run(progress),
         "ch5" => ch5::run(progress),
         other => Err(ReproError::UnknownTarget(other.to_string())),
+    }
+}
+
+/// How a target computes its numbers, for the index's run-time table.
+pub fn method_note(target: &str) -> &'static str {
+    match target {
+        "linear" => {
+            "V-g-f sweeps with MAC tracking, every g = 0 crossing refined to 1e-6 m/s; \
+             exact Theodorsen determinant as a cross-check"
+        }
+        "integration" => {
+            "RK4/RK5 + Hénon against the exact piecewise-affine propagator; \
+             RK reference at Δt = 1e-6 s"
+        }
+        "ch3" => {
+            "sequential airspeed/gap/asymmetry/friction sweeps (x⁰ continuation, Eq. 15 LCO \
+             stop, 70 s max), exact propagator Δt = 2e-3 s, up/down branches in parallel"
+        }
+        "ch4" => {
+            "classic ELT (100 p), HB3 Newton continuation, iterative ELT (100 p × 5 torques, \
+             p in parallel, friction-free scan shared), time-domain sweeps as ch3"
+        }
+        "ch5" => {
+            "three scenarios × 100 speeds × both directions (parallel), Poincaré sections \
+             from exact event states, modal-IC runs in parallel; exact propagator Δt = 2e-3 s"
+        }
+        _ => "",
     }
 }
 

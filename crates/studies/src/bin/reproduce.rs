@@ -10,7 +10,7 @@ use std::process::ExitCode;
 
 use studies::progress::Progress;
 use studies::report::markdown_table;
-use studies::reproduce::{run_target, write_output, ALL_TARGETS};
+use studies::reproduce::{method_note, run_target, write_output, ALL_TARGETS};
 
 fn main() -> ExitCode {
     faer::set_global_parallelism(faer::Par::Seq);
@@ -54,10 +54,19 @@ fn main() -> ExitCode {
          (thesis counterpart in the file name and title) and its comparison table \
          (ours, thesis, relative difference). Data files are under `data/`.\n",
     );
+    let mut times = String::from(
+        "\n## Run times\n\n| target | wall time (s) | records | method |\n|---|---:|---:|---|\n",
+    );
     for t in &targets {
         let progress = Progress::new(t, quiet);
         match run_target(t, &progress) {
             Ok(o) => {
+                times.push_str(&format!(
+                    "| `{t}` | {:.1} | {} | {} |\n",
+                    progress.elapsed(),
+                    o.records.len(),
+                    method_note(t)
+                ));
                 if let Err(e) = write_output(&out, t, &o) {
                     eprintln!("error: {e}");
                     failed = true;
@@ -92,6 +101,14 @@ fn main() -> ExitCode {
             }
         }
     }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    times.push_str(&format!(
+        "\nOn {cores} hardware thread(s), after the release build; parallel parts use rayon \
+         (results identical to serial runs, tested).\n"
+    ));
+    // The times go right after the introduction.
+    let split = index.find("\n## ").unwrap_or(index.len());
+    index.insert_str(split, &times);
     let path = out.join("index.md");
     if let Err(e) = studies::report::write_atomic(&path, index.as_bytes()) {
         eprintln!("error: writing {}: {e}", path.display());

@@ -188,7 +188,7 @@ fn a1_hb3_amplitudes_continue_the_classic_df() {
     for p in pts.iter().filter(|p| !p["amplitude_deg"].is_null()) {
         let (hb, df) = (
             p["amplitude_deg"].as_f64().unwrap(),
-            p["df_amplitude"].as_f64().unwrap(),
+            p["df_amplitude_deg"].as_f64().unwrap(),
         );
         // The followed HB3 branch stays close to the one-harmonic DF (freqdomain::hb3).
         assert!((hb - df).abs() < 0.25 * df, "{hb} vs {df}");
@@ -202,7 +202,9 @@ fn a1_iterative_elt_reports_converged_points_with_friction() {
     let pts = branch_points(&r);
     assert!(pts.len() > 10);
     assert!(pts.iter().all(|p| p["converged"] == true));
-    assert!(pts.iter().any(|p| p["d_hat"].as_f64().unwrap() > 0.0));
+    assert!(pts
+        .iter()
+        .any(|p| p["d_hat_nm_s_per_rad_per_m"].as_f64().unwrap() > 0.0));
 }
 
 #[test]

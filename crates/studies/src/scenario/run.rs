@@ -124,6 +124,9 @@ struct Produced {
 
 type Res<T> = Result<T, String>;
 
+/// Most samples drawn in one time-history figure (each is a marker in the SVG).
+const FIGURE_POINTS: usize = 1500;
+
 fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
@@ -170,6 +173,14 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
+    /// Figure title prefix: the scenario's name (when given) and the analysis'.
+    fn title(&self, a: &Analysis) -> String {
+        match &self.scenario.name {
+            Some(n) if !n.is_empty() => format!("{n} ({})", a.name),
+            _ => a.name.clone(),
+        }
+    }
+
     fn model(&self) -> &AeroelasticModel {
         &self.built.model
     }
@@ -425,7 +436,7 @@ fn flutter(ctx: &Ctx, a: &Analysis, f: &FlutterSpec) -> Res<Produced> {
         (format!("{}.vgf.csv", a.name), csv.into_bytes()),
         (format!("{}.crossings.csv", a.name), ccsv.into_bytes()),
     ];
-    let title = format!("{}: V-g-f", a.name);
+    let title = format!("{}: V-g-f", ctx.title(a));
     svg_file(
         &format!("{}.vgf.svg", a.name),
         vgf_svg(&vgf_figure(&title, &fa)),
@@ -554,23 +565,39 @@ fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
     }
     let mut warnings = Vec::new();
     let mut files = vec![(format!("{}.history.csv", a.name), csv.into_bytes())];
+    // The figures show the steady end of the run: the last 8 periods of f₁ (a 15 Hz LCO over
+    // 60 s is a solid band otherwise), thinned to at most FIGURE_POINTS samples; the CSV has
+    // every sample.
+    let t_last = out.samples.last().map_or(0.0, |x| x.t);
+    let window = if summary.f1_hz > 0.0 {
+        8.0 / summary.f1_hz
+    } else {
+        f64::INFINITY
+    };
+    let t_from = (t_last - window).max(0.0);
+    let shown: Vec<&henon::Sample> = out.samples.iter().filter(|x| x.t >= t_from).collect();
+    let every = shown.len().div_ceil(FIGURE_POINTS).max(1);
+    let shown: Vec<&henon::Sample> = shown.into_iter().step_by(every).collect();
     let series: Vec<(String, Vec<(f64, f64)>)> = observe
         .iter()
         .map(|&l| {
             let k = idx[l].0;
             (
                 ctx.col(l),
-                out.samples
-                    .iter()
-                    .map(|s| (s.t, to_user(l, s.x[k])))
-                    .collect(),
+                shown.iter().map(|s| (s.t, to_user(l, s.x[k]))).collect(),
             )
         })
         .collect();
     svg_file(
         &format!("{}.history.svg", a.name),
         line_plot_svg(
-            &format!("{}: time history at {} m/s", a.name, s.speed_m_s),
+            &format!(
+                "{}: time history at {} m/s, t = {:.3}-{:.3} s",
+                ctx.title(a),
+                s.speed_m_s,
+                t_from,
+                t_last
+            ),
             "t [s]",
             "displacement [deg, m]",
             &series,
@@ -584,7 +611,7 @@ fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
     let (k, v) = idx[l0];
     let portrait = vec![(
         ctx.name(l0),
-        out.samples
+        shown
             .iter()
             .map(|s| (to_user(l0, s.x[k]), to_user(l0, s.x[v])))
             .collect(),
@@ -592,7 +619,13 @@ fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
     svg_file(
         &format!("{}.phase.svg", a.name),
         line_plot_svg(
-            &format!("{}: phase portrait of {}", a.name, ctx.name(l0)),
+            &format!(
+                "{}: phase portrait of {}, t = {:.3}-{:.3} s",
+                ctx.title(a),
+                ctx.name(l0),
+                t_from,
+                t_last
+            ),
             &format!("{} [{}]", ctx.name(l0), unit(l0)),
             &format!("d{}/dt [{}/s]", ctx.name(l0), unit(l0)),
             &portrait,
@@ -864,7 +897,7 @@ fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<Produced> {
         scatter_svg(
             &format!(
                 "{}: inversion points of {} vs {pname}",
-                a.name,
+                ctx.title(a),
                 ctx.name(l0)
             ),
             &format!("{pname} [{param_unit}]"),
@@ -956,7 +989,7 @@ fn poincare(ctx: &Ctx, a: &Analysis, p: &PoincareSpec) -> Res<Produced> {
     svg_file(
         &format!("{}.section.svg", a.name),
         scatter_svg(
-            &format!("{}: Poincaré section at {} m/s", a.name, p.speed_m_s),
+            &format!("{}: Poincaré section at {} m/s", ctx.title(a), p.speed_m_s),
             &format!("{} [{}]", ctx.name(plot), unit(plot)),
             &format!("d{}/dt [{}/s]", ctx.name(plot), unit(plot)),
             &[(format!("{} points", run.points.len()), pts)],
@@ -1025,18 +1058,45 @@ fn lco_point(dof: usize, speed: f64, u1: f64, f: f64, extra: Vec<(&str, Value)>)
     Value::Object(m)
 }
 
+/// How a branch point is drawn and listed.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    /// Stable, and every other mode stable: an LCO one can see.
+    Observable,
+    /// Stable in its own mode, but another mode is unstable there.
+    StableOtherUnstable,
+    /// Stable in its own mode (the other modes not examined: iterative ELT).
+    Stable,
+    /// Unstable (∂g/∂p > 0).
+    Unstable,
+    /// No neighbour on the branch to judge from.
+    Unknown,
+}
+
+impl Kind {
+    fn label(self) -> &'static str {
+        match self {
+            Kind::Observable => "stable LCO, other modes stable (observable)",
+            Kind::StableOtherUnstable => "stable LCO, another mode unstable",
+            Kind::Stable => "stable LCO",
+            Kind::Unstable => "unstable LCO",
+            Kind::Unknown => "stability unknown",
+        }
+    }
+}
+
 /// CSV and figure of LCO branches: `rows` are `(branch, speed, amplitude [user unit], f,
-/// stable)`.
+/// stable, kind)`.
 fn lco_files(
     name: &str,
     title: &str,
     dof: usize,
-    rows: &[(usize, f64, f64, f64, Option<bool>)],
+    rows: &[(usize, f64, f64, f64, Option<bool>, Kind)],
     warnings: &mut Vec<String>,
 ) -> Vec<(String, Vec<u8>)> {
     let u = unit(dof);
     let mut csv = format!("branch,speed_m_s,amplitude_{u},frequency_hz,stable\n");
-    for &(b, v, a, f, s) in rows {
+    for &(b, v, a, f, s, _) in rows {
         let _ = writeln!(
             csv,
             "{b},{},{},{},{}",
@@ -1047,20 +1107,25 @@ fn lco_files(
         );
     }
     let mut files = vec![(format!("{name}.branches.csv"), csv.into_bytes())];
-    let pick = |want: Option<bool>| -> Vec<(f64, f64)> {
-        rows.iter()
-            .filter(|r| r.4 == want)
-            .map(|r| (r.1, r.2))
-            .collect()
-    };
-    let mut series = vec![
-        ("stable LCO".to_string(), pick(Some(true))),
-        ("unstable LCO".to_string(), pick(Some(false))),
-    ];
-    let unknown = pick(None);
-    if !unknown.is_empty() {
-        series.push(("stability unknown".to_string(), unknown));
-    }
+    let series: Vec<(String, Vec<(f64, f64)>)> = [
+        Kind::Observable,
+        Kind::StableOtherUnstable,
+        Kind::Stable,
+        Kind::Unstable,
+        Kind::Unknown,
+    ]
+    .into_iter()
+    .map(|k| {
+        (
+            k.label().to_string(),
+            rows.iter()
+                .filter(|r| r.5 == k)
+                .map(|r| (r.1, r.2))
+                .collect::<Vec<_>>(),
+        )
+    })
+    .filter(|(_, pts)| !pts.is_empty())
+    .collect();
     svg_file(
         &format!("{name}.branches.svg"),
         scatter_svg(
@@ -1117,15 +1182,28 @@ fn elt(ctx: &Ctx, a: &Analysis, e: &EltSpec, with_hb3: bool) -> Res<Produced> {
                 ("reduced_frequency", j(q.reduced_frequency)),
             ];
             let u3_key = format!("u3_{}", unit(dof));
+            let df_key = format!("df_amplitude_{}", unit(dof));
             if with_hb3 {
                 extra.push((
                     u3_key.as_str(),
                     u3.map_or(Value::Null, |x| j(to_user(dof, x))),
                 ));
-                extra.push(("df_amplitude", j(to_user(dof, delta * q.u1_over_delta))));
+                extra.push((df_key.as_str(), j(to_user(dof, delta * q.u1_over_delta))));
             }
             pts.push(lco_point(dof, q.speed, u1, q.freq_hz, extra));
-            rows.push((b.id, q.speed, to_user(dof, u1), q.freq_hz, Some(q.stable)));
+            let kind = match (q.stable, q.others_stable) {
+                (true, true) => Kind::Observable,
+                (true, false) => Kind::StableOtherUnstable,
+                (false, _) => Kind::Unstable,
+            };
+            rows.push((
+                b.id,
+                q.speed,
+                to_user(dof, u1),
+                q.freq_hz,
+                Some(q.stable),
+                kind,
+            ));
         }
         branches.push(
             json!({"id": b.id, "folds": b.folds, "observable": b.has_observable(), "points": pts}),
@@ -1147,7 +1225,7 @@ fn elt(ctx: &Ctx, a: &Analysis, e: &EltSpec, with_hb3: bool) -> Res<Produced> {
     };
     let files = lco_files(
         &a.name,
-        &format!("{}: LCO branches, ELT with {method}", a.name),
+        &format!("{}: LCO branches, ELT with {method}", ctx.title(a)),
         dof,
         &rows,
         &mut warnings,
@@ -1214,13 +1292,18 @@ fn iterative(ctx: &Ctx, a: &Analysis, e: &IterativeSpec) -> Res<Produced> {
                     ("p", j(q.p)),
                     ("stable", stable.map_or(Value::Null, |s| json!(s))),
                     ("direction", json!(direction_name(q.direction))),
-                    ("d_hat", j(q.d_hat)),
+                    ("d_hat_nm_s_per_rad_per_m", j(q.d_hat)),
                     ("xi_eq", j(q.xi_eq)),
                     ("iterations", json!(q.iterations)),
                     ("converged", json!(q.converged)),
                 ],
             ));
-            rows.push((id, q.speed, to_user(dof, q.u1), q.freq_hz, stable));
+            let kind = match stable {
+                Some(true) => Kind::Stable,
+                Some(false) => Kind::Unstable,
+                None => Kind::Unknown,
+            };
+            rows.push((id, q.speed, to_user(dof, q.u1), q.freq_hz, stable, kind));
         }
         branches.push(json!({"id": id, "points": pts}));
     }
@@ -1234,7 +1317,7 @@ fn iterative(ctx: &Ctx, a: &Analysis, e: &IterativeSpec) -> Res<Produced> {
         &a.name,
         &format!(
             "{}: LCO branches, iterative ELT (C = {torque} N m/m)",
-            a.name
+            ctx.title(a)
         ),
         dof,
         &rows,

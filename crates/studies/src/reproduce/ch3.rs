@@ -93,24 +93,74 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     };
     let s = super::sweep_settings();
     let tick = progress.ticker();
+
+    // Every continuation chain of the target (Fig. 10a, 10b ×2, 11 ×3, 14 ×4, 16 ×4) is
+    // independent of the others: they run in parallel (each chain stays sequential, §3.3), in
+    // the order the sections below consume them.
+    let deltas: Vec<f64> = (1..=20).map(|i| deg(0.1 * i as f64)).collect();
+    let prs: Vec<f64> = (0..=10)
+        .map(|i| 0.1 * i as f64)
+        .filter(|&p| p > 0.05 && p < 0.95)
+        .collect();
+    let speeds: Vec<f64> = (5..=46).map(|v| v as f64).collect();
+    let desc: Vec<f64> = speeds.iter().rev().copied().collect();
+    let gaps = [(0.8, 0.2), (0.5, 0.5), (0.2, 0.8)];
+    let torques = [0.0, 1.25e-3, 2.5e-3, 3.75e-3, 5e-3];
+    let cs: Vec<f64> = (0..=20).map(|i| 2.5e-4 * i as f64).collect();
+    let sym = || Freeplay::symmetric(2, deg(0.5));
+    let mut jobs: Vec<(Case, Parameter, &[f64])> = vec![(
+        case(sym(), None, 30.0),
+        Parameter::FreeplaySize { index: 0 },
+        &deltas,
+    )];
+    for v in [30.0, 46.0] {
+        let p = Parameter::AsymmetryRatio {
+            index: 0,
+            total: deg(1.0),
+        };
+        jobs.push((case(sym(), None, v), p, &prs));
+    }
+    for (dr, dl) in gaps {
+        let fp = Freeplay {
+            dof: 2,
+            delta_left: deg(dl),
+            delta_right: deg(dr),
+        };
+        jobs.push((case(fp, None, 30.0), Parameter::Airspeed, &desc));
+    }
+    // C = 0 of Fig. 14 is Fig. 11's symmetric sweep (same case, same speeds): reused below.
+    for &cf in &torques[1..] {
+        jobs.push((case(sym(), Some(cf), 30.0), Parameter::Airspeed, &desc));
+    }
+    for v in [10.0, 20.0, 30.0, 40.0] {
+        let p = Parameter::FrictionTorque { index: 0 };
+        jobs.push((case(sym(), Some(0.0), v), p, &cs));
+    }
+    let total: usize = jobs.iter().map(|j| j.2.len()).sum();
+    progress.stage_counted(
+        &format!(
+            "Fig. 10, 11, 14, 16: {} continuation sweeps in parallel",
+            jobs.len()
+        ),
+        total as u64,
+    );
+    let chains = {
+        use rayon::prelude::*;
+        jobs.par_iter()
+            .map(|(c, p, values)| sweep(c, *p, values, &x0, &s, &tick))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(sweep_err)?
+    };
+    let mut chains = chains.into_iter();
+    let mut next = move || {
+        chains
+            .next()
+            .ok_or_else(|| ReproError::Integration("a chapter-3 sweep is missing".into()))
+    };
     let r = &mut out.records;
 
     // Fig. 10a: symmetric freeplay size at 30 m/s — the amplitude grows linearly with δ.
-    let deltas: Vec<f64> = (1..=20).map(|i| deg(0.1 * i as f64)).collect();
-    progress.stage_counted(
-        "Fig. 10a: LCO vs symmetric freeplay, V = 30 m/s",
-        deltas.len() as u64,
-    );
-    let c = case(Freeplay::symmetric(2, deg(0.5)), None, 30.0);
-    let f10a = sweep(
-        &c,
-        Parameter::FreeplaySize { index: 0 },
-        &deltas,
-        &x0,
-        &s,
-        &tick,
-    )
-    .map_err(sweep_err)?;
+    let f10a = next()?;
     let ratios: Vec<(f64, f64)> = f10a
         .iter()
         .filter_map(|p| {
@@ -139,29 +189,9 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     ));
 
     // Fig. 10b, 12b, 13b: asymmetry p_R at δ_tot = 1°, V = 30 and 46 m/s.
-    let prs: Vec<f64> = (0..=10)
-        .map(|i| 0.1 * i as f64)
-        .filter(|&p| p > 0.05 && p < 0.95)
-        .collect();
     let mut f10b = Vec::new();
     for v in [30.0, 46.0] {
-        progress.stage_counted(
-            &format!("Fig. 10b/12b/13b: LCO vs p_R, V = {v} m/s"),
-            prs.len() as u64,
-        );
-        let c = case(Freeplay::symmetric(2, deg(0.5)), None, v);
-        let pts = sweep(
-            &c,
-            Parameter::AsymmetryRatio {
-                index: 0,
-                total: deg(1.0),
-            },
-            &prs,
-            &x0,
-            &s,
-            &tick,
-        )
-        .map_err(sweep_err)?;
+        let pts = next()?;
         let mid: Vec<(f64, f64)> = pts
             .iter()
             .filter(|p| (p.value - 0.5).abs() > 1e-9)
@@ -217,25 +247,9 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     }
 
     // Fig. 11, 12a, 13a: airspeed for (δ_R, δ_L) = (0.8°, 0.2°), (0.5°, 0.5°), (0.2°, 0.8°).
-    let speeds: Vec<f64> = (5..=46).map(|v| v as f64).collect();
     let mut f11 = Vec::new();
-    for (dr, dl) in [(0.8, 0.2), (0.5, 0.5), (0.2, 0.8)] {
-        progress.stage_counted(
-            &format!("Fig. 11: LCO vs airspeed, (δ_R, δ_L) = ({dr}°, {dl}°)"),
-            speeds.len() as u64,
-        );
-        let c = case(
-            Freeplay {
-                dof: 2,
-                delta_left: deg(dl),
-                delta_right: deg(dr),
-            },
-            None,
-            30.0,
-        );
-        let mut desc = speeds.clone();
-        desc.reverse();
-        let pts = sweep(&c, Parameter::Airspeed, &desc, &x0, &s, &tick).map_err(sweep_err)?;
+    for (dr, dl) in gaps {
+        let pts = next()?;
         out.files.push((
             format!("data/ch3_fig11_dR{dr}_dL{dl}.csv"),
             csv(&pts, "speed_m_s").into_bytes(),
@@ -280,22 +294,9 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     )?);
 
     // Fig. 14, 16, 17: friction levels (δ = 0.5°).
-    let torques = [0.0, 1.25e-3, 2.5e-3, 3.75e-3, 5e-3];
     let mut f14 = Vec::new();
     for &cf in &torques {
-        progress.stage_counted(
-            &format!("Fig. 14: LCO vs airspeed, C = {cf:.2e} N m/m"),
-            speeds.len() as u64,
-        );
-        // C = 0 is Fig. 11's symmetric sweep (same case, same speeds): reuse it.
-        let pts = if cf == 0.0 {
-            f11[1].1.clone()
-        } else {
-            let c = case(Freeplay::symmetric(2, deg(0.5)), Some(cf), 30.0);
-            let mut desc = speeds.clone();
-            desc.reverse();
-            sweep(&c, Parameter::Airspeed, &desc, &x0, &s, &tick).map_err(sweep_err)?
-        };
+        let pts = if cf == 0.0 { f11[1].1.clone() } else { next()? };
         out.files.push((
             format!("data/ch3_fig14_C{cf:.2e}.csv"),
             csv(&pts, "speed_m_s").into_bytes(),
@@ -429,20 +430,9 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         s15.push((v, resp, port, spec));
     }
     // Fig. 16: LCO vs friction torque at 10, 20, 30, 40 m/s.
-    let cs: Vec<f64> = (0..=20).map(|i| 2.5e-4 * i as f64).collect();
     let mut f16 = Vec::new();
     for v in [10.0, 20.0, 30.0, 40.0] {
-        progress.stage_counted(&format!("Fig. 16: LCO vs C, V = {v} m/s"), cs.len() as u64);
-        let c = case(Freeplay::symmetric(2, deg(0.5)), Some(0.0), v);
-        let pts = sweep(
-            &c,
-            Parameter::FrictionTorque { index: 0 },
-            &cs,
-            &x0,
-            &s,
-            &tick,
-        )
-        .map_err(sweep_err)?;
+        let pts = next()?;
         out.files.push((
             format!("data/ch3_fig16_V{}.csv", v as i64),
             csv(&pts, "C_Nm_per_m").into_bytes(),

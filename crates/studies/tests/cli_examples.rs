@@ -457,3 +457,46 @@ fn default_output_directory_is_named_after_the_scenario() {
     assert!(o.status.success());
     assert!(dir.join("freeplay-out/my-wing/results.json").is_file());
 }
+
+#[test]
+fn runtime_failures_are_reported_in_the_results_not_as_a_crash() {
+    let dir = tmp("runtime");
+    // k_beta = 0: the describing function of Eq. 16 cannot be formed on β (it scales k_beta),
+    // which only the frequency-domain layer finds out; 70 m/s is far above A1's flutter speed.
+    let f = scenario_file(
+        &dir,
+        "rt.json",
+        r#"{"version": 1,
+            "airfoil": {"table1": {"span": 0.5, "b": 0.15, "a": -0.4, "c": 0.6, "m": 7.5122,
+                "i_alpha": 0.047741, "i_beta": 0.00036423, "s_alpha": 0.276426, "s_beta": 0.011187,
+                "k_h": 2669.13, "k_alpha": 188.47, "k_beta": 0.0}},
+            "nonlinearities": [{"kind": "freeplay", "dof": 2, "delta_deg": 0.5}],
+            "analyses": [
+                {"kind": "describing-function", "v_max_m_s": 30},
+                {"kind": "simulate", "speed_m_s": 70, "t_end_s": 5}
+            ]}"#,
+    );
+    let out = dir.join("out");
+    let o = freeplay(&[
+        "run",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+        "--quiet",
+    ]);
+    assert_eq!(o.code, 3, "{}", o.stderr);
+    let r: Value = serde_json::from_str(&o.stdout).unwrap();
+    assert_eq!(r["analyses"][0]["status"], "failed");
+    assert!(r["analyses"][0]["error"]
+        .as_str()
+        .unwrap()
+        .contains("stiffness"));
+    assert!(r["analyses"][0].get("result").is_none());
+    assert_eq!(r["analyses"][1]["status"], "ok");
+    assert_eq!(result(&r, 1)["classification"], "divergent");
+    let text = std::fs::read_to_string(out.join("results.json")).unwrap();
+    assert!(!text.contains("NaN") && !text.contains("inf"));
+    let history = std::fs::read_to_string(out.join("simulate.history.csv")).unwrap();
+    assert!(!history.contains("NaN") && !history.contains("inf"));
+}

@@ -441,7 +441,13 @@ fn integration(c: &mut Checker, prefix: &str, s: &Integration, t_end: f64) {
     );
 }
 
-fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64) {
+/// Largest number of samples one run keeps in memory (each is a full state vector).
+pub const MAX_SAMPLES: f64 = 1e6;
+/// Longest run [s]: every located event of a run is kept, so its length bounds the memory
+/// (the thesis' longest runs are 300 s).
+pub const MAX_TIME: f64 = 1e4;
+
+fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64) {
     c.count(&format!("{prefix}.lco.package"), l.package, 2, 100_000);
     c.num(
         &format!("{prefix}.lco.tolerance"),
@@ -468,6 +474,15 @@ fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64) {
             format!(
                 "value {} is out of range: allowed >= integration.dt_s = {dt}",
                 l.sample_dt_s
+            ),
+        );
+    } else if ok && t.is_finite() && t / l.sample_dt_s > MAX_SAMPLES {
+        c.fail(
+            format!("{prefix}.lco.sample_dt_s"),
+            format!(
+                "value {} gives {:.3e} samples per run: allowed at most {MAX_SAMPLES:e} (a larger sample_dt_s or a shorter run)",
+                l.sample_dt_s,
+                t / l.sample_dt_s
             ),
         );
     }
@@ -539,7 +554,7 @@ fn observe(c: &mut Checker, path: &str, dofs: &[usize], n: usize) {
 }
 
 fn time(c: &mut Checker, path: &str, t: f64) -> bool {
-    c.num(path, t, |v| v > 0.0 && v <= 1e6, "0 < t <= 1e6 s")
+    c.num(path, t, |v| v > 0.0 && v <= MAX_TIME, "0 < t <= 1e4 s")
 }
 
 fn flutter(c: &mut Checker, pre: &str, f: &FlutterSpec, n: usize) {
@@ -613,7 +628,7 @@ fn simulate(c: &mut Checker, pre: &str, s: &SimulateSpec, n: usize) {
     );
     time(c, &format!("{pre}.t_end_s"), s.t_end_s);
     integration(c, pre, &s.integration, s.t_end_s);
-    lco(c, pre, &s.lco, s.integration.dt_s);
+    lco(c, pre, &s.lco, s.integration.dt_s, s.t_end_s);
     let ok = c.num(
         &format!("{pre}.sample_dt_s"),
         s.sample_dt_s,
@@ -766,7 +781,7 @@ fn bifurcation(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlineari
     }
     time(c, &p("t_max_s"), b.t_max_s);
     integration(c, pre, &b.integration, b.t_max_s);
-    lco(c, pre, &b.lco, b.integration.dt_s);
+    lco(c, pre, &b.lco, b.integration.dt_s, b.t_max_s);
     c.num(
         &p("modal_amplitude"),
         b.modal_amplitude,

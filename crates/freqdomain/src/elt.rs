@@ -31,7 +31,7 @@ use faer::Mat;
 use num_complex::Complex64;
 use rayon::prelude::*;
 
-use dynsys::{find_crossings, vgf_sweep, AeroelasticModel, Direction, SweepSettings};
+use dynsys::{vgf_sweep, AeroelasticModel, Direction, SweepSettings};
 
 use crate::df::amplitude_ratio;
 use crate::error::{out_of_range, FreqError};
@@ -541,7 +541,9 @@ pub fn roots_at_speed(
             .dynamic_matrix(speed)
     };
     let sweep = vgf_sweep(system, &SweepSettings::new(p_min, p_max, n_points))?;
-    let crossings = find_crossings(system, &sweep, p_tol)?;
+    // Illinois refinement with inverse-iteration trials (crate::refine): the same contract as
+    // dynsys' find_crossings at a fraction of the decompositions.
+    let crossings = crate::refine::crossings(&system, &sweep, p_tol)?;
     crossings
         .into_iter()
         .map(|c| {

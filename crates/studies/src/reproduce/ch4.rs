@@ -226,23 +226,26 @@ fn td_vs_df_figure(
     fig: &str,
     m: &AeroelasticModel,
     elt: &Elt,
-    speeds: &[f64],
+    pts: Vec<Point>,
     delta: f64,
 ) -> Result<(), ReproError> {
-    let pts = td_speed_sweep(m, speeds, None)?;
     // DF root of the same mode at each LCO speed.
-    let mut rows = Vec::new();
-    for q in &pts {
-        if q.class != Classification::Lco {
-            rows.push((q, None));
-            continue;
-        }
-        let roots = roots_at_speed(m, 2, q.value, 1e-3, 0.995, 200, 1e-10).map_err(fq)?;
-        let r = nearest_root(&roots, q.f1_hz)
-            .filter(|r| (r.freq_hz - q.f1_hz).abs() < SAME_MODE_REL_F * q.f1_hz)
-            .cloned();
-        rows.push((q, r));
-    }
+    // The speeds are independent: their roots are found in parallel, in order.
+    let rows = {
+        use rayon::prelude::*;
+        pts.par_iter()
+            .map(|q| {
+                if q.class != Classification::Lco {
+                    return Ok((q, None));
+                }
+                let roots = roots_at_speed(m, 2, q.value, 1e-3, 0.995, 200, 1e-10).map_err(fq)?;
+                let r = nearest_root(&roots, q.f1_hz)
+                    .filter(|r| (r.freq_hz - q.f1_hz).abs() < SAME_MODE_REL_F * q.f1_hz)
+                    .cloned();
+                Ok((q, r))
+            })
+            .collect::<Result<Vec<_>, ReproError>>()?
+    };
     // HB3 along the ELT grid and at every root p (one continuation over the merged grid).
     let mut grid: Vec<f64> = elt.settings.p_values.clone();
     grid.extend(rows.iter().filter_map(|(_, r)| r.as_ref().map(|r| r.p)));
@@ -445,16 +448,15 @@ fn iterative_at_speed(r: &IterativeElt, v: f64, f_ref: f64) -> Option<(f64, f64)
 /// [`FIG35_SPEEDS`], stick model) against the iterative ELT of the same C.
 fn fig35(
     out: &mut Output,
-    a1: &AeroelasticModel,
     runs: &[(f64, IterativeElt)],
+    td: Vec<Vec<Point>>,
 ) -> Result<(), ReproError> {
     let mut csv = String::from(
         "torque,speed_m_s,td_class,td_u1_deg,td_u3_deg,td_f1_hz,elt_u1_deg,elt_f_hz\n",
     );
     let (mut amp, mut fr) = (Vec::new(), Vec::new());
     let mut f_free: Vec<(f64, f64)> = Vec::new();
-    for (c, r) in runs {
-        let pts = td_speed_sweep(a1, &FIG35_SPEEDS, (*c > 0.0).then_some(*c))?;
+    for ((c, r), pts) in runs.iter().zip(td) {
         let label = if *c == 0.0 {
             "C = 0".to_string()
         } else {
@@ -731,10 +733,52 @@ fn nearest_root(roots: &[freqdomain::SpeedRoot], f: f64) -> Option<&freqdomain::
 pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     let delta = DELTA_DEG.to_radians();
+    let a1 = model(Preset::A1)?;
+    let a2 = model(Preset::A2)?;
+
+    // The long computations are independent: the iterative ELT (Fig. 33–35, parallel over p)
+    // and the time-domain chains of Fig. 21, 30 and 35 (each sequential, §3.3) run together;
+    // the sections below consume them in this order.
+    progress
+        .stage("iterative ELT (100 p × 5 torques) and the time-domain sweeps of Fig. 21, 30, 35");
+    let torques: Vec<f64> = [0.0].iter().chain(FRICTION.iter()).copied().collect();
+    let (td_chains, iterative) = {
+        use rayon::prelude::*;
+        let fig21 = fig21_speeds();
+        let fig30 = fig30_speeds();
+        let mut jobs: Vec<(&AeroelasticModel, &[f64], Option<f64>)> =
+            vec![(&a1, &fig21, None), (&a2, &fig30, None)];
+        for &c in &torques {
+            jobs.push((&a1, &FIG35_SPEEDS, (c > 0.0).then_some(c)));
+        }
+        let s = IterativeSettings::new(2, delta, 0.0, 0.5, 55.0, SPEED_STEP);
+        rayon::join(
+            || {
+                jobs.par_iter()
+                    .map(|(m, v, c)| td_speed_sweep(m, v, *c))
+                    .collect::<Result<Vec<_>, _>>()
+            },
+            || iterative_elt_torques(&a1, &s, &torques),
+        )
+    };
+    let mut td_chains = td_chains?.into_iter();
+    let (fig21_pts, fig30_pts) = match (td_chains.next(), td_chains.next()) {
+        (Some(a), Some(b)) => (a, b),
+        _ => {
+            return Err(ReproError::Integration(
+                "a chapter-4 sweep is missing".into(),
+            ))
+        }
+    };
+    let fig35_pts: Vec<Vec<Point>> = td_chains.collect();
+    let runs: Vec<(f64, IterativeElt)> = torques
+        .iter()
+        .copied()
+        .zip(iterative.map_err(fq)?)
+        .collect();
 
     // ---- A1: nominal flutter, classic ELT (Fig. 20–21).
     progress.stage("A1: nominal flutter and classic ELT (100 p values, 0.5–60 m/s)");
-    let a1 = model(Preset::A1)?;
     let a1_fa = a1.flutter_analysis(&sweep(0.5, 60.0), 1e-6)?;
     flutter_records(&mut out, "A1", &a1_fa, "Fig. 20", (47.09, 5.62))?;
     let a1_in = a1
@@ -834,19 +878,10 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     out.files
         .push(("data/A1_df_vs_td.csv".into(), csv.into_bytes()));
     progress.stage("A1: Fig. 21, decreasing time-domain airspeed sweep against the ELT/DF and HB3");
-    td_vs_df_figure(
-        &mut out,
-        "A1",
-        "fig21",
-        &a1,
-        &a1_elt,
-        &fig21_speeds(),
-        delta,
-    )?;
+    td_vs_df_figure(&mut out, "A1", "fig21", &a1, &a1_elt, fig21_pts, delta)?;
 
     // ---- A2: nominal flutter, ELT (Fig. 28), the 0.44 V_F case (Fig. 26–27).
     progress.stage("A2: nominal flutter, classic ELT, time domain at 0.44 V_F");
-    let a2 = model(Preset::A2)?;
     let a2_fa = a2.flutter_analysis(&sweep(0.5, 25.0), 1e-6)?;
     let vf2 = flutter_records(&mut out, "A2", &a2_fa, "§4.3", (18.70, 4.99))?;
     let a2_elt = classic_elt(&a2, &EltSettings::new(2, sweep(0.5, 25.0))).map_err(fq)?;
@@ -857,15 +892,7 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         elt_csv(&a2_elt, delta).into_bytes(),
     ));
     progress.stage("A2: Fig. 30, decreasing time-domain airspeed sweep against the ELT/DF and HB3");
-    td_vs_df_figure(
-        &mut out,
-        "A2",
-        "fig30",
-        &a2,
-        &a2_elt,
-        &fig30_speeds(),
-        delta,
-    )?;
+    td_vs_df_figure(&mut out, "A2", "fig30", &a2, &a2_elt, fig30_pts, delta)?;
     let v44 = 0.44 * vf2;
     let td = time_domain_lco(&a2, v44)?.ok_or_else(|| ReproError::Missing {
         id: "A2.k_hat_at_0.44VF".into(),
@@ -1112,14 +1139,7 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     )?;
 
     // ---- Iterative ELT (Fig. 33–35).
-    progress.stage("A1: iterative ELT with friction (four torques)");
-    let torques: Vec<f64> = [0.0].iter().chain(FRICTION.iter()).copied().collect();
-    let s = IterativeSettings::new(2, delta, 0.0, 0.5, 55.0, SPEED_STEP);
-    let runs: Vec<(f64, IterativeElt)> = torques
-        .iter()
-        .copied()
-        .zip(iterative_elt_torques(&a1, &s, &torques).map_err(fq)?)
-        .collect();
+    progress.stage("A1: iterative ELT with friction (records and figures)");
     let mut csv = String::from(
         "torque,p,u1_deg,speed_m_s,freq_hz,direction,d_hat,xi_eq,iterations,converged\n",
     );
@@ -1239,7 +1259,7 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     )?;
 
     progress.stage("A1: Fig. 35, time-domain runs with friction against the iterative ELT");
-    fig35(&mut out, &a1, &runs)?;
+    fig35(&mut out, &runs, fig35_pts)?;
 
     // Reference for the docs: how many A1 points lie beyond the RFA grid (k > 2).
     let beyond = a1_elt

@@ -380,3 +380,49 @@ fn every_problem_gets_its_own_message() {
     );
     assert_eq!(m.len(), 7);
 }
+
+#[test]
+fn check_json_lists_the_problems_on_stdout() {
+    let dir = tmp("err-check-json");
+    let f = scenario_file(
+        &dir,
+        "s.json",
+        &with(|v| v["analyses"][1]["t_end_s"] = 0.0.into()),
+    );
+    let o = freeplay(&["check", f.to_str().unwrap(), "--json"]);
+    assert_eq!(o.code, 2);
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+    assert_eq!(v["ok"], false);
+    assert_eq!(v["problems"][0]["path"], "analyses[1].t_end_s");
+    let g = scenario_file(&dir, "g.json", &base().to_string());
+    let o = freeplay(&["check", g.to_str().unwrap(), "--json"]);
+    assert_eq!(o.code, 0);
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+    assert_eq!(v["ok"], true);
+}
+
+#[test]
+fn a_top_level_array_is_not_a_scenario() {
+    rejected("array", "[1, 2]", &["$"]);
+}
+
+#[test]
+fn a_value_in_the_wrong_unit_is_one_problem() {
+    let m = rejected(
+        "unit",
+        &with(|v| {
+            v["analyses"][1]["initial_conditions"][0] =
+                serde_json::json!({"dof": 2, "displacement_m": 0.01})
+        }),
+        &["analyses[1].initial_conditions[0].displacement_m"],
+    );
+    assert!(m[0].contains("deg"), "{m:?}");
+    rejected(
+        "unit-freeplay",
+        &with(|v| {
+            v["nonlinearities"][0] =
+                serde_json::json!({"kind": "freeplay", "dof": 0, "delta_deg": 0.5})
+        }),
+        &["nonlinearities[0].delta_deg"],
+    );
+}

@@ -127,7 +127,15 @@ fn a1_simulate_finds_the_symmetric_lco() {
 fn a1_bifurcation_has_both_branches_with_the_requested_points() {
     let r = run_example("a1-bifurcation");
     let b = result(&r, 0)["branches"].as_array().unwrap();
-    assert_eq!(b.len(), 2);
+    assert_eq!(b.len(), 3);
+    // §5.3.2: one run per oscillatory mode of A(V) (three for the 3-DOF A1) at each speed.
+    assert_eq!(b[2]["branch"], "modal");
+    let modal = b[2]["points"].as_array().unwrap();
+    assert_eq!(modal.len(), 7 * 3, "{modal:?}");
+    for p in modal {
+        assert!(p["mode"].as_u64().unwrap() < 3);
+        assert!(p["mode_frequency_hz"].as_f64().unwrap() > 0.0);
+    }
     let up: Vec<f64> = b[0]["points"]
         .as_array()
         .unwrap()
@@ -327,6 +335,27 @@ fn every_example_conforms_to_the_printed_schema_and_the_schema_catches_typos() {
     let mut errs = Vec::new();
     conforms(&v, &schema, "$", &mut errs);
     assert!(!errs.is_empty());
+}
+
+/// Every example of `examples/` has a test above that runs it.
+#[test]
+fn every_example_is_run_by_a_test() {
+    let tested = [
+        "a1-bifurcation",
+        "a1-describing-function",
+        "a1-flutter",
+        "a1-hb3",
+        "a1-iterative-elt",
+        "a1-simulate",
+        "a3-poincare",
+        "custom-parts",
+        "custom-table1",
+    ];
+    let found: Vec<String> = examples()
+        .iter()
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(found, tested, "add a test for each new example");
 }
 
 #[test]

@@ -215,6 +215,13 @@ fn keep<T>(r: Result<T, Problem>, problems: &mut Vec<Problem>) -> Option<T> {
 /// Parses a scenario file's text. Syntax errors and top-level problems stop the parse (one
 /// problem); below the top level every section and list item reports its own problem.
 pub fn parse(text: &str) -> Result<Scenario, Vec<Problem>> {
+    // serde would read a top-level array positionally, with confusing paths.
+    if text.trim_start().starts_with('[') {
+        return Err(vec![Problem::new(
+            "$",
+            "invalid type: array, expected a scenario object {\"version\": 1, …}",
+        )]);
+    }
     let de = &mut serde_json::Deserializer::from_str(text);
     let raw: Raw = serde_path_to_error::deserialize(de).map_err(|e| vec![serde_problem("", e)])?;
     let mut problems = Vec::new();

@@ -359,6 +359,8 @@ fn nonlinearities(c: &mut Checker, nl: &[Nonlinearity], n: usize) {
                         c.num(&p(l.0), dl, nonneg, &format!("delta_left >= 0 {u}"));
                         c.num(&p(r.0), dr, nonneg, &format!("delta_right >= 0 {u}"));
                     }
+                    // A gap given in the wrong unit is reported above, not again as missing.
+                    (None, None, None) if wrong.iter().any(|(_, v)| v.is_some()) => {}
                     (None, None, None) => c.fail(
                         p(sym.0),
                         format!("missing: give {} or both {} and {}", sym.0, l.0, r.0),
@@ -535,7 +537,8 @@ fn initial(c: &mut Checker, prefix: &str, ics: &[InitialCondition], n: usize) {
                 c.num(&p(name), v, |x| x.abs() <= 1e4, "|value| <= 1e4");
             }
         }
-        if right.iter().all(|(_, v)| v.is_none()) {
+        // A value given in the wrong unit is reported above, not again as missing.
+        if right.iter().all(|(_, v)| v.is_none()) && wrong.iter().all(|(_, v)| v.is_none()) {
             c.fail(
                 p(right[0].0),
                 format!("missing: give {} and/or {}", right[0].0, right[1].0),
@@ -673,7 +676,7 @@ fn bifurcation(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlineari
         Some(i) if (want_fp && !is_fp(i)) || (!want_fp && !is_fr(i)) => c.fail(
             p(field),
             format!(
-                "value {i} is not the index of a {} in nonlinearities (0..{})",
+                "value {i} is not the index of a {} in nonlinearities (which has {} items)",
                 if want_fp { "freeplay" } else { "friction" },
                 nl.len()
             ),

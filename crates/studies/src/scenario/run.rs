@@ -1085,18 +1085,36 @@ impl Kind {
     }
 }
 
-/// CSV and figure of LCO branches: `rows` are `(branch, speed, amplitude [user unit], f,
-/// stable, kind)`.
+/// One LCO branch point of the CSV and the figure.
+struct Row {
+    branch: usize,
+    speed: f64,
+    /// In the DOF's unit.
+    amplitude: f64,
+    freq_hz: f64,
+    stable: Option<bool>,
+    kind: Kind,
+}
+
+/// CSV and figure of LCO branches.
 fn lco_files(
     name: &str,
     title: &str,
     dof: usize,
-    rows: &[(usize, f64, f64, f64, Option<bool>, Kind)],
+    rows: &[Row],
     warnings: &mut Vec<String>,
 ) -> Vec<(String, Vec<u8>)> {
     let u = unit(dof);
     let mut csv = format!("branch,speed_m_s,amplitude_{u},frequency_hz,stable\n");
-    for &(b, v, a, f, s, _) in rows {
+    for &Row {
+        branch: b,
+        speed: v,
+        amplitude: a,
+        freq_hz: f,
+        stable: s,
+        ..
+    } in rows
+    {
         let _ = writeln!(
             csv,
             "{b},{},{},{},{}",
@@ -1119,8 +1137,8 @@ fn lco_files(
         (
             k.label().to_string(),
             rows.iter()
-                .filter(|r| r.5 == k)
-                .map(|r| (r.1, r.2))
+                .filter(|r| r.kind == k)
+                .map(|r| (r.speed, r.amplitude))
                 .collect::<Vec<_>>(),
         )
     })
@@ -1196,14 +1214,14 @@ fn elt(ctx: &Ctx, a: &Analysis, e: &EltSpec, with_hb3: bool) -> Res<Produced> {
                 (true, false) => Kind::StableOtherUnstable,
                 (false, _) => Kind::Unstable,
             };
-            rows.push((
-                b.id,
-                q.speed,
-                to_user(dof, u1),
-                q.freq_hz,
-                Some(q.stable),
+            rows.push(Row {
+                branch: b.id,
+                speed: q.speed,
+                amplitude: to_user(dof, u1),
+                freq_hz: q.freq_hz,
+                stable: Some(q.stable),
                 kind,
-            ));
+            });
         }
         branches.push(
             json!({"id": b.id, "folds": b.folds, "observable": b.has_observable(), "points": pts}),
@@ -1303,7 +1321,14 @@ fn iterative(ctx: &Ctx, a: &Analysis, e: &IterativeSpec) -> Res<Produced> {
                 Some(false) => Kind::Unstable,
                 None => Kind::Unknown,
             };
-            rows.push((id, q.speed, to_user(dof, q.u1), q.freq_hz, stable, kind));
+            rows.push(Row {
+                branch: id,
+                speed: q.speed,
+                amplitude: to_user(dof, q.u1),
+                freq_hz: q.freq_hz,
+                stable,
+                kind,
+            });
         }
         branches.push(json!({"id": id, "points": pts}));
     }

@@ -282,7 +282,7 @@ fn run_settings(i: &Integration, l: &LcoDetection, t_max: f64) -> RunSettings {
         lco_package: l.package,
         lco_tol: l.tolerance,
         lco_packages: l.identical_packages,
-        sample_dt: l.sample_dt_s,
+        sample_dt: l.sample_dt(i.dt_s),
         n_harmonics: l.n_harmonics,
         divergence_bound: i.divergence_bound,
         ..RunSettings::default()
@@ -532,7 +532,7 @@ fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
     // The time history: the same system and method, sampled, without the LCO stop.
     let sys = dynsys::AeroPiecewise::new(ctx.model(), s.speed_m_s, &ctx.built.nonlinearities)
         .map_err(err)?;
-    let stride = (s.sample_dt_s / s.integration.dt_s).round().max(1.0) as usize;
+    let stride = (s.history_dt() / s.integration.dt_s).round().max(1.0) as usize;
     let settings = henon::Settings::new(s.integration.dt_s, s.t_end_s)
         .and_then(|st| st.with_divergence_bound(s.integration.divergence_bound))
         .map_err(err)?

@@ -360,9 +360,9 @@ pub struct LcoDetection {
     /// Harmonics reported, `U₁ … U_n`.
     #[serde(default = "default_harmonics")]
     pub n_harmonics: usize,
-    /// Sampling interval of the spectrum window [s].
-    #[serde(default = "default_dt")]
-    pub sample_dt_s: f64,
+    /// Sampling interval of the spectrum window [s] (default: the time step).
+    #[serde(default)]
+    pub sample_dt_s: Option<f64>,
 }
 
 fn default_package() -> usize {
@@ -385,7 +385,7 @@ impl Default for LcoDetection {
             tolerance: default_lco_tol(),
             identical_packages: default_packages(),
             n_harmonics: default_harmonics(),
-            sample_dt_s: default_dt(),
+            sample_dt_s: None,
         }
     }
 }
@@ -399,9 +399,9 @@ pub struct SimulateSpec {
     /// End time of the time history [s]; also the LCO search limit.
     #[serde(default = "default_t_end")]
     pub t_end_s: f64,
-    /// Time-history sampling interval [s].
-    #[serde(default = "default_history_dt")]
-    pub sample_dt_s: f64,
+    /// Time-history sampling interval [s] (default: 5 ms, or the time step if longer).
+    #[serde(default)]
+    pub sample_dt_s: Option<f64>,
     /// Initial conditions (default: 1° on the first observed DOF).
     #[serde(default)]
     pub initial_conditions: Vec<InitialCondition>,
@@ -419,8 +419,19 @@ pub struct SimulateSpec {
 fn default_t_end() -> f64 {
     20.0
 }
-fn default_history_dt() -> f64 {
-    5e-3
+
+impl LcoDetection {
+    /// The spectrum sampling interval: as given, or the time step `dt`.
+    pub fn sample_dt(&self, dt: f64) -> f64 {
+        self.sample_dt_s.unwrap_or(dt)
+    }
+}
+
+impl SimulateSpec {
+    /// The time-history sampling interval: as given, or 5 ms (the time step if longer).
+    pub fn history_dt(&self) -> f64 {
+        self.sample_dt_s.unwrap_or(self.integration.dt_s.max(5e-3))
+    }
 }
 
 /// The swept quantity of a `bifurcation`.

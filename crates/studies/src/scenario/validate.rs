@@ -464,27 +464,23 @@ fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64) {
         1000,
     );
     c.count(&format!("{prefix}.lco.n_harmonics"), l.n_harmonics, 1, 50);
-    let ok = c.num(
-        &format!("{prefix}.lco.sample_dt_s"),
-        l.sample_dt_s,
-        positive,
-        "> 0 s",
-    );
-    if ok && dt.is_finite() && l.sample_dt_s < dt {
+    // Left out, it is the time step, whose own problems are reported at dt_s.
+    let ok = match l.sample_dt_s {
+        Some(v) => c.num(&format!("{prefix}.lco.sample_dt_s"), v, positive, "> 0 s"),
+        None => dt.is_finite() && dt > 0.0,
+    };
+    let sample = l.sample_dt(dt);
+    if ok && dt.is_finite() && sample < dt {
         c.fail(
             format!("{prefix}.lco.sample_dt_s"),
-            format!(
-                "value {} is out of range: allowed >= integration.dt_s = {dt}",
-                l.sample_dt_s
-            ),
+            format!("value {sample} is out of range: allowed >= integration.dt_s = {dt}"),
         );
-    } else if ok && t.is_finite() && t / l.sample_dt_s > MAX_SAMPLES {
+    } else if ok && t.is_finite() && t / sample > MAX_SAMPLES {
         c.fail(
             format!("{prefix}.lco.sample_dt_s"),
             format!(
-                "value {} gives {:.3e} samples per run: allowed at most {MAX_SAMPLES:e} (a larger sample_dt_s or a shorter run)",
-                l.sample_dt_s,
-                t / l.sample_dt_s
+                "value {sample} gives {:.3e} samples per run: allowed at most {MAX_SAMPLES:e} (a larger sample_dt_s or a shorter run)",
+                t / sample
             ),
         );
     }
@@ -634,25 +630,26 @@ fn simulate(c: &mut Checker, pre: &str, s: &SimulateSpec, n: usize) {
     lco(c, pre, &s.lco, s.integration.dt_s, s.t_end_s);
     let ok = c.num(
         &format!("{pre}.sample_dt_s"),
-        s.sample_dt_s,
+        s.history_dt(),
         positive,
         "> 0 s",
     );
-    if ok && s.integration.dt_s.is_finite() && s.sample_dt_s < s.integration.dt_s {
+    if ok && s.integration.dt_s.is_finite() && s.history_dt() < s.integration.dt_s {
         c.fail(
             format!("{pre}.sample_dt_s"),
             format!(
                 "value {} is out of range: allowed >= integration.dt_s = {}",
-                s.sample_dt_s, s.integration.dt_s
+                s.history_dt(),
+                s.integration.dt_s
             ),
         );
     }
-    if ok && s.t_end_s.is_finite() && s.t_end_s / s.sample_dt_s > 1e6 {
+    if ok && s.t_end_s.is_finite() && s.t_end_s / s.history_dt() > 1e6 {
         c.fail(
             format!("{pre}.sample_dt_s"),
             format!(
                 "value {} gives more than 1e6 samples: allowed t_end_s / sample_dt_s <= 1e6",
-                s.sample_dt_s
+                s.history_dt()
             ),
         );
     }

@@ -371,6 +371,8 @@ fn direction_name(d: Direction) -> &'static str {
     }
 }
 
+/// §4.1.2, Fig. 20 (and Table 4–5 with `zero_stiffness_dofs`): the MAC-tracked V-g-f sweep
+/// of `A(V)` (Eq. 22) and every `g = 0` crossing refined to `speed_tol_m_s`.
 fn flutter(ctx: &Ctx, a: &Analysis, f: &FlutterSpec) -> Res<Produced> {
     let model = if f.zero_stiffness_dofs.is_empty() {
         ctx.model().clone()
@@ -521,6 +523,8 @@ fn point_json(ctx: &Ctx, observe: &[usize], p: &Point, value: f64) -> Value {
     Value::Object(m)
 }
 
+/// §3.1–3.3: one run with the LCO detector of Eq. 15 (inversion points, f₁, `U₁…U_n` of
+/// the steady window), and the sampled history of the same system and method.
 fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
     let observe = ctx.observe(&s.observe);
     let x0 = ctx.x0(&s.initial_conditions, observe[0])?;
@@ -761,6 +765,8 @@ fn modal_states(ctx: &Ctx, case: &Case, l: usize, amplitude: f64) -> Res<Vec<(f6
         .collect())
 }
 
+/// §3.3 bifurcation diagrams by continuation (`x⁰ᵢ₊₁ = xᵉⁿᵈᵢ`), up, down or both in
+/// parallel, plus §5.3.2's independent runs from modal initial conditions.
 fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<Produced> {
     let observe = ctx.observe(&b.observe);
     let (param, conv, param_unit) = parameter(ctx, b)?;
@@ -920,6 +926,7 @@ fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<Produced> {
     })
 }
 
+/// §5.3.1: the crossings of `u_l = c` or `u̇_l = c`, each the exact state on the surface.
 fn poincare(ctx: &Ctx, a: &Analysis, p: &PoincareSpec) -> Res<Produced> {
     let sec = &p.section;
     let k = match sec.quantity {
@@ -1158,6 +1165,8 @@ fn lco_files(
     files
 }
 
+/// §4.1.2 (Fig. 19–21): the classic ELT, amplitudes from the inverse of Eq. 16 or, with
+/// `with_hb3`, from HB3's first harmonic at the same `p` (§4.2.1, Eq. 17–19).
 fn elt(ctx: &Ctx, a: &Analysis, e: &EltSpec, with_hb3: bool) -> Res<Produced> {
     let (dof, delta, _, mut warnings) = elt_target(ctx, e.dof, false)?;
     let settings = EltSettings::new(dof, elt_sweep(e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s))
@@ -1261,6 +1270,7 @@ fn elt(ctx: &Ctx, a: &Analysis, e: &EltSpec, with_hb3: bool) -> Res<Produced> {
     })
 }
 
+/// §4.2.2 steps 1–9: the iterative ELT with the friction DF of Eq. 20 on the freeplay DOF.
 fn iterative(ctx: &Ctx, a: &Analysis, e: &IterativeSpec) -> Res<Produced> {
     let (dof, delta, torque, mut warnings) = elt_target(ctx, e.dof, true)?;
     let mut s = IterativeSettings::new(

@@ -203,6 +203,86 @@ fn td_speed_sweep(
     .map_err(|e| ReproError::Integration(e.to_string()))
 }
 
+/// Fig. 27: one LCO period of A2 at 0.44 V_F over the phase θ — the time integration (exact
+/// propagator, 200 s from β⁰ = 1°, last period from an upward zero crossing of β), HB3-ELT
+/// `U₁ sin θ + U₃ sin 3θ` and the classic DF `U₁ sin θ` at the ELT root.
+fn fig27(
+    out: &mut Output,
+    a2: &AeroelasticModel,
+    v: f64,
+    td: &TdLco,
+    u1_df: f64,
+    (u1_hb, u3_hb): (f64, f64),
+) -> Result<(), ReproError> {
+    let k = a2
+        .displacement_index(2)
+        .ok_or_else(|| ReproError::Missing {
+            id: "beta".into(),
+            why: "beta is not a state".into(),
+        })?;
+    let mut x0 = vec![0.0; a2.n_states()];
+    x0[k] = 1f64.to_radians();
+    let case = Case {
+        model: a2.clone(),
+        speed: v,
+        nonlinearities: Nonlinearities {
+            freeplays: vec![Freeplay::symmetric(2, DELTA_DEG.to_radians())],
+            ..Default::default()
+        },
+        observe: vec![2],
+    };
+    let period = 1.0 / td.freq_hz;
+    let h = super::beta_history(&case, &x0, 200.0, 200.0 - 3.0 * period, 1e-4)?;
+    let start = h
+        .windows(2)
+        .position(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
+        .ok_or_else(|| ReproError::Missing {
+            id: "fig27".into(),
+            why: "no upward zero crossing in the last periods".into(),
+        })?;
+    let t0 =
+        h[start].0 - h[start].1 * (h[start + 1].0 - h[start].0) / (h[start + 1].1 - h[start].1);
+    let theta = |t: f64| 360.0 * (t - t0) / period;
+    let tdc: Vec<(f64, f64)> = h
+        .iter()
+        .filter(|q| (0.0..=360.0).contains(&theta(q.0)))
+        .map(|q| (theta(q.0), q.1))
+        .collect();
+    let curve = |f: &dyn Fn(f64) -> f64| -> Vec<(f64, f64)> {
+        (0..=360)
+            .map(|d| (d as f64, f((d as f64).to_radians()).to_degrees()))
+            .collect()
+    };
+    let title = format!(
+        "Fig. 27: A2 LCO at V/V_F = 0.44 over one period (f = {:.3} Hz)",
+        td.freq_hz
+    );
+    let svg = line_plot_svg(
+        &title,
+        "theta [deg]",
+        "beta [deg]",
+        &[
+            ("time integration (exact)".to_string(), tdc),
+            (
+                "HB3-ELT: U1 sin θ + U3 sin 3θ".to_string(),
+                curve(&|t| u1_hb * t.sin() + u3_hb * (3.0 * t).sin()),
+            ),
+            ("DF: U1 sin θ".to_string(), curve(&|t| u1_df * t.sin())),
+        ],
+        false,
+        false,
+    )
+    .map_err(|source| ReproError::Plot {
+        name: title.clone(),
+        source,
+    })?;
+    out.files.push((
+        "figures/ch4_fig27_a2_lco_period.svg".into(),
+        svg.into_bytes(),
+    ));
+    Ok(())
+}
+
 /// Whether a sweep point carries a steady oscillation with harmonics (LCO or quasi-periodic).
 fn oscillates(p: &Point) -> bool {
     matches!(
@@ -985,6 +1065,14 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
             (delta * h.u3).to_degrees(),
             "deg",
         )?);
+        fig27(
+            &mut out,
+            &a2,
+            v44,
+            &td,
+            delta * root.u1_over_delta,
+            (delta * h.u1, delta * h.u3),
+        )?;
     }
 
     // ---- HB3 universal curves (Fig. 29) and along A2's branches (Fig. 30).

@@ -90,6 +90,7 @@ pub fn a2_time_domain(progress: &Progress) -> Result<Output, ReproError> {
         }
     }
     // Fig. 31: at V/V_F = 0.16 "no LCO is identified" (increasing sweep).
+    let mut extra_files: Vec<(String, Vec<u8>)> = Vec::new();
     if let Some(i16) = ratios.iter().position(|r| (r - 0.16).abs() < 1e-9) {
         records.push(record(
             "A2.ch4.lco_at_0.16VF",
@@ -98,8 +99,37 @@ pub fn a2_time_domain(progress: &Progress) -> Result<Output, ReproError> {
             if lco(&up[i16]) { 1.0 } else { 0.0 },
             "bool",
         )?);
+        // The point's own run: 70 s from the previous point's final state.
+        if i16 > 0 {
+            let c16 = case
+                .with(Parameter::Airspeed, speeds[i16])
+                .map_err(|e| ReproError::Integration(e.to_string()))?;
+            let h = super::beta_history(&c16, &up[i16 - 1].x_end, 70.0, 0.0, 1e-2)?;
+            let title = format!(
+                "Fig. 31: A2 at V/V_F = 0.16, increasing sweep ({:?})",
+                up[i16].class
+            );
+            let svg = crate::plot::line_plot_svg(
+                &title,
+                "t [s]",
+                "beta [deg]",
+                &[(
+                    "beta".to_string(),
+                    h.iter().map(|q| (q.0, q.1)).collect::<Vec<_>>(),
+                )],
+                false,
+                false,
+            )
+            .map_err(|source| ReproError::Plot {
+                name: title.clone(),
+                source,
+            })?;
+            extra_files.push((
+                "figures/ch4_fig31_a2_time_response_0.16VF.svg".into(),
+                svg.into_bytes(),
+            ));
+        }
     }
-    let mut extra_files: Vec<(String, Vec<u8>)> = Vec::new();
     // Fig. 26: displacement and restoring-torque spectra of the steady LCO at 0.44 V_F:
     // F_n/U_n is not one constant k̂ (the premise that Eq. 17 relaxes).
     let i44 = ratios
@@ -117,10 +147,13 @@ pub fn a2_time_domain(progress: &Progress) -> Result<Output, ReproError> {
         let torque: Vec<f64> = beta.iter().map(|&b| fp.force(b, kb)).collect();
         let f1 = up[i44].f1_hz;
         let mut csv = String::from("n,U_n_rad,F_n_Nm_per_m,F_n_over_U_n\n");
+        let (mut un, mut fn_) = (Vec::new(), Vec::new());
         for n in 1..=7usize {
             let u = crate::spectrum::fourier_amplitude(&beta, 1e-3, f1, n);
             let f = crate::spectrum::fourier_amplitude(&torque, 1e-3, f1, n);
             csv.push_str(&format!("{n},{u},{f},{}\n", f / u));
+            un.push((n as f64, u));
+            fn_.push((n as f64, f));
             if n % 2 == 1 {
                 let thesis = (n == 1).then_some(0.097584);
                 let src = if n == 1 {
@@ -140,6 +173,34 @@ pub fn a2_time_domain(progress: &Progress) -> Result<Output, ReproError> {
         extra_files.push((
             "data/ch4_fig26_a2_spectra.csv".to_string(),
             csv.into_bytes(),
+        ));
+        // Normalised by the first harmonic: the torque's odd harmonics fall off more slowly
+        // than the displacement's (F_n/U_n grows with n).
+        let norm = |v: &[(f64, f64)]| -> Vec<(f64, f64)> {
+            let a = v.first().map_or(1.0, |q| q.1);
+            v.iter().map(|&(n, x)| (n, x / a)).collect()
+        };
+        let title = format!(
+            "Fig. 26: A2 at 0.44 V_F, harmonics of beta and of the hinge torque (f1 = {f1:.3} Hz)"
+        );
+        let svg = crate::plot::line_plot_svg(
+            &title,
+            "harmonic n",
+            "amplitude / first harmonic",
+            &[
+                ("U_n / U_1 (displacement)".to_string(), norm(&un)),
+                ("F_n / F_1 (freeplay torque)".to_string(), norm(&fn_)),
+            ],
+            false,
+            true,
+        )
+        .map_err(|source| ReproError::Plot {
+            name: title.clone(),
+            source,
+        })?;
+        extra_files.push((
+            "figures/ch4_fig26_a2_harmonics_U_F.svg".into(),
+            svg.into_bytes(),
         ));
     }
     for (tag, branch) in [("", &up), (".decreasing_sweep", &down)] {

@@ -272,10 +272,7 @@ fn fig27(
         false,
         false,
     )
-    .map_err(|source| ReproError::Plot {
-        name: title.clone(),
-        source,
-    })?;
+    .map_err(super::plot_err(&title))?;
     out.files.push((
         "figures/ch4_fig27_a2_lco_period.svg".into(),
         svg.into_bytes(),

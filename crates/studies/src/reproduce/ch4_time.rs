@@ -120,10 +120,7 @@ pub fn a2_time_domain(progress: &Progress) -> Result<Output, ReproError> {
                 false,
                 false,
             )
-            .map_err(|source| ReproError::Plot {
-                name: title.clone(),
-                source,
-            })?;
+            .map_err(super::plot_err(&title))?;
             extra_files.push((
                 "figures/ch4_fig31_a2_time_response_0.16VF.svg".into(),
                 svg.into_bytes(),
@@ -194,10 +191,7 @@ pub fn a2_time_domain(progress: &Progress) -> Result<Output, ReproError> {
             false,
             true,
         )
-        .map_err(|source| ReproError::Plot {
-            name: title.clone(),
-            source,
-        })?;
+        .map_err(super::plot_err(&title))?;
         extra_files.push((
             "figures/ch4_fig26_a2_harmonics_U_F.svg".into(),
             svg.into_bytes(),

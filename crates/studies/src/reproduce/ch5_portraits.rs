@@ -9,7 +9,7 @@
 //! sampled every 1 ms with the exact propagator ([`super::hinge_history`]).
 
 use super::ch5::{mirror, same_signature, signature};
-use super::{hinge_history, record, Output, ReproError};
+use super::{hinge_history, plot_err, record, Output, ReproError};
 use crate::plot::{line_plot_svg, scatter_svg};
 use crate::sweep::{Case, Classification, Parameter, Point};
 
@@ -52,13 +52,6 @@ impl Sweeps<'_> {
                     .total_cmp(&(self.pct(self.speeds[b]) - pct).abs())
             })
             .unwrap_or(0)
-    }
-}
-
-fn plot_err(name: &str) -> impl FnOnce(crate::plot::PlotError) -> ReproError + '_ {
-    move |source| ReproError::Plot {
-        name: name.to_string(),
-        source,
     }
 }
 

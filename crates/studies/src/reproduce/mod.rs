@@ -11,6 +11,7 @@ pub mod ch5;
 mod ch5_portraits;
 pub mod integration;
 pub mod linear;
+mod readouts;
 
 use crate::progress::Progress;
 use std::path::{Path, PathBuf};
@@ -68,6 +69,14 @@ pub(crate) fn record(
     unit: &str,
 ) -> Result<Record, ReproError> {
     Ok(Record::new(id, source, thesis, ours, unit)?)
+}
+
+/// Maps a figure's drawing error onto [`ReproError::Plot`] naming the figure.
+pub(crate) fn plot_err(name: &str) -> impl FnOnce(crate::plot::PlotError) -> ReproError + '_ {
+    move |source| ReproError::Plot {
+        name: name.to_string(),
+        source,
+    }
 }
 
 /// The nominal flutter speed of `model` (lowest destabilising crossing in 0.1–40 m/s, refined

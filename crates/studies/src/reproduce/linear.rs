@@ -190,6 +190,55 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         &[(2.13, 8.6), (5.47, 22.0), (13.73, 55.4)],
     )?;
 
+    // §5.2 / Fig. 36: how many modes have g > 0 between the crossings. The thesis: inside both
+    // freeplays one for the whole range; inside the CS one before V_F1^β (so the system is
+    // unstable before its first crossing) and two after; inside the tab one, two, three and two
+    // in the four ranges cut by V_F1^γ, V_F2^γ, V_F3^γ. Counted at every grid speed strictly
+    // inside each range; min and max over the range.
+    let unstable_counts = |fa: &FlutterAnalysis| -> Vec<(f64, usize)> {
+        let mut by_speed: Vec<(f64, usize)> = Vec::new();
+        for br in &fa.sweep.branches {
+            for p in &br.points {
+                match by_speed.iter_mut().find(|q| (q.0 - p.speed).abs() < 1e-9) {
+                    Some(q) => q.1 += usize::from(p.lambda.re > 0.0),
+                    None => by_speed.push((p.speed, usize::from(p.lambda.re > 0.0))),
+                }
+            }
+        }
+        by_speed.sort_by(|a, b| a.0.total_cmp(&b.0));
+        by_speed
+    };
+    let src = "§5.2 / Fig. 36 (modes with g > 0 between the crossings)";
+    for (name, fa, thesis) in [
+        ("inner_both", &both, vec![1.0]),
+        ("inner_cs", &cs, vec![1.0, 2.0]),
+        ("inner_tab", &tab, vec![1.0, 2.0, 3.0, 2.0]),
+    ] {
+        let counts = unstable_counts(fa);
+        let mut edges = vec![0.0];
+        edges.extend(fa.crossings.iter().map(|c| c.speed));
+        edges.push(f64::INFINITY);
+        for (k, w) in edges.windows(2).enumerate() {
+            let inside: Vec<usize> = counts
+                .iter()
+                .filter(|q| q.0 > w[0] && q.0 < w[1])
+                .map(|q| q.1)
+                .collect();
+            let (Some(&lo), Some(&hi)) = (inside.iter().min(), inside.iter().max()) else {
+                continue;
+            };
+            for (tag, n) in [("min", lo), ("max", hi)] {
+                r.push(record(
+                    &format!("A3.{name}.n_unstable_modes.range{}.{tag}", k + 1),
+                    src,
+                    thesis.get(k).copied(),
+                    n as f64,
+                    "count",
+                )?);
+            }
+        }
+    }
+
     // Above V_F (outside Table 5's range) the inner-tab system restabilises one more mode;
     // recorded for completeness, the thesis prints nothing there.
     let tab_ext = a3

@@ -426,3 +426,20 @@ fn a_value_in_the_wrong_unit_is_one_problem() {
         &["nonlinearities[0].delta_deg"],
     );
 }
+
+#[test]
+fn the_quick_flutter_command_validates_like_a_scenario() {
+    let o = freeplay(&["flutter", "--airfoil", "A1", "--v-min", "-1"]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert_eq!(
+        problem_lines(&o.stderr),
+        ["analyses[0].v_min_m_s: value -1 is out of range: allowed 0 <= v_min <= 1000 m/s"]
+    );
+    let o = freeplay(&["flutter", "--airfoil", "A9"]);
+    assert_eq!(o.code, 2);
+    assert!(
+        problem_lines(&o.stderr)[0].starts_with("airfoil.preset: "),
+        "{}",
+        o.stderr
+    );
+}

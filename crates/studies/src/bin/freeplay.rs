@@ -66,13 +66,13 @@ enum Command {
         #[arg(long)]
         airfoil: String,
         /// First speed [m/s].
-        #[arg(long, default_value_t = 0.1)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
         v_min: f64,
         /// Last speed [m/s].
-        #[arg(long, default_value_t = 80.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 80.0)]
         v_max: f64,
         /// Speed step [m/s].
-        #[arg(long, default_value_t = 0.1)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
         step: f64,
         /// Also write the output directory.
         #[arg(long)]

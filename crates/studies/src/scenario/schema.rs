@@ -311,7 +311,7 @@ pub fn schema() -> Value {
             "name": {"type": "string"},
             "description": {"type": "string"},
             "airfoil": {"oneOf": [
-                obj(json!({"preset": strs(&["A1", "A2", "A3"], "Table 2 airfoil", None)}), &["preset"], "built-in airfoil"),
+                obj(json!({"preset": {"type": "string", "pattern": "^[Aa][123]$", "description": "Table 2 airfoil: A1, A2 or A3 (case-insensitive)"}}), &["preset"], "built-in airfoil"),
                 obj(json!({"table1": table1()}), &["table1"], "Table 1 parameters"),
                 obj(json!({"parts": parts()}), &["parts"], "part masses"),
             ]},

@@ -305,6 +305,7 @@ fn td_vs_df_figure(
     elt: &Elt,
     pts: Vec<Point>,
     delta: f64,
+    vf: f64,
 ) -> Result<(), ReproError> {
     // DF root of the same mode at each LCO speed.
     // The speeds are independent: their roots are found in parallel, in order.
@@ -340,6 +341,8 @@ fn td_vs_df_figure(
         "speed_m_s,td_class,td_u1_deg,td_u2_deg,td_u3_deg,td_f1_hz,df_u1_deg,df_f_hz,df_p,df_stable,df_others_stable,hb3_u1_deg,hb3_u3_deg\n",
     );
     let (mut du, mut df, mut v_du, mut n) = (0.0f64, 0.0f64, f64::NAN, 0usize);
+    // (V/V_F, |DF U₁ error|, |HB3 U₁ error|, |HB3 U₃ error|) relative to the time domain.
+    let mut errs: Vec<(f64, f64, f64, f64)> = Vec::new();
     for (q, r) in &rows {
         let h = |i: usize| q.harmonics.get(i).copied().unwrap_or(f64::NAN);
         let (ru, rf, rp, rs, ro, h1, h3) = match r {
@@ -382,6 +385,8 @@ fn td_vs_df_figure(
                 v_du = q.value;
             }
             df = df.max(((rf - q.f1_hz) / q.f1_hz).abs());
+            let rel = |a: f64, b: f64| ((a - b) / b).abs();
+            errs.push((q.value / vf, e, rel(h1, deg(h(0))), rel(h3, deg(h(2)))));
         }
     }
     out.files
@@ -403,6 +408,50 @@ fn td_vs_df_figure(
         }
         out.records
             .push(rec(&format!("{tag}.{fig}.{id}"), &src, None, v, unit)?);
+    }
+    // §4.3: "the first harmonic is more accurately predicted by classic DF, especially for the
+    // range V/V_F > 0.77"; HB3's U₃ is its extra information. Mean relative errors against the
+    // time domain, over every compared speed and over V/V_F > 0.77.
+    let mean = |sel: &dyn Fn(&(f64, f64, f64, f64)) -> f64, above: f64| -> Option<f64> {
+        let v: Vec<f64> = errs
+            .iter()
+            .filter(|e| e.0 > above)
+            .map(sel)
+            .filter(|x| x.is_finite())
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    let src = format!("{fig} / §4.3 (DF and HB3-ELT against the time domain, ours)");
+    for (range, above) in [("", 0.0), (".above_0.77VF", 0.77)] {
+        let (e_df, e_h1, e_h3) = (
+            mean(&|e| e.1, above),
+            mean(&|e| e.2, above),
+            mean(&|e| e.3, above),
+        );
+        for (name, v) in [
+            ("mean_rel_err_U1_df_vs_td", e_df),
+            ("mean_rel_err_U1_hb3_vs_td", e_h1),
+            ("mean_rel_err_U3_hb3_vs_td", e_h3),
+        ] {
+            if let Some(v) = v {
+                out.records.push(rec(
+                    &format!("{tag}.{fig}.{name}{range}"),
+                    &src,
+                    None,
+                    v,
+                    "-",
+                )?);
+            }
+        }
+        if let (Some(a), Some(b), "A2", ".above_0.77VF") = (e_df, e_h1, tag, range) {
+            out.records.push(rec(
+                "A2.fig30.df_more_accurate_U1_than_hb3.above_0.77VF",
+                "§4.3 (\"first harmonic is more accurately predicted by classic DF, especially for V/V_F > 0.77\")",
+                Some(1.0),
+                if a < b { 1.0 } else { 0.0 },
+                "bool",
+            )?);
+        }
     }
     // Figures: ELT branches by class, HB3 at the observable branch points, time domain.
     let td_line = |y: &dyn Fn(&Point) -> f64| -> Vec<(f64, f64)> {
@@ -955,7 +1004,8 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     out.files
         .push(("data/A1_df_vs_td.csv".into(), csv.into_bytes()));
     progress.stage("A1: Fig. 21, decreasing time-domain airspeed sweep against the ELT/DF and HB3");
-    td_vs_df_figure(&mut out, "A1", "fig21", &a1, &a1_elt, fig21_pts, delta)?;
+    let vf1 = a1_fa.flutter().map_or(f64::NAN, |c| c.speed);
+    td_vs_df_figure(&mut out, "A1", "fig21", &a1, &a1_elt, fig21_pts, delta, vf1)?;
 
     // ---- A2: nominal flutter, ELT (Fig. 28), the 0.44 V_F case (Fig. 26–27).
     progress.stage("A2: nominal flutter, classic ELT, time domain at 0.44 V_F");
@@ -969,7 +1019,7 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         elt_csv(&a2_elt, delta).into_bytes(),
     ));
     progress.stage("A2: Fig. 30, decreasing time-domain airspeed sweep against the ELT/DF and HB3");
-    td_vs_df_figure(&mut out, "A2", "fig30", &a2, &a2_elt, fig30_pts, delta)?;
+    td_vs_df_figure(&mut out, "A2", "fig30", &a2, &a2_elt, fig30_pts, delta, vf2)?;
     let v44 = 0.44 * vf2;
     let td = time_domain_lco(&a2, v44)?.ok_or_else(|| ReproError::Missing {
         id: "A2.k_hat_at_0.44VF".into(),
@@ -1244,6 +1294,40 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
             src,
             None,
             r.n_unconverged() as f64,
+            "count",
+        )?);
+        // Fig. 33–34: "a single value of equivalent stiffness may present multiple marginally
+        // stable conditions", "multiple pairs (V, f) for a single p … for V/V_F < 0.15".
+        let multi = |below: f64| {
+            r.per_p
+                .iter()
+                .filter(|pts| {
+                    pts.iter()
+                        .filter(|q| q.converged && q.speed < below * vf1)
+                        .count()
+                        >= 2
+                })
+                .count()
+        };
+        let max_per_p = r
+            .per_p
+            .iter()
+            .map(|pts| pts.iter().filter(|q| q.converged).count())
+            .max()
+            .unwrap_or(0);
+        let src_m = "Fig. 33–34 (\"multiple marginally stable conditions\" for one p; ours)";
+        out.records.push(rec(
+            &format!("{tag}.max_points_per_p"),
+            src_m,
+            None,
+            max_per_p as f64,
+            "count",
+        )?);
+        out.records.push(rec(
+            &format!("{tag}.n_p_with_two_or_more_points_below_0.15VF"),
+            src_m,
+            None,
+            multi(0.15) as f64,
             "count",
         )?);
         let (mut f, mut x, mut d, mut a) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());

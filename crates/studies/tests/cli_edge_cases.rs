@@ -161,3 +161,29 @@ fn every_bifurcation_parameter_runs() {
         4
     );
 }
+
+/// A library caller that edits a scenario after loading it (skipping validation) gets failed
+/// analyses naming the problem, not a panic.
+#[test]
+fn run_revalidates_a_scenario_edited_after_loading() {
+    use studies::scenario::spec::AnalysisSpec;
+    let text = json!({
+        "version": 1, "airfoil": {"preset": "A1"},
+        "nonlinearities": [{"kind": "freeplay", "dof": 2, "delta_deg": 0.5}],
+        "analyses": [{"kind": "bifurcation", "parameter": "airspeed", "values": [20.0], "t_max_s": 1.0}]
+    })
+    .to_string();
+    let (mut s, b) = scenario::check(&text).unwrap();
+    if let AnalysisSpec::Bifurcation(x) = &mut s.analyses[0].spec {
+        x.values = Some(Vec::new());
+    }
+    let out = catch_unwind(AssertUnwindSafe(|| scenario::run::run(&s, &b, &NoProgress)))
+        .expect("no panic");
+    let a = &out.results.analyses[0];
+    assert!(
+        a.error.as_deref().unwrap().contains("analyses[0].values"),
+        "{:?}",
+        a.error
+    );
+    assert!(out.results.any_failed());
+}

@@ -1417,16 +1417,26 @@ fn link(per_p: &[Vec<freqdomain::IterativePoint>]) -> Vec<Vec<(usize, usize)>> {
 }
 
 /// Runs every analysis of a built scenario.
+///
+/// The scenario is validated again (it is cheap): a library caller that skipped
+/// [`super::load`] gets every analysis failed with the problems, not undefined behaviour of
+/// the analyses on out-of-range input.
 pub fn run(scenario: &Scenario, built: &Built, progress: &dyn Progress) -> RunOutput {
     let ctx = Ctx {
         built,
         scenario,
         progress,
     };
+    let problems = super::validate::validate(scenario);
+    let invalid = (!problems.is_empty()).then(|| {
+        let list: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
+        format!("invalid scenario: {}", list.join("; "))
+    });
     let mut analyses = Vec::new();
     let mut files = Vec::new();
     for a in &scenario.analyses {
         let produced = match &a.spec {
+            _ if invalid.is_some() => Err(invalid.clone().unwrap_or_default()),
             AnalysisSpec::Flutter(f) => flutter(&ctx, a, f),
             AnalysisSpec::Simulate(s) => simulate(&ctx, a, s),
             AnalysisSpec::Bifurcation(b) => bifurcation(&ctx, a, b),

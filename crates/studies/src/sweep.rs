@@ -193,6 +193,11 @@ pub struct Point {
     pub lco_frequency_hz: Option<f64>,
     /// Time at which the run stopped [s].
     pub t_stop: f64,
+    /// For a [`Classification::QuasiPeriodicOrChaotic`] point, how close its steady motion is
+    /// to periodic: [`periodicity`] of the first observed DOF's steady extremes (near 0: an
+    /// LCO still converging when the run ended, e.g. the thesis' 70 s limit; order 0.1–1:
+    /// quasi-periodic or chaotic). `None` for the other classes (an LCO passed Eq. 15).
+    pub periodicity: Option<Periodicity>,
     /// Final state (the next point's initial condition).
     #[serde(skip)]
     pub x_end: Vec<f64>,
@@ -396,8 +401,14 @@ pub fn run_point(
         let h = harmonics(&window, s.sample_dt, s.n_harmonics)?;
         (h.f1_hz, h.amplitudes, h.mean)
     };
+    let periodicity = if class == Classification::QuasiPeriodicOrChaotic {
+        extremes.first().and_then(|e| periodicity(e))
+    } else {
+        None
+    };
     Ok(Point {
         value,
+        periodicity,
         class,
         extremes,
         f1_hz: f1,
@@ -407,6 +418,50 @@ pub fn run_point(
         t_stop,
         x_end,
     })
+}
+
+/// The best period of a sequence of extremes and how far the sequence is from repeating with it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Periodicity {
+    /// Extremes per period of the best match.
+    pub extremes_per_period: usize,
+    /// `max_i |e_i − e_{i+m}|` over the sequence, relative to its peak-to-peak (0: periodic).
+    pub residual: f64,
+}
+
+/// The period `m` (in extremes, up to a third of the sequence and at most 200) that best
+/// repeats `extremes`, and its relative residual — the Eq. 15 package comparison with the
+/// package length free and the tolerance replaced by a measure. `None` for fewer than 6
+/// extremes or a constant sequence.
+///
+/// Why: Eq. 15 with ε_LCO = 1e-10 tells "converged LCO" from "anything else" only; a run that
+/// ends before a slow LCO converges and a quasi-periodic motion both land in the second group.
+/// The residual separates them (tested on a converging LCO and on a quasi-periodic sequence).
+pub fn periodicity(extremes: &[f64]) -> Option<Periodicity> {
+    let n = extremes.len();
+    if n < 6 {
+        return None;
+    }
+    let (lo, hi) = extremes
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let span = hi - lo;
+    if !(span > 0.0 && span.is_finite()) {
+        return None;
+    }
+    (1..=(n / 3).min(200))
+        .map(|m| {
+            let r = (0..n - m)
+                .map(|i| (extremes[i] - extremes[i + m]).abs())
+                .fold(0.0, f64::max);
+            Periodicity {
+                extremes_per_period: m,
+                residual: r / span,
+            }
+        })
+        .min_by(|a, b| a.residual.total_cmp(&b.residual))
 }
 
 /// A sequential sweep over `values` in the given order, each point from the previous one's
@@ -472,6 +527,33 @@ pub fn independent_runs(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Known answers of [`periodicity`]: an exactly periodic sequence (period 4), an LCO still
+    /// converging (a geometric transient on top), and a quasi-periodic one (two incommensurate
+    /// frequencies).
+    #[test]
+    fn periodicity_tells_slow_lcos_from_quasi_periodic_motion() {
+        let base = [1.0, -0.5, 0.7, -0.9];
+        let periodic: Vec<f64> = (0..80).map(|i| base[i % 4]).collect();
+        let p = periodicity(&periodic).unwrap();
+        assert_eq!((p.extremes_per_period, p.residual), (4, 0.0));
+        let converging: Vec<f64> = (0..80)
+            .map(|i| base[i % 4] * (1.0 + 1e-5 * 0.9f64.powi(i as i32)))
+            .collect();
+        let c = periodicity(&converging).unwrap();
+        assert_eq!(c.extremes_per_period, 4);
+        assert!(c.residual < 1e-5, "{c:?}");
+        let golden = 0.5 * (5f64.sqrt() - 1.0);
+        let qp: Vec<f64> = (0..400)
+            .map(|i| {
+                (i as f64).sin() + 0.5 * (2.0 * std::f64::consts::PI * golden * i as f64).sin()
+            })
+            .collect();
+        let q = periodicity(&qp).unwrap();
+        assert!(q.residual > 1e-2, "{q:?}");
+        assert!(periodicity(&[1.0; 10]).is_none());
+        assert!(periodicity(&periodic[..5]).is_none());
+    }
     use aeromodel::{AeroConfig, Preset, TypicalSection};
     use dynsys::Freeplay;
 

@@ -450,6 +450,7 @@ mod tests {
             mean: 0.0,
             lco_frequency_hz: Some(10.0),
             t_stop: 1.0,
+            periodicity: None,
             x_end: vec![],
         }
     }

@@ -182,8 +182,11 @@ fn a1_describing_function_has_stable_observable_branch_points() {
     assert!(!pts.is_empty());
     assert!(pts.iter().any(|p| p["observable"] == true));
     for p in &pts {
-        // Eq. 16 inverted: U1 >= delta.
-        assert!(p["amplitude_deg"].as_f64().unwrap() >= 0.5 - 1e-12);
+        // The inverse of Eq. 16: U1 = delta·Ū1(p), so U1 >= delta.
+        let u1 = 0.5 * freqdomain::amplitude_ratio(p["p"].as_f64().unwrap()).unwrap();
+        let a = p["amplitude_deg"].as_f64().unwrap();
+        assert!((a - u1).abs() < 1e-12 * u1, "{a} vs {u1}");
+        assert!(a >= 0.5 - 1e-12);
         assert!(p["speed_m_s"].as_f64().unwrap() <= 50.0);
     }
 }
@@ -193,14 +196,34 @@ fn a1_hb3_amplitudes_continue_the_classic_df() {
     let r = run_example("a1-hb3");
     let pts = branch_points(&r);
     assert!(!pts.is_empty());
-    for p in pts.iter().filter(|p| !p["amplitude_deg"].is_null()) {
-        let (hb, df) = (
-            p["amplitude_deg"].as_f64().unwrap(),
+    // HB3 on the example's p grid (p_count 40), computed here through the library.
+    let grid = freqdomain::elt::uniform_p(40);
+    let hb =
+        freqdomain::hb3::universal_curves(&grid, &freqdomain::NewtonSettings::default()).unwrap();
+    let delta = 0.5;
+    let mut differs = false;
+    for p in &pts {
+        let i = grid
+            .iter()
+            .position(|&q| q == p["p"].as_f64().unwrap())
+            .expect("p from the grid");
+        let (hb1, df) = (
+            p["amplitude_deg"]
+                .as_f64()
+                .expect("HB3 converged on A1's branch"),
             p["df_amplitude_deg"].as_f64().unwrap(),
         );
+        assert!(
+            (hb1 - delta * hb[i].u1).abs() < 1e-12 * hb1,
+            "{hb1} vs {}",
+            delta * hb[i].u1
+        );
+        assert!((p["u3_deg"].as_f64().unwrap() - delta * hb[i].u3).abs() < 1e-12);
         // The followed HB3 branch stays close to the one-harmonic DF (freqdomain::hb3).
-        assert!((hb - df).abs() < 0.25 * df, "{hb} vs {df}");
+        assert!((hb1 - df).abs() < 0.25 * df, "{hb1} vs {df}");
+        differs |= (hb1 - df).abs() > 1e-6 * df;
     }
+    assert!(differs, "HB3 amplitudes identical to the DF's");
 }
 
 #[test]
@@ -225,6 +248,16 @@ fn custom_table1_and_parts_airfoils_run() {
     // Eq. 26: m = m_w + m_cs; §2.4: k_alpha = I_alpha (2 pi 10 Hz)^2.
     let s = &r["section"];
     assert!((s["m"].as_f64().unwrap() - 7.5).abs() < 1e-12);
+    // Eq. 26: I_alpha = b²(m_w g_w² + m_cs (g_cs + c − a)²) + I_w + I_cs with the example's
+    // parts (b 0.15, a −0.4, c 0.6; wing 7.0, 0.25, 0.02; CS 0.5, 0.12, 0.0002).
+    let i_alpha = 0.15f64.powi(2) * (7.0 * 0.25f64.powi(2) + 0.5 * (0.12f64 + 0.6 + 0.4).powi(2))
+        + 0.02
+        + 0.0002;
+    assert!(
+        (s["i_alpha"].as_f64().unwrap() - i_alpha).abs() < 1e-12,
+        "{}",
+        s["i_alpha"]
+    );
     let w = (2.0 * std::f64::consts::PI * 10.0).powi(2);
     assert!((s["k_alpha"].as_f64().unwrap() - s["i_alpha"].as_f64().unwrap() * w).abs() < 1e-9);
     assert_eq!(

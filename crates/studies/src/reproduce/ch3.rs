@@ -9,6 +9,7 @@ use crate::progress::Progress;
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, Freeplay, Friction, Nonlinearities};
 
+use super::readouts::{claim, monotone as monotonic};
 use super::{beta_history as history, record, Output, ReproError};
 use crate::plot::line_plot_svg;
 use crate::spectrum::{amplitude_spectrum, harmonics};
@@ -239,6 +240,58 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
                 "-",
             )?);
         }
+        // Fig. 10b: "the amplitude is larger in the direction of the larger freeplay boundary".
+        let sides: Vec<bool> = pts
+            .iter()
+            .filter(|p| (p.value - 0.5).abs() > 1e-9)
+            .filter_map(|p| inversion(p).map(|(br, bl)| (br > bl) == (p.value > 0.5)))
+            .collect();
+        r.push(claim(
+            &format!("A1.ch3.fig10b.{vtag}.larger_amplitude_on_larger_gap_side"),
+            "Fig. 10b (\"the amplitude is larger in the direction of the larger freeplay boundary\"; every p_R != 0.5)",
+            !sides.is_empty() && sides.iter().all(|&b| b),
+        )?);
+        // Fig. 12b/13b: opposite asymmetries (p_R, 1 − p_R) give the same ratios; Fig. 13b: β_tot/δ_tot
+        // varies "in the first decimal" and is largest at p_R = 0.5.
+        let mirror_diff = |c: &[(f64, f64)]| {
+            c.iter()
+                .filter_map(|&(p, y)| {
+                    c.iter()
+                        .find(|(q, _)| (p + q - 1.0).abs() < 1e-9)
+                        .map(|&(_, z)| ((y - z) / y).abs())
+                })
+                .fold(0.0, f64::max)
+        };
+        for (name, c, fig) in [
+            ("beta_mid_over_delta_mid", &mid, "12b"),
+            ("beta_tot_over_delta_tot", &tot, "13b"),
+        ] {
+            r.push(record(
+                &format!("A1.ch3.{name}_{vtag}.opposite_pR_max_rel_diff"),
+                &format!("Fig. {fig} (\"the same for opposite asymmetric freeplays\"; max over p_R of |r(p_R) − r(1 − p_R)|/r)"),
+                Some(0.0),
+                mirror_diff(c),
+                "-",
+            )?);
+        }
+        if tot.len() > 1 {
+            let (tmn, tmx) = tot
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), &(_, y)| (a.min(y), b.max(y)));
+            r.push(record(
+                &format!("A1.ch3.beta_tot_over_delta_tot_{vtag}.spread_over_pR"),
+                "Fig. 13b (\"the total variation occurs in the first decimal\"; max − min over p_R)",
+                None,
+                tmx - tmn,
+                "-",
+            )?);
+            let argmax = tot.iter().max_by(|a, b| a.1.total_cmp(&b.1)).map(|t| t.0);
+            r.push(claim(
+                &format!("A1.ch3.beta_tot_over_delta_tot_{vtag}.largest_at_pR0.5"),
+                "Fig. 13b (\"has its larger value for the symmetric freeplay (p_R = 0.5)\")",
+                argmax.is_some_and(|p| (p - 0.5).abs() < 1e-9),
+            )?);
+        }
         out.files.push((
             format!("data/ch3_fig10b_{vtag}.csv"),
             csv(&pts, "p_R").into_bytes(),
@@ -291,6 +344,78 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         None,
         lco_onset(&f11[1].1),
         "m/s",
+    )?);
+    // Fig. 11, 12a, 13a along the airspeed, at the speeds where all three gap cases have an LCO,
+    // ascending: (β_R, β_L, f₁) of (0.8°, 0.2°), symmetric, (0.2°, 0.8°).
+    type Lco3 = [(f64, f64, f64); 3];
+    let lco = |p: &Point| {
+        (p.class == Classification::Lco)
+            .then(|| inversion(p).map(|(br, bl)| (br, bl, p.f1_hz)))
+            .flatten()
+    };
+    let mut rows: Vec<(f64, Lco3)> = (0..f11[0].1.len())
+        .filter_map(|i| {
+            let p = |j: usize| f11[j].1.get(i).and_then(lco);
+            Some((f11[0].1[i].value, [p(0)?, p(1)?, p(2)?]))
+        })
+        .collect();
+    rows.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let curve = |f: &dyn Fn(&Lco3) -> f64| -> Vec<f64> { rows.iter().map(|(_, c)| f(c)).collect() };
+    // Records of a curve at the lowest and highest common LCO speeds.
+    let mut ends = |id: &str, source: &str, ys: &[f64]| -> Result<(), ReproError> {
+        for (k, y) in [0, ys.len().saturating_sub(1)]
+            .into_iter()
+            .zip([ys.first(), ys.last()])
+        {
+            if let (Some(&y), Some((v, _))) = (y, rows.get(k)) {
+                r.push(record(&format!("{id}.V{v}"), source, None, y, "-")?);
+            }
+        }
+        Ok(())
+    };
+    let asym = curve(&|c| (c[0].0 - c[0].1) / (c[0].0 + c[0].1));
+    let src = "Fig. 11 (\"the effect of asymmetry is smaller for higher speeds\"; (β_R − β_L)/(β_R + β_L), δ = (0.8°, 0.2°))";
+    ends("A1.ch3.fig11.asymmetry_index", src, &asym)?;
+    let dev = curve(&|c| (c[0].0 - c[1].0).abs().max((c[0].1 - c[1].1).abs()) / c[1].0);
+    let src = "Fig. 11 (\"amplitudes of the asymmetric cases become more similar to the symmetric case\"; max(|Δβ_R|, |Δβ_L|)/β_sym)";
+    ends("A1.ch3.fig11.max_rel_amp_diff_asym_vs_sym", src, &dev)?;
+    // β̄/δ̄ with δ̄ = ±0.3° for (0.8°, 0.2°) and (0.2°, 0.8°).
+    let mid_a = curve(&|c| (c[0].0 - c[0].1) / 2.0 / 0.3);
+    let mid_b = curve(&|c| (c[2].0 - c[2].1) / 2.0 / -0.3);
+    let src = "Fig. 12a (p_R = 0.8: \"the center point of amplitude decreases to the direction of zero when the airspeed increases\")";
+    ends("A1.ch3.fig12a.beta_mid_over_delta_mid", src, &mid_a)?;
+    let tot_d = |j: usize| curve(&|c| (c[1].0 + c[1].1 - c[j].0 - c[j].1) / (c[1].0 + c[1].1));
+    let (tot_a, tot_b) = (tot_d(0), tot_d(2));
+    let src = "Fig. 13a (\"the ratio is more different between the symmetric and asymmetric cases for higher speeds\"; (sym − asym)/sym of β_tot/δ_tot)";
+    ends("A1.ch3.fig13a.tot_ratio_rel_diff_sym_vs_asym", src, &tot_a)?;
+    let fdiff = curve(&|c| (c[1].2 - c[0].2) / c[1].2);
+    let src = "Fig. 11 (asymmetric frequency \"quite similar to the symmetric case, which becomes larger for higher speeds\"; (f_sym − f_asym)/f_sym)";
+    ends("A1.ch3.fig11.sym_minus_asym_rel_freq_diff", src, &fdiff)?;
+    if let Some(k) = (0..fdiff.len()).max_by(|&a, &b| fdiff[a].total_cmp(&fdiff[b])) {
+        r.push(record(
+            "A1.ch3.fig11.sym_minus_asym_rel_freq_diff.speed_of_max",
+            "Fig. 11 (ours: speed of the largest (f_sym − f_asym)/f_sym)",
+            None,
+            rows[k].0,
+            "m/s",
+        )?);
+    }
+    r.push(claim(
+        "A1.ch3.fig11.asymmetry_effect_decreases_with_V",
+        "Fig. 11 (\"the effect of asymmetry is smaller for higher speeds\"; (β_R − β_L)/(β_R + β_L) falls at every step)",
+        monotonic(&asym, true, 0.0),
+    )?);
+    r.push(claim(
+        "A1.ch3.fig12a.beta_mid_over_delta_mid_decreases_with_V",
+        "Fig. 12a (\"decreases to the direction of zero when the airspeed increases\"; p_R = 0.8 and 0.2, every step, > 0)",
+        monotonic(&mid_a, true, 0.0)
+            && monotonic(&mid_b, true, 0.0)
+            && mid_a.iter().chain(&mid_b).all(|&y| y > 0.0),
+    )?);
+    r.push(claim(
+        "A1.ch3.fig13a.tot_ratio_diff_grows_with_V",
+        "Fig. 13a (\"more different between the symmetric and asymmetric cases for higher speeds\"; every step, p_R = 0.8 and 0.2)",
+        monotonic(&tot_a, false, 0.0) && monotonic(&tot_b, false, 0.0),
     )?);
 
     // Fig. 14, 16, 17: friction levels (δ = 0.5°).
@@ -360,6 +485,73 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         if monotone { 1.0 } else { 0.0 },
         "bool",
     )?);
+    // Fig. 14 at every speed where all friction levels give an LCO: amplitude and f₁ against C.
+    let all_lco: Vec<Vec<(f64, f64)>> = (0..f14[0].1.len())
+        .filter_map(|i| {
+            f14.iter()
+                .map(|(_, pts)| {
+                    let p = pts.get(i)?;
+                    (p.class == Classification::Lco)
+                        .then(|| inversion(p).map(|x| (x.0, p.f1_hz)))
+                        .flatten()
+                })
+                .collect::<Option<Vec<_>>>()
+        })
+        .collect();
+    let along_c = |f: fn(&(f64, f64)) -> f64| {
+        all_lco
+            .iter()
+            .all(|row| monotonic(&row.iter().map(f).collect::<Vec<_>>(), true, 1e-9))
+    };
+    r.push(record(
+        "A1.ch3.fig14.n_speeds_lco_at_every_C",
+        "Fig. 14 (ours: speeds where all five friction levels give an LCO)",
+        None,
+        all_lco.len() as f64,
+        "count",
+    )?);
+    r.push(claim(
+        "A1.ch3.fig14.amplitude_decreases_with_C.every_lco_speed",
+        "Fig. 14 (\"higher levels of friction imply smaller LCO amplitudes\"; at each of those speeds)",
+        !all_lco.is_empty() && along_c(|x| x.0),
+    )?);
+    r.push(claim(
+        "A1.ch3.fig14.frequency_decreases_with_C.every_lco_speed",
+        "Fig. 14 (\"increasing the friction level, the LCO frequencies present a small decreasing\"; at each of those speeds)",
+        !all_lco.is_empty() && along_c(|x| x.1),
+    )?);
+    let drop = all_lco
+        .iter()
+        .filter_map(|row| Some((row.first()?.1 - row.last()?.1) / row.first()?.1))
+        .fold(0.0, f64::max);
+    r.push(record(
+        "A1.ch3.fig14.max_rel_f1_drop_C0_to_C5e-3",
+        "Fig. 14 (\"a small decreasing\" of f₁; largest (f₁(0) − f₁(5e-3))/f₁(0) over those speeds)",
+        None,
+        drop,
+        "-",
+    )?);
+    // §3.4 / ch. 6: friction "until ~4 %" of equivalent damping does not suppress the LCO.
+    let xi_max = f17
+        .iter()
+        .flat_map(|(_, c)| c.iter().copied())
+        .max_by(|a, b| a.1.total_cmp(&b.1));
+    if let Some((v, xi)) = xi_max {
+        r.push(record(
+            "A1.ch3.fig17.xi_eq_max",
+            "§3.4, ch. 6 (\"typical linear damping ratio (until ~4 %)\"; largest ξ_eq of Fig. 17)",
+            Some(0.04),
+            xi,
+            "-",
+        )?);
+        r.push(record(
+            "A1.ch3.fig17.xi_eq_max.speed",
+            "Fig. 17 (ours: speed of the largest ξ_eq)",
+            None,
+            v,
+            "m/s",
+        )?);
+    }
 
     // Fig. 9: LCO time histories for δ = 0.5°, 1°, 2° at 30 m/s.
     progress.stage("Fig. 9: LCO time histories, V = 30 m/s");
@@ -439,6 +631,79 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         ));
         f16.push((v, pts));
     }
+    // Fig. 16: amplitude and f₁ against C at each speed (points with steady extremes, in C order).
+    for (v, pts) in &f16 {
+        let steady: Vec<(f64, f64)> = pts
+            .iter()
+            .filter_map(|p| inversion(p).map(|x| (x.0, p.f1_hz)))
+            .collect();
+        let (amp, f1): (Vec<f64>, Vec<f64>) = steady.iter().copied().unzip();
+        let vt = *v as i64;
+        r.push(claim(
+            &format!("A1.ch3.fig16.V{vt}.amplitude_decreases_with_C"),
+            "Fig. 16 (\"confirms the effect of friction on the LCO amplitudes\": β_R falls with C)",
+            monotonic(&amp, true, 1e-9),
+        )?);
+        r.push(claim(
+            &format!("A1.ch3.fig16.V{vt}.frequency_decreases_with_C"),
+            "Fig. 16 (\"increasing the friction level, the LCO frequencies present a small decreasing\")",
+            monotonic(&f1, true, 1e-9),
+        )?);
+        if let (Some(a), Some(b)) = (f1.first(), f1.last()) {
+            r.push(record(
+                &format!("A1.ch3.fig16.V{vt}.f1_rel_drop_over_C"),
+                "Fig. 16 (ours: (f₁(C = 0) − f₁(C = 5e-3))/f₁(C = 0))",
+                None,
+                (a - b) / a,
+                "-",
+            )?);
+        }
+        r.push(record(
+            &format!("A1.ch3.fig16.V{vt}.n_lco"),
+            "Fig. 16 (ours: points classified LCO, of 21)",
+            None,
+            pts.iter()
+                .filter(|p| p.class == Classification::Lco)
+                .count() as f64,
+            "count",
+        )?);
+    }
+    // "not enough to suppress the limit cycle": no Fig. 14/16 point with friction decays where the
+    // friction-free motion (same speed) oscillates.
+    let moving = |p: &Point| {
+        matches!(
+            p.class,
+            Classification::Lco | Classification::QuasiPeriodicOrChaotic
+        )
+    };
+    let mut suppressed = 0usize;
+    for (_, pts) in f14.iter().skip(1) {
+        suppressed += pts
+            .iter()
+            .zip(&f14[0].1)
+            .filter(|(p, p0)| moving(p0) && p.class == Classification::Decay)
+            .count();
+    }
+    for (_, pts) in &f16 {
+        if pts.first().is_some_and(moving) {
+            suppressed += pts
+                .iter()
+                .filter(|p| p.class == Classification::Decay)
+                .count();
+        }
+    }
+    r.push(claim(
+        "A1.ch3.friction_never_suppresses_lco",
+        "§3.4, ch. 6 (friction \"is not enough to suppress the limit cycle\"; no Fig. 14/16 point with C > 0 decays where C = 0 oscillates)",
+        suppressed == 0,
+    )?);
+    r.push(record(
+        "A1.ch3.friction_suppressed_points",
+        "§3.4 (ours: Fig. 14/16 points with C > 0 that decay where C = 0 oscillates)",
+        None,
+        suppressed as f64,
+        "count",
+    )?);
     progress.stage("figures");
     let branch = |pts: &[Point], f: &dyn Fn(&Point) -> Option<f64>| -> Vec<(f64, f64)> {
         pts.iter()

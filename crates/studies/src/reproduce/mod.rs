@@ -104,11 +104,17 @@ pub(crate) fn flutter_speed(model: &dynsys::AeroelasticModel, id: &str) -> Resul
 /// ~1e-9 (compared record by record, docs/reproduction.md); what moves are the records of
 /// chaotic bands (§5.3 scenario iii), which any perturbation moves. It halves the time of the
 /// sweeps.
+///
+/// Divergence is `max |xᵢ| > 1e3` over the whole state (angles in rad, rates in rad/s, lag
+/// states): with the default bound of 10, the 26 Hz tab LCOs of chapter 5 near V_F (rates
+/// ≈ 10 rad/s at |γ| < 1°) were stopped as divergent; true flutter growth is exponential and
+/// reaches any bound within a few periods.
 pub(crate) fn sweep_settings() -> crate::sweep::RunSettings {
     crate::sweep::RunSettings {
         dt: 2e-3,
         sample_dt: 2e-3,
         t_max: 70.0,
+        divergence_bound: 1e3,
         ..Default::default()
     }
 }

@@ -35,6 +35,9 @@ pub struct SectionSettings {
     /// Integration method.
     pub method: Method,
     /// The run stops as divergent once `max_i |x_i|` exceeds this bound.
+    /// Default 1e3: the state mixes angles [rad], rates [rad/s] and lag states, and an LCO of a
+    /// 26 Hz mode has rates of 10 rad/s at 1°, so a small bound stops LCOs as "divergent";
+    /// flutter growth is exponential and passes any bound within a few periods.
     pub divergence_bound: f64,
     /// Sampling interval of the trajectory for phase portraits \[s\] (`None`: no samples).
     pub sample_dt: Option<f64>,
@@ -49,7 +52,7 @@ impl Default for SectionSettings {
             t_end: 300.0,
             t_from: 100.0,
             method: Method::Exact,
-            divergence_bound: 10.0,
+            divergence_bound: 1e3,
             sample_dt: None,
         }
     }

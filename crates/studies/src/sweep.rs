@@ -135,6 +135,9 @@ pub struct RunSettings {
     /// Harmonics reported (`U₁ … U_n`).
     pub n_harmonics: usize,
     /// `max |x|` beyond which a run is divergent.
+    /// Default 1e3: the state mixes angles [rad], rates [rad/s] and lag states, and an LCO of a
+    /// 26 Hz mode has rates of 10 rad/s at 1°, so a small bound stops LCOs as "divergent";
+    /// flutter growth is exponential and passes any bound within a few periods.
     pub divergence_bound: f64,
     /// A non-LCO run whose steady peak-to-peak of the first observed DOF is below this is a
     /// decay [rad or m].
@@ -154,7 +157,7 @@ impl Default for RunSettings {
             steady_fraction: 0.3,
             spectrum_periods: 16,
             n_harmonics: 6,
-            divergence_bound: 10.0,
+            divergence_bound: 1e3,
             decay_tol: 1e-7,
         }
     }

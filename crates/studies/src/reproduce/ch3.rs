@@ -771,6 +771,38 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         "ratio [-]",
         &s13b,
     )?;
+    // Fig. 12a, 13a: the same ratios against airspeed, at the speeds where all three gap
+    // splits have an LCO.
+    let along = |ys: &[f64]| -> Vec<(f64, f64)> {
+        rows.iter()
+            .map(|(v, _)| *v)
+            .zip(ys.iter().copied())
+            .collect()
+    };
+    let tot = |j: usize| curve(&|c| c[j].0 + c[j].1);
+    svg(
+        &mut out,
+        "ch3_fig12a_mid_ratio_vs_V.svg",
+        "Fig. 12a: beta_mid / delta_mid against airspeed",
+        "V [m/s]",
+        "ratio [-]",
+        &[
+            ("p_R = 0.8".to_string(), along(&mid_a)),
+            ("p_R = 0.2".to_string(), along(&mid_b)),
+        ],
+    )?;
+    svg(
+        &mut out,
+        "ch3_fig13a_tot_ratio_vs_V.svg",
+        "Fig. 13a: beta_tot / delta_tot against airspeed (delta_tot = 1 deg)",
+        "V [m/s]",
+        "ratio [-]",
+        &[
+            ("p_R = 0.8".to_string(), along(&tot(0))),
+            ("p_R = 0.5".to_string(), along(&tot(1))),
+            ("p_R = 0.2".to_string(), along(&tot(2))),
+        ],
+    )?;
     let mut s11a = Vec::new();
     let mut s11b = Vec::new();
     for ((dr, dl), pts) in &f11 {

@@ -342,7 +342,8 @@ fn td_vs_df_figure(
     );
     let (mut du, mut df, mut v_du, mut n) = (0.0f64, 0.0f64, f64::NAN, 0usize);
     // (V/V_F, |DF U₁ error|, |HB3 U₁ error|, |HB3 U₃ error|) relative to the time domain.
-    let mut errs: Vec<(f64, f64, f64, f64)> = Vec::new();
+    type Errors = (f64, f64, f64, f64);
+    let mut errs: Vec<Errors> = Vec::new();
     for (q, r) in &rows {
         let h = |i: usize| q.harmonics.get(i).copied().unwrap_or(f64::NAN);
         let (ru, rf, rp, rs, ro, h1, h3) = match r {
@@ -412,7 +413,7 @@ fn td_vs_df_figure(
     // §4.3: "the first harmonic is more accurately predicted by classic DF, especially for the
     // range V/V_F > 0.77"; HB3's U₃ is its extra information. Mean relative errors against the
     // time domain, over every compared speed and over V/V_F > 0.77.
-    let mean = |sel: &dyn Fn(&(f64, f64, f64, f64)) -> f64, above: f64| -> Option<f64> {
+    let mean = |sel: &dyn Fn(&Errors) -> f64, above: f64| -> Option<f64> {
         let v: Vec<f64> = errs
             .iter()
             .filter(|e| e.0 > above)

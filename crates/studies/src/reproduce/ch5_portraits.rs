@@ -13,15 +13,18 @@ use super::{hinge_history, plot_err, record, Output, ReproError};
 use crate::plot::{line_plot_svg, scatter_svg};
 use crate::sweep::{Case, Classification, Parameter, Point};
 
+/// A scenario's name, its case (first grid speed), and its increasing and decreasing branches
+/// (both in ascending speed order).
+pub(super) type ScenarioSweeps<'a> = (&'static str, Case, &'a [Point], &'a [Point]);
+
 /// What these figures need from the chapter-5 sweeps.
 pub(super) struct Sweeps<'a> {
     /// The grid speeds [m/s], ascending.
     pub speeds: &'a [f64],
     /// Nominal flutter speed [m/s].
     pub vf: f64,
-    /// Scenario name, its case (first grid speed), the increasing and decreasing branch (both
-    /// in ascending speed order).
-    pub scenarios: Vec<(&'static str, Case, &'a [Point], &'a [Point])>,
+    /// Every scenario's sweeps.
+    pub scenarios: Vec<ScenarioSweeps<'a>>,
     /// `V_F2^γ`, `V_F3^γ` of the inner-of-tab system [m/s].
     pub v_f2_gamma: f64,
     /// See `v_f2_gamma`.
@@ -36,7 +39,7 @@ impl Sweeps<'_> {
     fn scenario(
         &self,
         name: &str,
-    ) -> Result<&(&'static str, Case, &[Point], &[Point]), ReproError> {
+    ) -> Result<&ScenarioSweeps<'_>, ReproError> {
         self.scenarios
             .iter()
             .find(|s| s.0 == name)

@@ -36,10 +36,7 @@ impl Sweeps<'_> {
         100.0 * v / self.vf
     }
 
-    fn scenario(
-        &self,
-        name: &str,
-    ) -> Result<&ScenarioSweeps<'_>, ReproError> {
+    fn scenario(&self, name: &str) -> Result<&ScenarioSweeps<'_>, ReproError> {
         self.scenarios
             .iter()
             .find(|s| s.0 == name)

@@ -87,12 +87,12 @@ fn not_simple(p: &Point) -> bool {
 }
 
 fn csv(points: &[Point], vf: f64) -> String {
-    let mut s = String::from("speed_m_s,V_over_VF_pct,class,n_extremes_beta_or_first,max_abs_first_deg,n_extremes_second,max_abs_second_deg,f1_hz,t_stop_s\n");
+    let mut s = String::from("speed_m_s,V_over_VF_pct,class,n_extremes_beta_or_first,max_abs_first_deg,n_extremes_second,max_abs_second_deg,f1_hz,t_stop_s,periodicity_residual\n");
     for p in points {
         let n = |j: usize| p.extremes.get(j).map_or(0, |e| e.len());
         let a = |j: usize| amplitude(p, j).unwrap_or(f64::NAN);
         s.push_str(&format!(
-            "{},{},{:?},{},{},{},{},{},{}\n",
+            "{},{},{:?},{},{},{},{},{},{},{}\n",
             p.value,
             100.0 * p.value / vf,
             p.class,
@@ -101,7 +101,9 @@ fn csv(points: &[Point], vf: f64) -> String {
             n(1),
             a(1),
             p.f1_hz,
-            p.t_stop
+            p.t_stop,
+            p.periodicity
+                .map_or(String::new(), |q| q.residual.to_string())
         ));
     }
     s
@@ -216,6 +218,44 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
             pct(v),
             "%",
         )?);
+    }
+    // The same with the slow LCOs counted: a quasi-periodic/chaotic point whose steady
+    // extremes repeat to 1e-3 of their range (`sweep::periodicity`) is an LCO still converging
+    // when the 70 s ended (the run-time dependence §5.3.2 and SPEC-NOTES describe).
+    let near_periodic = |p: &Point| {
+        p.class == Classification::Lco || p.periodicity.is_some_and(|q| q.residual < 1e-3)
+    };
+    if let Some((a, _)) = up3
+        .iter()
+        .zip(down3)
+        .find(|(a, b)| near_periodic(a) || near_periodic(b))
+    {
+        r.push(record(
+            "A3.ch5.iii.lco_or_near_periodic_start_V_over_VF",
+            "§5.4 (\"V/V_F ≈ 27.4 %\"; ours: LCO or periodic to 1e-3 within 70 s)",
+            Some(27.4),
+            pct(a.value),
+            "%",
+        )?);
+    }
+    // §5.3: "the decreasing direction reaches a LCO for 27 % < V/V_F < 47 %, the increasing
+    // direction presents quasi-periodic solutions" — with the slow LCOs counted.
+    let band: Vec<bool> = up3
+        .iter()
+        .zip(down3)
+        .map(|(a, b)| near_periodic(b) && !near_periodic(a))
+        .collect();
+    if let Some(run) = longest_run(&band) {
+        let src = "§5.3 (\"decreasing … LCO for 27 % < V/V_F < 47 %\"; ours: LCO or periodic to 1e-3, increasing not)";
+        for (id, i, thesis) in [("lo", run.start, 27.0), ("hi", run.end - 1, 47.0)] {
+            r.push(record(
+                &format!("A3.ch5.iii.decreasing_only_near_periodic_{id}"),
+                src,
+                Some(thesis),
+                pct(up3[i].value),
+                "%",
+            )?);
+        }
     }
     let moving = |p: &Point| {
         matches!(

@@ -443,3 +443,18 @@ fn the_quick_flutter_command_validates_like_a_scenario() {
         o.stderr
     );
 }
+
+#[test]
+fn duplicate_fields_are_rejected_not_silently_overwritten() {
+    let b = base().to_string();
+    let text = b.replacen(
+        "\"speed_m_s\":30.0",
+        "\"speed_m_s\":30.0,\"speed_m_s\":10.0",
+        1,
+    );
+    assert_ne!(text, b);
+    let m = rejected("duplicate", &text, &["analyses[1].speed_m_s"]);
+    assert!(m[0].contains("duplicate field"), "{m:?}");
+    let text = b.replacen("\"version\":1", "\"version\":1,\"version\":1", 1);
+    rejected("duplicate-top", &text, &["version"]);
+}

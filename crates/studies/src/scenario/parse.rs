@@ -20,21 +20,89 @@ use super::Problem;
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Raw {
-    version: Value,
+    version: Strict,
     #[serde(default)]
     name: Option<String>,
     #[serde(default)]
     description: Option<String>,
-    airfoil: Value,
+    airfoil: Strict,
     #[serde(default)]
-    structural_damping: Option<Value>,
+    structural_damping: Option<Strict>,
     #[serde(default)]
-    aerodynamics: Option<Value>,
+    aerodynamics: Option<Strict>,
     #[serde(default)]
-    nonlinearities: Option<Vec<Value>>,
+    nonlinearities: Option<Vec<Strict>>,
     #[serde(default)]
-    friction_model: Option<Value>,
-    analyses: Vec<Value>,
+    friction_model: Option<Strict>,
+    analyses: Vec<Strict>,
+}
+
+/// A JSON value that rejects a key repeated in one object: serde_json's `Value` silently
+/// keeps the last, so `"speed_m_s": 10, …, "speed_m_s": 30` would run at 30 m/s unnoticed.
+struct Strict(Value);
+
+impl<'de> Deserialize<'de> for Strict {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(StrictVisitor).map(Strict)
+    }
+}
+
+struct StrictVisitor;
+
+impl<'de> serde::de::Visitor<'de> for StrictVisitor {
+    type Value = Value;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("any JSON value")
+    }
+    fn visit_bool<E>(self, v: bool) -> Result<Value, E> {
+        Ok(Value::Bool(v))
+    }
+    fn visit_i64<E>(self, v: i64) -> Result<Value, E> {
+        Ok(Value::from(v))
+    }
+    fn visit_u64<E>(self, v: u64) -> Result<Value, E> {
+        Ok(Value::from(v))
+    }
+    fn visit_f64<E>(self, v: f64) -> Result<Value, E> {
+        // The JSON parser yields finite numbers only; `Null` is unreachable in practice.
+        Ok(serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number))
+    }
+    fn visit_str<E>(self, v: &str) -> Result<Value, E> {
+        Ok(Value::String(v.to_string()))
+    }
+    fn visit_string<E>(self, v: String) -> Result<Value, E> {
+        Ok(Value::String(v))
+    }
+    fn visit_unit<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_none<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        Strict::deserialize(d).map(|s| s.0)
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+        let mut v = Vec::new();
+        while let Some(Strict(x)) = seq.next_element()? {
+            v.push(x);
+        }
+        Ok(Value::Array(v))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let mut m = serde_json::Map::new();
+        while let Some(k) = map.next_key::<String>()? {
+            if m.contains_key(&k) {
+                return Err(serde::de::Error::custom(format!(
+                    "duplicate field `{k}`: each field may appear once"
+                )));
+            }
+            let Strict(v) = map.next_value()?;
+            m.insert(k, v);
+        }
+        Ok(Value::Object(m))
+    }
 }
 
 /// Joins a prefix and a `serde_path_to_error` path into `a.b[2].c`.
@@ -227,7 +295,7 @@ pub fn parse(text: &str) -> Result<Scenario, Vec<Problem>> {
     let mut problems = Vec::new();
     // A wrong version number is a validation problem (reported with the others); a version
     // that is not a number at all is a parse problem.
-    let version = match &raw.version {
+    let version = match &raw.version.0 {
         Value::Number(n) => Some(n.as_u64().and_then(|v| u32::try_from(v).ok()).unwrap_or(0)),
         other => {
             problems.push(Problem::new(
@@ -240,18 +308,18 @@ pub fn parse(text: &str) -> Result<Scenario, Vec<Problem>> {
             None
         }
     };
-    let airfoil = keep(section::<Airfoil>("airfoil", raw.airfoil), &mut problems);
+    let airfoil = keep(section::<Airfoil>("airfoil", raw.airfoil.0), &mut problems);
     let damping = match raw.structural_damping {
         None => Some(None),
-        Some(v) => keep(section("structural_damping", v), &mut problems).map(Some),
+        Some(v) => keep(section("structural_damping", v.0), &mut problems).map(Some),
     };
     let aero = match raw.aerodynamics {
         None => Some(Aerodynamics::default()),
-        Some(v) => keep(section::<Aerodynamics>("aerodynamics", v), &mut problems),
+        Some(v) => keep(section::<Aerodynamics>("aerodynamics", v.0), &mut problems),
     };
     let friction_model = match raw.friction_model {
         None => Some(FrictionModelSpec::default()),
-        Some(v) => keep(section("friction_model", v), &mut problems),
+        Some(v) => keep(section("friction_model", v.0), &mut problems),
     };
     let mut nonlinearities = Vec::new();
     for (i, v) in raw
@@ -260,13 +328,13 @@ pub fn parse(text: &str) -> Result<Scenario, Vec<Problem>> {
         .into_iter()
         .enumerate()
     {
-        if let Some(n) = keep(nonlinearity(i, v), &mut problems) {
+        if let Some(n) = keep(nonlinearity(i, v.0), &mut problems) {
             nonlinearities.push(n);
         }
     }
     let mut analyses = Vec::new();
     for (i, v) in raw.analyses.into_iter().enumerate() {
-        if let Some(a) = keep(analysis(i, v), &mut problems) {
+        if let Some(a) = keep(analysis(i, v.0), &mut problems) {
             analyses.push(a);
         }
     }

@@ -458,3 +458,34 @@ fn duplicate_fields_are_rejected_not_silently_overwritten() {
     let text = b.replacen("\"version\":1", "\"version\":1,\"version\":1", 1);
     rejected("duplicate-top", &text, &["version"]);
 }
+
+#[test]
+fn a_parse_error_in_one_analysis_does_not_hide_the_problems_elsewhere() {
+    rejected(
+        "partial",
+        &with(|v| {
+            v["analyses"][0]["v_max_m_s"] = "fast".into();
+            v["nonlinearities"][1]["torque_nm_per_m"] = (-1.0).into();
+            v["analyses"][2]["v_max_m_s"] = (-40.0).into();
+        }),
+        &[
+            "analyses[0].v_max_m_s",
+            "nonlinearities[1].torque_nm_per_m",
+            "analyses[2].v_max_m_s",
+        ],
+    );
+    // With every analysis broken, only their own problems are reported.
+    rejected(
+        "partial-none",
+        &with(|v| {
+            for i in 0..3 {
+                v["analyses"][i]["speed_m_s"] = serde_json::json!([]);
+            }
+        }),
+        &[
+            "analyses[0].speed_m_s",
+            "analyses[1].speed_m_s",
+            "analyses[2].speed_m_s",
+        ],
+    );
+}

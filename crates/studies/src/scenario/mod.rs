@@ -48,13 +48,44 @@ impl std::fmt::Display for Problem {
 }
 
 /// Parses and validates a scenario file's text; every problem found, or the scenario.
+///
+/// When only some analyses fail to parse, the rest of the file is still validated and its
+/// problems reported too, with the analyses' positions in the file.
 pub fn load(text: &str) -> Result<Scenario, Vec<Problem>> {
-    let s = parse::parse(text)?;
-    let problems = validate::validate(&s);
+    let (partial, mut problems) = parse::parse_partial(text);
+    let Some(p) = partial else {
+        return Err(problems);
+    };
+    for mut v in validate::validate(&p.scenario) {
+        if p.analyses_missing && v.path == "analyses" {
+            // "no analyses" only because none of them parsed: already reported.
+            continue;
+        }
+        v.path = original_path(&v.path, &p.original_index);
+        problems.push(v);
+    }
     if problems.is_empty() {
-        Ok(s)
+        Ok(p.scenario)
     } else {
         Err(problems)
+    }
+}
+
+/// `analyses[j]…` of the partial scenario → `analyses[i]…` with `i` the position in the file.
+fn original_path(path: &str, original_index: &[usize]) -> String {
+    let Some(rest) = path.strip_prefix("analyses[") else {
+        return path.to_string();
+    };
+    let Some(end) = rest.find(']') else {
+        return path.to_string();
+    };
+    match rest[..end]
+        .parse::<usize>()
+        .ok()
+        .and_then(|j| original_index.get(j))
+    {
+        Some(i) => format!("analyses[{i}]{}", &rest[end + 1..]),
+        None => path.to_string(),
     }
 }
 

@@ -283,15 +283,42 @@ fn keep<T>(r: Result<T, Problem>, problems: &mut Vec<Problem>) -> Option<T> {
 /// Parses a scenario file's text. Syntax errors and top-level problems stop the parse (one
 /// problem); below the top level every section and list item reports its own problem.
 pub fn parse(text: &str) -> Result<Scenario, Vec<Problem>> {
+    match parse_partial(text) {
+        (Some(p), problems) if problems.is_empty() => Ok(p.scenario),
+        (_, problems) => Err(problems),
+    }
+}
+
+/// What [`parse_partial`] could read despite problems in some analyses.
+#[derive(Debug)]
+pub struct Partial {
+    /// The scenario with the analyses that parsed.
+    pub scenario: Scenario,
+    /// For each of its analyses, its index in the file.
+    pub original_index: Vec<usize>,
+    /// Whether some analyses did not parse (and are missing from `scenario`).
+    pub analyses_missing: bool,
+}
+
+/// [`parse`], but also returning the scenario without the analyses that failed to parse,
+/// when everything else did: then the rest can still be validated, so a type error in one
+/// analysis does not hide the range problems of the others.
+pub fn parse_partial(text: &str) -> (Option<Partial>, Vec<Problem>) {
     // serde would read a top-level array positionally, with confusing paths.
     if text.trim_start().starts_with('[') {
-        return Err(vec![Problem::new(
-            "$",
-            "invalid type: array, expected a scenario object {\"version\": 1, …}",
-        )]);
+        return (
+            None,
+            vec![Problem::new(
+                "$",
+                "invalid type: array, expected a scenario object {\"version\": 1, …}",
+            )],
+        );
     }
     let de = &mut serde_json::Deserializer::from_str(text);
-    let raw: Raw = serde_path_to_error::deserialize(de).map_err(|e| vec![serde_problem("", e)])?;
+    let raw: Raw = match serde_path_to_error::deserialize(de) {
+        Ok(r) => r,
+        Err(e) => return (None, vec![serde_problem("", e)]),
+    };
     let mut problems = Vec::new();
     // A wrong version number is a validation problem (reported with the others); a version
     // that is not a number at all is a parse problem.
@@ -332,23 +359,29 @@ pub fn parse(text: &str) -> Result<Scenario, Vec<Problem>> {
             nonlinearities.push(n);
         }
     }
+    let before_analyses = problems.len();
     let mut analyses = Vec::new();
+    let mut original_index = Vec::new();
     for (i, v) in raw.analyses.into_iter().enumerate() {
         if let Some(a) = keep(analysis(i, v.0), &mut problems) {
             analyses.push(a);
+            original_index.push(i);
         }
     }
-    if !problems.is_empty() {
-        return Err(problems);
+    let analyses_missing = problems.len() > before_analyses;
+    // Everything but the analyses must have parsed for the rest to be validated meaningfully
+    // (DOF counts, nonlinearity indices).
+    if before_analyses > 0 {
+        return (None, problems);
     }
     let (Some(version), Some(airfoil), Some(structural_damping), Some(aerodynamics)) =
         (version, airfoil, damping, aero)
     else {
-        return Err(problems);
+        return (None, problems);
     };
     let friction_model = friction_model.unwrap_or_default();
     let analyses = default_names(analyses);
-    Ok(Scenario {
+    let scenario = Scenario {
         version,
         name: raw.name,
         description: raw.description,
@@ -358,7 +391,15 @@ pub fn parse(text: &str) -> Result<Scenario, Vec<Problem>> {
         nonlinearities,
         friction_model,
         analyses,
-    })
+    };
+    (
+        Some(Partial {
+            scenario,
+            original_index,
+            analyses_missing,
+        }),
+        problems,
+    )
 }
 
 /// Unnamed analyses are named after their kind, numbered when the kind repeats.

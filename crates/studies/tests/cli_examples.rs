@@ -260,12 +260,18 @@ fn custom_table1_and_parts_airfoils_run() {
     );
     let w = (2.0 * std::f64::consts::PI * 10.0).powi(2);
     assert!((s["k_alpha"].as_f64().unwrap() - s["i_alpha"].as_f64().unwrap() * w).abs() < 1e-9);
-    assert_eq!(
-        result(&r, 1)["branches"][0]["points"]
-            .as_array()
-            .unwrap()
-            .len(),
-        3
+    let pts = result(&r, 1)["branches"][0]["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 3);
+    // With one freeplay the system is piecewise linear and homogeneous in (x, δ): the LCO
+    // amplitude is proportional to the gap (values 0.25°, 0.5°, 1°).
+    let amp: Vec<f64> = pts
+        .iter()
+        .map(|p| p["dofs"][0]["max_deg"].as_f64().unwrap())
+        .collect();
+    assert!(pts.iter().all(|p| p["classification"] == "lco"), "{pts:?}");
+    assert!(
+        (amp[1] / amp[0] - 2.0).abs() < 1e-6 && (amp[2] / amp[1] - 2.0).abs() < 1e-6,
+        "{amp:?}"
     );
 }
 

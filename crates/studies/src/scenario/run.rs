@@ -173,10 +173,11 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    /// Figure title prefix: the scenario's name (when given) and the analysis'.
+    /// Figure title prefix: the scenario's name (when given and short) and the analysis'.
     fn title(&self, a: &Analysis) -> String {
         match &self.scenario.name {
-            Some(n) if !n.is_empty() => format!("{n} ({})", a.name),
+            // Long names would be cut off at the figure's edge.
+            Some(n) if !n.is_empty() && n.chars().count() <= 28 => format!("{n} ({})", a.name),
             _ => a.name.clone(),
         }
     }

@@ -143,7 +143,7 @@ fn integration() -> Value {
         json!({
             "method": strs(&["exact", "rk4-henon", "rk5-henon"], "integration method", Some("exact")),
             "dt_s": pos_d("time step [s]", 1e-3),
-            "divergence_bound": pos_d("max |x| beyond which a run is divergent", 10.0),
+            "divergence_bound": pos_d("max |x| over every state beyond which a run is divergent", 1000.0),
         }),
         &[],
         "time integration",

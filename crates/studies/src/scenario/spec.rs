@@ -330,8 +330,11 @@ pub struct Integration {
 fn default_dt() -> f64 {
     1e-3
 }
+/// The bound applies to every state, rates in rad/s and lag states included: a 6° LCO at
+/// 15 Hz already has |β̇| ≈ 10 rad/s, so the reproduction's 10 would call it divergent.
+/// Flutter grows exponentially and reaches 1000 a few periods later.
 fn default_divergence() -> f64 {
-    10.0
+    1000.0
 }
 
 impl Default for Integration {

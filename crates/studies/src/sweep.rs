@@ -423,6 +423,55 @@ pub fn run_point(
     })
 }
 
+/// §5.3.2's modal initial conditions: one state per oscillatory mode (Im λ > 0) of `A(speed)`
+/// of `model`, the real modal motion `Re(φ e^{−iθ})` scaled so that physical DOF `dof` has
+/// amplitude `amplitude` [rad or m], θ the phase of the eigenvector's `dof` entry (the thesis
+/// puts 1 on the mode's conjugate pair in modal coordinates, `x = φ + φ̄ = 2 Re φ`; only the
+/// scale differs). A mode that does not move `dof` (|φ_dof| < 1e-9) is scaled on its largest
+/// displacement instead. Returned with each mode's frequency [Hz].
+///
+/// # Errors
+/// `dof` not a state of the model; a failing eigen-decomposition.
+pub fn modal_initial_states(
+    model: &AeroelasticModel,
+    speed: f64,
+    dof: usize,
+    amplitude: f64,
+) -> Result<Vec<(f64, Vec<f64>)>, SweepError> {
+    let kl = model.displacement_index(dof).ok_or_else(|| {
+        bad(
+            "modal dof",
+            dof as f64,
+            "a DOF that is a state of the model",
+        )
+    })?;
+    let disp: Vec<usize> = (0..model.n_phys())
+        .filter_map(|d| model.displacement_index(d))
+        .collect();
+    let a = model.dynamic_matrix(speed)?;
+    let modes = dynsys::oscillatory_modes(&a, speed, 1e-8)?;
+    Ok(modes
+        .into_iter()
+        .map(|m| {
+            let pick = if m.vector[kl].norm() > 1e-9 {
+                kl
+            } else {
+                *disp
+                    .iter()
+                    .max_by(|&&i, &&j| m.vector[i].norm().total_cmp(&m.vector[j].norm()))
+                    .unwrap_or(&kl)
+            };
+            let z = m.vector[pick];
+            let rot = z.conj() / z.norm();
+            let scale = amplitude / z.norm();
+            (
+                m.freq_hz,
+                m.vector.iter().map(|c| (c * rot).re * scale).collect(),
+            )
+        })
+        .collect())
+}
+
 /// The best period of a sequence of extremes and how far the sequence is from repeating with it.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Periodicity {

@@ -1271,36 +1271,10 @@ pub(super) fn same_signature(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
         })
 }
 
-/// The initial states of §5.3.2: one per oscillatory mode (Im λ > 0) of the nominal `A(V)`,
-/// `x⁰ = Re(φ e^{-iθ})·(0.5°/|φ_γ|)` with θ the phase of the eigenvector's γ entry, i.e. the
-/// real modal motion whose hinge amplitude is γ = 0.5° (the thesis puts 1 on the mode's
-/// conjugate pair in modal coordinates, `x = φ + φ̄ = 2 Re φ`; only the scale differs). A mode
-/// with no γ motion (|φ_γ| < 1e-9 |φ|) is scaled on its largest displacement instead.
+/// The initial states of §5.3.2 at `v`: one per structural mode, γ = 0.5°
+/// ([`crate::sweep::modal_initial_states`]).
 fn modal_states(ctx: &Ctx, v: f64) -> Result<Vec<(f64, Vec<f64>)>, ReproError> {
-    let kg = ctx.index(3)?;
-    let disp = ctx.displacements()?;
-    let a = ctx.model.dynamic_matrix(v)?;
-    let modes = dynsys::oscillatory_modes(&a, v, 1e-8)?;
-    Ok(modes
-        .into_iter()
-        .map(|m| {
-            let pick = if m.vector[kg].norm() > 1e-9 {
-                kg
-            } else {
-                *disp
-                    .iter()
-                    .max_by(|&&i, &&j| m.vector[i].norm().total_cmp(&m.vector[j].norm()))
-                    .unwrap_or(&kg)
-            };
-            let z = m.vector[pick];
-            let rot = z.conj() / z.norm();
-            let scale = 0.5f64.to_radians() / z.norm();
-            (
-                m.freq_hz,
-                m.vector.iter().map(|c| (c * rot).re * scale).collect(),
-            )
-        })
-        .collect())
+    crate::sweep::modal_initial_states(ctx.model, v, 3, 0.5f64.to_radians()).map_err(sweep_err)
 }
 
 /// Run time of each modal-IC run [s]. Longer than the sweeps' 70 s: the LCO that neither

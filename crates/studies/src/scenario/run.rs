@@ -734,38 +734,6 @@ fn sweep_values(b: &BifurcationSpec) -> Vec<f64> {
     v
 }
 
-/// §5.3.2: one initial state per oscillatory mode of `A(V)` of `case`, the real modal motion
-/// `Re(φ e^{−iθ})` scaled to `amplitude` on DOF `l` (its largest displacement if the mode
-/// does not move `l`), as reproduce::ch5 builds them.
-fn modal_states(ctx: &Ctx, case: &Case, l: usize, amplitude: f64) -> Res<Vec<(f64, Vec<f64>)>> {
-    let kl = ctx.disp(l)?;
-    let disp: Vec<usize> = (0..ctx.model().n_phys())
-        .filter_map(|d| ctx.model().displacement_index(d))
-        .collect();
-    let a = case.model.dynamic_matrix(case.speed).map_err(err)?;
-    let modes = dynsys::oscillatory_modes(&a, case.speed, 1e-8).map_err(err)?;
-    Ok(modes
-        .into_iter()
-        .map(|m| {
-            let pick = if m.vector[kl].norm() > 1e-9 {
-                kl
-            } else {
-                *disp
-                    .iter()
-                    .max_by(|&&i, &&k| m.vector[i].norm().total_cmp(&m.vector[k].norm()))
-                    .unwrap_or(&kl)
-            };
-            let z = m.vector[pick];
-            let rot = z.conj() / z.norm();
-            let scale = amplitude / z.norm();
-            (
-                m.freq_hz,
-                m.vector.iter().map(|c| (c * rot).re * scale).collect(),
-            )
-        })
-        .collect())
-}
-
 /// §3.3 bifurcation diagrams by continuation (`x⁰ᵢ₊₁ = xᵉⁿᵈᵢ`), up, down or both in
 /// parallel, plus §5.3.2's independent runs from modal initial conditions.
 fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<Produced> {
@@ -788,9 +756,11 @@ fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<Produced> {
         let amp = to_internal(observe[0], b.modal_amplitude);
         for (&v, &lv) in values.iter().zip(&lib) {
             let cv = case.with(param, lv).map_err(err)?;
-            for (mode, (f, x)) in modal_states(ctx, &cv, observe[0], amp)?
-                .into_iter()
-                .enumerate()
+            for (mode, (f, x)) in
+                crate::sweep::modal_initial_states(&cv.model, cv.speed, observe[0], amp)
+                    .map_err(err)?
+                    .into_iter()
+                    .enumerate()
             {
                 modal_jobs.push((lv, x));
                 modal_meta.push((v, mode, f));

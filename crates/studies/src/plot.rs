@@ -69,6 +69,55 @@ pub struct VgfFigure {
     pub markers: Vec<VgfMarker>,
 }
 
+impl VgfFigure {
+    /// The V-g-f figure of a flutter analysis: one series per tracked mode (with at least two
+    /// points), a marker at every `g = 0` crossing labelled `V<i> (+)` destabilising or
+    /// `(−)` stabilising.
+    pub fn from_analysis(title: &str, fa: &dynsys::FlutterAnalysis) -> VgfFigure {
+        let series = fa
+            .sweep
+            .branches
+            .iter()
+            .filter(|b| b.points.len() > 1)
+            .enumerate()
+            .map(|(i, b)| VgfSeries {
+                label: format!("mode {}", i + 1),
+                points: b
+                    .points
+                    .iter()
+                    .map(|p| VgfPoint {
+                        speed_m_s: p.speed,
+                        g: p.g,
+                        freq_hz: p.freq_hz,
+                    })
+                    .collect(),
+            })
+            .collect();
+        let markers = fa
+            .crossings
+            .iter()
+            .enumerate()
+            .map(|(i, c)| VgfMarker {
+                speed_m_s: c.speed,
+                label: format!(
+                    "V{} ({})",
+                    i + 1,
+                    if c.direction == dynsys::Direction::Destabilising {
+                        "+"
+                    } else {
+                        "-"
+                    }
+                ),
+            })
+            .collect();
+        VgfFigure {
+            title: title.to_string(),
+            series,
+            markers,
+        }
+    }
+}
+
 /// Errors of the plotting functions.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlotError {

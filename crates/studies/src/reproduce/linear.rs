@@ -10,7 +10,7 @@ use aeromodel::{AeroConfig, Preset, RfaSettings, TypicalSection};
 use dynsys::{AeroelasticModel, Crossing, Direction, FlutterAnalysis, SweepSettings};
 
 use super::{record, Output, ReproError};
-use crate::plot::{vgf_svg_grid, VgfFigure, VgfMarker, VgfPoint, VgfSeries};
+use crate::plot::{vgf_svg_grid, VgfFigure};
 use crate::report::Record;
 
 /// Crossing refinement tolerance [m/s] (issue: "refined to 1e-6 m/s").
@@ -38,47 +38,7 @@ fn flutter<'a>(id: &str, fa: &'a FlutterAnalysis) -> Result<&'a Crossing, ReproE
 
 /// A V-g-f figure of one analysis, with a marker at every crossing.
 pub fn figure(title: &str, fa: &FlutterAnalysis) -> VgfFigure {
-    let series = fa
-        .sweep
-        .branches
-        .iter()
-        .filter(|b| b.points.len() > 1)
-        .enumerate()
-        .map(|(i, b)| VgfSeries {
-            label: format!("mode {}", i + 1),
-            points: b
-                .points
-                .iter()
-                .map(|p| VgfPoint {
-                    speed_m_s: p.speed,
-                    g: p.g,
-                    freq_hz: p.freq_hz,
-                })
-                .collect(),
-        })
-        .collect();
-    let markers = fa
-        .crossings
-        .iter()
-        .enumerate()
-        .map(|(i, c)| VgfMarker {
-            speed_m_s: c.speed,
-            label: format!(
-                "V{} ({})",
-                i + 1,
-                if c.direction == Direction::Destabilising {
-                    "+"
-                } else {
-                    "-"
-                }
-            ),
-        })
-        .collect();
-    VgfFigure {
-        title: title.to_string(),
-        series,
-        markers,
-    }
+    VgfFigure::from_analysis(title, fa)
 }
 
 /// CSV of every tracked point of an analysis: `branch,speed_m_s,g,freq_hz,re_lambda,im_lambda`.

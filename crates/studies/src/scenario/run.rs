@@ -10,7 +10,7 @@
 
 use std::fmt::Write as _;
 
-use dynsys::{AeroelasticModel, Direction, FlutterAnalysis, SweepSettings};
+use dynsys::{AeroelasticModel, Direction, SweepSettings};
 use freqdomain::{classic_elt, hb3, iterative_elt, EltSettings, IterativeSettings, NewtonSettings};
 use henon::Surface;
 use serde::Serialize;
@@ -23,7 +23,7 @@ use super::spec::{
     PoincareSpec, Scenario, SectionQuantity, SimulateSpec, SweepDirection,
 };
 use super::validate::{elt_freeplay, unit};
-use crate::plot::{line_plot_svg, scatter_svg, vgf_svg, VgfFigure, VgfMarker, VgfPoint, VgfSeries};
+use crate::plot::{line_plot_svg, scatter_svg, vgf_svg, VgfFigure};
 use crate::poincare::{distinct_points, run_section, Section, SectionEnd, SectionSettings};
 use crate::sweep::{
     independent_runs, run_point, sweep, sweep_both, Case, Classification, Method, Parameter, Point,
@@ -323,48 +323,6 @@ pub fn flutter_sweep(f: &FlutterSpec) -> SweepSettings {
     SweepSettings::new(f.v_min_m_s, f.v_max_m_s, n.max(2))
 }
 
-fn vgf_figure(title: &str, fa: &FlutterAnalysis) -> VgfFigure {
-    VgfFigure {
-        title: title.to_string(),
-        series: fa
-            .sweep
-            .branches
-            .iter()
-            .filter(|b| b.points.len() > 1)
-            .enumerate()
-            .map(|(i, b)| VgfSeries {
-                label: format!("mode {}", i + 1),
-                points: b
-                    .points
-                    .iter()
-                    .map(|p| VgfPoint {
-                        speed_m_s: p.speed,
-                        g: p.g,
-                        freq_hz: p.freq_hz,
-                    })
-                    .collect(),
-            })
-            .collect(),
-        markers: fa
-            .crossings
-            .iter()
-            .enumerate()
-            .map(|(i, c)| VgfMarker {
-                speed_m_s: c.speed,
-                label: format!(
-                    "V{} ({})",
-                    i + 1,
-                    if c.direction == Direction::Destabilising {
-                        "+"
-                    } else {
-                        "-"
-                    }
-                ),
-            })
-            .collect(),
-    }
-}
-
 fn direction_name(d: Direction) -> &'static str {
     match d {
         Direction::Destabilising => "destabilising",
@@ -442,7 +400,7 @@ fn flutter(ctx: &Ctx, a: &Analysis, f: &FlutterSpec) -> Res<Produced> {
     let title = format!("{}: V-g-f", ctx.title(a));
     svg_file(
         &format!("{}.vgf.svg", a.name),
-        vgf_svg(&vgf_figure(&title, &fa)),
+        vgf_svg(&VgfFigure::from_analysis(&title, &fa)),
         &mut warnings,
         &mut files,
     );

@@ -484,6 +484,35 @@ fn point_json(ctx: &Ctx, observe: &[usize], p: &Point, value: f64) -> Value {
 
 /// §3.1–3.3: one run with the LCO detector of Eq. 15 (inversion points, f₁, `U₁…U_n` of
 /// the steady window), and the sampled history of the same system and method.
+/// The (displacement, rate) state indices of every physical DOF.
+fn state_indices(ctx: &Ctx) -> Res<Vec<(usize, usize)>> {
+    (0..ctx.model().n_phys())
+        .map(|l| Ok((ctx.disp(l)?, ctx.vel(l)?)))
+        .collect()
+}
+
+/// `t_s` and every DOF's displacement and rate in the scenario's units, one row per state
+/// (time histories and Poincaré points).
+fn state_csv<'a>(
+    ctx: &Ctx,
+    idx: &[(usize, usize)],
+    rows: impl Iterator<Item = (f64, &'a [f64])>,
+) -> String {
+    let mut csv = String::from("t_s");
+    for l in 0..idx.len() {
+        let _ = write!(csv, ",{},{}_dot_{}_s", ctx.col(l), ctx.name(l), unit(l));
+    }
+    csv.push('\n');
+    for (t, x) in rows {
+        csv.push_str(&c(t));
+        for (l, &(k, v)) in idx.iter().enumerate() {
+            let _ = write!(csv, ",{},{}", c(to_user(l, x[k])), c(to_user(l, x[v])));
+        }
+        csv.push('\n');
+    }
+    csv
+}
+
 fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
     let observe = ctx.observe(&s.observe);
     let x0 = ctx.x0(&s.initial_conditions, observe[0])?;
@@ -504,28 +533,8 @@ fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
     let out = crate::sweep::integrate(&sys, method(s.integration.method), &x0, &settings, &[])
         .map_err(err)?;
     ctx.progress.inc(1);
-    let n = ctx.model().n_phys();
-    let mut csv = String::from("t_s");
-    for l in 0..n {
-        let _ = write!(csv, ",{},{}_dot_{}_s", ctx.col(l), ctx.name(l), unit(l));
-    }
-    csv.push('\n');
-    let mut idx = Vec::new();
-    for l in 0..n {
-        idx.push((ctx.disp(l)?, ctx.vel(l)?));
-    }
-    for smp in &out.samples {
-        csv.push_str(&c(smp.t));
-        for (l, &(k, v)) in idx.iter().enumerate() {
-            let _ = write!(
-                csv,
-                ",{},{}",
-                c(to_user(l, smp.x[k])),
-                c(to_user(l, smp.x[v]))
-            );
-        }
-        csv.push('\n');
-    }
+    let idx = state_indices(ctx)?;
+    let csv = state_csv(ctx, &idx, out.samples.iter().map(|q| (q.t, q.x.as_slice())));
     let mut warnings = Vec::new();
     let mut files = vec![(format!("{}.history.csv", a.name), csv.into_bytes())];
     // The figures show the steady end of the run: the last 8 periods of f₁ (a 15 Hz LCO over
@@ -882,28 +891,8 @@ fn poincare(ctx: &Ctx, a: &Analysis, p: &PoincareSpec) -> Res<Produced> {
     ctx.progress.start(&a.name, 1);
     let run = run_section(&case, &x0, &Section { surface, direction }, &settings).map_err(err)?;
     ctx.progress.inc(1);
-    let n = ctx.model().n_phys();
-    let mut idx = Vec::new();
-    for l in 0..n {
-        idx.push((ctx.disp(l)?, ctx.vel(l)?));
-    }
-    let mut csv = String::from("t_s");
-    for l in 0..n {
-        let _ = write!(csv, ",{},{}_dot_{}_s", ctx.col(l), ctx.name(l), unit(l));
-    }
-    csv.push('\n');
-    for q in &run.points {
-        csv.push_str(&c(q.t));
-        for (l, &(kd, kv)) in idx.iter().enumerate() {
-            let _ = write!(
-                csv,
-                ",{},{}",
-                c(to_user(l, q.x[kd])),
-                c(to_user(l, q.x[kv]))
-            );
-        }
-        csv.push('\n');
-    }
+    let idx = state_indices(ctx)?;
+    let csv = state_csv(ctx, &idx, run.points.iter().map(|q| (q.t, q.x.as_slice())));
     let disp: Vec<usize> = idx.iter().map(|x| x.0).collect();
     let distinct = distinct_points(&run.points, &disp, 1e-6);
     let (kd, kv) = idx[plot];

@@ -200,8 +200,8 @@ pub fn method_note(target: &str) -> &'static str {
              RK reference at Δt = 1e-6 s"
         }
         "ch3" => {
-            "sequential airspeed/gap/asymmetry/friction sweeps (x⁰ continuation, Eq. 15 LCO \
-             stop, 70 s max), exact propagator Δt = 2e-3 s, up/down branches in parallel"
+            "14 airspeed/gap/asymmetry/friction continuation sweeps (x⁰ continuation, Eq. 15 \
+             LCO stop, 70 s max) in parallel, exact propagator Δt = 2e-3 s"
         }
         "ch4" => {
             "classic ELT (100 p), HB3 Newton continuation, iterative ELT (100 p × 5 torques, \

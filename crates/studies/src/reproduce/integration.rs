@@ -478,6 +478,45 @@ fn friction_models(model: &AeroelasticModel, records: &mut Vec<Record>) -> Resul
         o.stats.events as f64 / o.stats.steps as f64,
         "-",
     )?);
+    // §3.1.2: "for a cycle of motion with only the first harmonic being significant, the
+    // computational algorithm needs to perform the Hénon's approach six times" (four freeplay
+    // boundaries, two u̇ = 0). Switching events per period over 10 periods of the LCO (no
+    // observers, so only switches count); with the stick model a turning point can be two
+    // events (slip → stick, stick → slip on f = ±C).
+    // The window is 10 whole periods, half-open, shifted by a quarter period so that no
+    // event sits on its edges.
+    let n_periods = 10.0;
+    let (t_a, t_b) = (0.25 * lco.period, (n_periods + 0.25) * lco.period);
+    let cont = Settings::new(1e-3, t_b + 0.5 * lco.period).map_err(henon_err)?;
+    let c = ExactAffine::new(&stick)
+        .map_err(henon_err)?
+        .integrate(0.0, &o.x, &cont, &[])
+        .map_err(henon_err)?;
+    let in_window: Vec<&henon::Event> = c
+        .events
+        .iter()
+        .filter(|e| e.t >= t_a && e.t < t_b)
+        .collect();
+    let n_events = in_window.len();
+    // Surfaces of the piecewise system: the two freeplay boundaries first (dynsys order).
+    let n_freeplay = in_window
+        .iter()
+        .filter(|e| matches!(e.kind, henon::EventKind::Switch { surface, .. } if surface < 2))
+        .count();
+    records.push(record(
+        "A1.friction_V20.stick.freeplay_boundary_events_per_lco_cycle",
+        "§3.1.2 (four of the six are freeplay boundaries; ours)",
+        Some(4.0),
+        n_freeplay as f64 / n_periods,
+        "count",
+    )?);
+    records.push(record(
+        "A1.friction_V20.stick.switching_events_per_lco_cycle",
+        "§3.1.2 (\"needs to perform the Hénon's approach six times\" per first-harmonic cycle; stick model)",
+        Some(6.0),
+        n_events as f64 / n_periods,
+        "count",
+    )?);
     for dt in [1e-3, 1e-4] {
         let slip = AeroPiecewise::new(model, 20.0, &nl(FrictionModel::SlipOnly))?;
         let section = [henon::Observer::section(

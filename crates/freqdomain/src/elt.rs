@@ -347,6 +347,20 @@ pub(crate) fn nominal_stiffness(model: &AeroelasticModel, dof: usize) -> Result<
     Ok(k)
 }
 
+/// `f` over the `p` values in order, in parallel (rayon) or serially — identical results, the
+/// values being independent.
+pub(crate) fn map_p<T: Send>(
+    ps: &[f64],
+    parallel: bool,
+    f: impl Fn(&f64) -> Result<T, FreqError> + Sync + Send,
+) -> Result<Vec<T>, FreqError> {
+    if parallel {
+        ps.par_iter().map(f).collect()
+    } else {
+        ps.iter().map(f).collect()
+    }
+}
+
 /// The classic ELT (§4.1.2, Fig. 19): every marginally stable condition of every linear
 /// equivalent system `p·k_l`, with stability and observability, assembled into branches.
 ///
@@ -355,20 +369,9 @@ pub(crate) fn nominal_stiffness(model: &AeroelasticModel, dof: usize) -> Result<
 pub fn classic_elt(model: &AeroelasticModel, settings: &EltSettings) -> Result<Elt, FreqError> {
     settings.validate()?;
     let k = nominal_stiffness(model, settings.dof)?;
-    let run = |&p: &f64| analyse_p(model, k, p, settings);
-    let per_p: Vec<Vec<EltPoint>> = if settings.parallel {
-        settings
-            .p_values
-            .par_iter()
-            .map(run)
-            .collect::<Result<_, _>>()?
-    } else {
-        settings
-            .p_values
-            .iter()
-            .map(run)
-            .collect::<Result<_, _>>()?
-    };
+    let per_p = map_p(&settings.p_values, settings.parallel, |&p| {
+        analyse_p(model, k, p, settings)
+    })?;
     let branches = assemble(&per_p, &settings.sweep);
     Ok(Elt {
         settings: settings.clone(),

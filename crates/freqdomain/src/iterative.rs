@@ -28,8 +28,6 @@
 
 use std::f64::consts::PI;
 
-use rayon::prelude::*;
-
 use dynsys::{vgf_sweep, AeroelasticModel, Crossing, Direction, SweepSettings};
 
 use crate::df::{amplitude_ratio, damping_ratio, friction_damping};
@@ -462,19 +460,7 @@ pub fn iterative_elt_torques(
             .map(|s| analyse_p(&mp, &free, d0, inertia, p, s))
             .collect()
     };
-    let per_p: Vec<Vec<Vec<IterativePoint>>> = if settings.parallel {
-        settings
-            .p_values
-            .par_iter()
-            .map(run)
-            .collect::<Result<_, _>>()?
-    } else {
-        settings
-            .p_values
-            .iter()
-            .map(run)
-            .collect::<Result<_, _>>()?
-    };
+    let per_p = crate::elt::map_p(&settings.p_values, settings.parallel, run)?;
     Ok(per_torque
         .into_iter()
         .enumerate()

@@ -373,11 +373,7 @@ pub fn run_point(
         StopReason::EndTime | StopReason::TooManyEvents { .. } => {
             let t_from = out.t * (1.0 - s.steady_fraction);
             let w = sampled(&out.samples, t_from);
-            let (lo, hi) = w
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                    (a.min(v), b.max(v))
-                });
+            let (lo, hi) = min_max(&w);
             let class = if hi - lo < s.decay_tol {
                 Classification::Decay
             } else {
@@ -472,6 +468,14 @@ pub fn modal_initial_states(
         .collect())
 }
 
+/// `(min, max)` of `v` (`(+∞, −∞)` when empty).
+pub(crate) fn min_max(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        })
+}
+
 /// The best period of a sequence of extremes and how far the sequence is from repeating with it.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Periodicity {
@@ -494,11 +498,7 @@ pub fn periodicity(extremes: &[f64]) -> Option<Periodicity> {
     if n < 6 {
         return None;
     }
-    let (lo, hi) = extremes
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
+    let (lo, hi) = min_max(extremes);
     let span = hi - lo;
     if !(span > 0.0 && span.is_finite()) {
         return None;

@@ -27,13 +27,7 @@ fn svg(
     y: &str,
     series: &[(String, Vec<(f64, f64)>)],
 ) -> Result<(), ReproError> {
-    let s =
-        line_plot_svg(title, x, y, series, false, false).map_err(|source| ReproError::Plot {
-            name: name.into(),
-            source,
-        })?;
-    out.files.push((format!("figures/{name}"), s.into_bytes()));
-    Ok(())
+    super::push_figure(out, name, line_plot_svg(title, x, y, series, false, false))
 }
 
 /// `(β_R, β_L)` of a point in degrees (`β_L` as a magnitude), if it has steady extremes.

@@ -50,7 +50,7 @@ use freqdomain::{
 use henon::{ExactAffine, Integrator, LcoSettings, Observer, Settings, StopReason};
 
 use super::linear::figure;
-use super::{record as rec, Output, ReproError};
+use super::{push_figure as svg, record as rec, Output, ReproError};
 use crate::plot::{line_plot_svg, scatter_svg, vgf_svg_grid};
 use crate::sweep::{sweep as td_sweep, Case, Classification, Parameter, Point};
 
@@ -756,19 +756,6 @@ fn class_series(
             (names[c].to_string(), pts)
         })
         .collect()
-}
-
-fn svg(
-    out: &mut Output,
-    name: &str,
-    s: Result<String, crate::plot::PlotError>,
-) -> Result<(), ReproError> {
-    let s = s.map_err(|source| ReproError::Plot {
-        name: name.into(),
-        source,
-    })?;
-    out.files.push((format!("figures/{name}"), s.into_bytes()));
-    Ok(())
 }
 
 fn branch_figures(

@@ -1294,12 +1294,7 @@ fn on_branch(branch: &Point, lco: &Point) -> bool {
             same_signature(&b, &sg) || same_signature(&mirror(&b), &sg)
         }
         Classification::QuasiPeriodicOrChaotic => {
-            let range = |e: &[f64]| {
-                e.iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                        (a.min(v), b.max(v))
-                    })
-            };
+            let range = crate::sweep::min_max;
             let (Some(be), Some(le)) = (branch.extremes.first(), lco.extremes.first()) else {
                 return false;
             };

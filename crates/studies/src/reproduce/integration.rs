@@ -616,13 +616,7 @@ fn svg(
     series: &[(String, Vec<(f64, f64)>)],
     log: (bool, bool),
 ) -> Result<(), ReproError> {
-    let s =
-        line_plot_svg(title, x, y, series, log.0, log.1).map_err(|source| ReproError::Plot {
-            name: name.into(),
-            source,
-        })?;
-    out.files.push((format!("figures/{name}"), s.into_bytes()));
-    Ok(())
+    super::push_figure(out, name, line_plot_svg(title, x, y, series, log.0, log.1))
 }
 
 /// β(t) in degrees, every `every` samples, within `[t0, t1]`.

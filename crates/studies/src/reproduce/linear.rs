@@ -56,12 +56,7 @@ pub fn csv(fa: &FlutterAnalysis) -> String {
 }
 
 fn svg(out: &mut Output, name: &str, figs: &[VgfFigure], columns: usize) -> Result<(), ReproError> {
-    let s = vgf_svg_grid(figs, columns).map_err(|source| ReproError::Plot {
-        name: name.into(),
-        source,
-    })?;
-    out.files.push((format!("figures/{name}"), s.into_bytes()));
-    Ok(())
+    super::push_figure(out, name, vgf_svg_grid(figs, columns))
 }
 
 /// Runs the target.

@@ -71,6 +71,17 @@ pub(crate) fn record(
     Ok(Record::new(id, source, thesis, ours, unit)?)
 }
 
+/// Adds a drawn figure as `figures/<name>`, or the drawing error as [`ReproError::Plot`].
+pub(crate) fn push_figure(
+    out: &mut Output,
+    name: &str,
+    svg: Result<String, crate::plot::PlotError>,
+) -> Result<(), ReproError> {
+    let s = svg.map_err(plot_err(name))?;
+    out.files.push((format!("figures/{name}"), s.into_bytes()));
+    Ok(())
+}
+
 /// Maps a figure's drawing error onto [`ReproError::Plot`] naming the figure.
 pub(crate) fn plot_err(name: &str) -> impl FnOnce(crate::plot::PlotError) -> ReproError + '_ {
     move |source| ReproError::Plot {

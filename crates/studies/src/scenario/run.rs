@@ -431,11 +431,7 @@ fn dof_summaries(ctx: &Ctx, observe: &[usize], p: &Point) -> Vec<Value> {
         .map(|(&l, e)| {
             let u = unit(l);
             let e: Vec<f64> = e.iter().map(|&x| to_user(l, x)).collect();
-            let (lo, hi) = e
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                    (a.min(v), b.max(v))
-                });
+            let (lo, hi) = crate::sweep::min_max(&e);
             let mut m = serde_json::Map::new();
             m.insert("dof".into(), json!(l));
             m.insert("name".into(), json!(ctx.name(l)));

@@ -9,7 +9,7 @@
 //! sampled every 1 ms with the exact propagator ([`super::hinge_history`]).
 
 use super::ch5::{mirror, same_signature, signature};
-use super::{hinge_history, plot_err, record, Output, ReproError};
+use super::{hinge_history, push_figure, record, Output, ReproError};
 use crate::plot::{line_plot_svg, scatter_svg};
 use crate::sweep::{Case, Classification, Parameter, Point};
 
@@ -59,11 +59,6 @@ fn sweep_err(e: crate::sweep::SweepError) -> ReproError {
     ReproError::Integration(e.to_string())
 }
 
-fn push_svg(out: &mut Output, file: &str, svg: String) {
-    out.files
-        .push((format!("figures/{file}"), svg.into_bytes()));
-}
-
 /// Phase portrait `(x_l, ẋ_l)` [deg, deg/s] of DOF `l` over `seconds` from `x` at `v`.
 fn portrait(
     case: &Case,
@@ -104,16 +99,18 @@ fn portraits_figure(
         }
     }
     let hinge = if l == 3 { "gamma" } else { "beta" };
-    let svg = line_plot_svg(
-        title,
-        &format!("{hinge} [deg]"),
-        &format!("{hinge}' [deg/s]"),
-        &curves,
-        false,
-        false,
-    )
-    .map_err(plot_err(title))?;
-    push_svg(out, file, svg);
+    push_figure(
+        out,
+        file,
+        line_plot_svg(
+            title,
+            &format!("{hinge} [deg]"),
+            &format!("{hinge}' [deg/s]"),
+            &curves,
+            false,
+            false,
+        ),
+    )?;
     Ok(())
 }
 
@@ -204,9 +201,11 @@ fn fig42(sw: &Sweeps, out: &mut Output) -> Result<(), ReproError> {
         "Fig. 42: scenario i, V/V_F = {:.1} % (70 s point, continued to {long} s)",
         sw.pct(v)
     );
-    let svg = line_plot_svg(&title, "t [s]", "beta [deg]", &series, false, false)
-        .map_err(plot_err(&title))?;
-    push_svg(out, "ch5_fig42_i_time_solution.svg", svg);
+    push_figure(
+        out,
+        "ch5_fig42_i_time_solution.svg",
+        line_plot_svg(&title, "t [s]", "beta [deg]", &series, false, false),
+    )?;
     Ok(())
 }
 
@@ -349,9 +348,11 @@ fn fig46(sw: &Sweeps, out: &mut Output) -> Result<(), ReproError> {
             &right,
         ),
     ] {
-        let svg = line_plot_svg(title, "t [s]", "gamma [deg]", series, false, false)
-            .map_err(plot_err(title))?;
-        push_svg(out, file, svg);
+        push_figure(
+            out,
+            file,
+            line_plot_svg(title, "t [s]", "gamma [deg]", series, false, false),
+        )?;
     }
     Ok(())
 }
@@ -405,8 +406,11 @@ fn fig49(sw: &Sweeps, out: &mut Output) -> Result<(), ReproError> {
         )?);
     }
     let title = "Fig. 49: zoom of Fig. 48, CS inversion points of the LCOs, V_F2^γ < V < V_F3^γ";
-    let svg = scatter_svg(title, "V/V_F [%]", "beta [deg]", &series).map_err(plot_err(title))?;
-    push_svg(out, "ch5_fig49_zoom_cs_inversion_points.svg", svg);
+    push_figure(
+        out,
+        "ch5_fig49_zoom_cs_inversion_points.svg",
+        scatter_svg(title, "V/V_F [%]", "beta [deg]", &series),
+    )?;
     Ok(())
 }
 

@@ -10,46 +10,169 @@ fn root() -> PathBuf {
         .to_path_buf()
 }
 
-const WORKSPACE_CRATES: &[&str] = &["aeromodel", "dynsys", "henon", "freqdomain", "studies"];
+/// The workspace's crates under `crates/`, from the root manifest's `members`.
+fn workspace_crates() -> Vec<String> {
+    let text = std::fs::read_to_string(root().join("Cargo.toml")).unwrap();
+    let doc: toml::Table = text.parse().unwrap();
+    doc["workspace"]["members"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|m| m.as_str()?.strip_prefix("crates/").map(String::from))
+        .collect()
+}
 
-/// Workspace crates a crate's manifest depends on (normal, dev and build dependencies).
-fn workspace_deps(krate: &str) -> BTreeSet<String> {
+fn manifest(krate: &str) -> toml::Table {
     let path = root().join("crates").join(krate).join("Cargo.toml");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let doc: toml::Table = text.parse().unwrap();
+    text.parse().unwrap()
+}
+
+/// Direct dependencies a manifest names (normal, dev and build).
+fn direct_deps(doc: &toml::Table) -> BTreeSet<String> {
     let mut out = BTreeSet::new();
     for section in ["dependencies", "dev-dependencies", "build-dependencies"] {
         if let Some(t) = doc.get(section).and_then(|v| v.as_table()) {
-            for name in t.keys() {
-                if WORKSPACE_CRATES.contains(&name.as_str()) {
-                    out.insert(name.clone());
-                }
-            }
+            out.extend(t.keys().cloned());
         }
     }
     out
 }
 
+/// The layers, lowest first, and the workspace crates each may depend on (ARCHITECTURE.md).
+const ALLOWED: &[(&str, &[&str])] = &[
+    ("aeromodel", &[]),
+    ("henon", &[]),
+    ("dynsys", &["aeromodel", "henon"]),
+    ("freqdomain", &["aeromodel", "dynsys", "henon"]),
+    ("studies", &["aeromodel", "dynsys", "henon", "freqdomain"]),
+    (
+        "scenario",
+        &["aeromodel", "dynsys", "henon", "freqdomain", "studies"],
+    ),
+    (
+        "reproduce",
+        &["aeromodel", "dynsys", "henon", "freqdomain", "studies"],
+    ),
+    (
+        "freeplay",
+        &[
+            "aeromodel",
+            "dynsys",
+            "henon",
+            "freqdomain",
+            "studies",
+            "scenario",
+        ],
+    ),
+];
+
 /// **Architecture invariant:** dependencies point one way. `henon` and `aeromodel` import no
 /// workspace crate; `dynsys` builds on `aeromodel` (and may implement `henon`'s traits);
-/// `freqdomain` on `aeromodel` and `dynsys`; only `studies` sees everything.
+/// `freqdomain` on `aeromodel` and `dynsys`; `studies` on the numerical crates; `scenario` and
+/// `reproduce` on `studies` (neither on the other); only the `freeplay` program sees
+/// `scenario`. A crate missing from the table fails the test: a new crate is placed
+/// deliberately.
 #[test]
 fn dependency_direction_is_respected() {
-    let allowed: &[(&str, &[&str])] = &[
-        ("aeromodel", &[]),
-        ("henon", &[]),
-        ("dynsys", &["aeromodel", "henon"]),
-        ("freqdomain", &["aeromodel", "dynsys", "henon"]),
-        ("studies", &["aeromodel", "dynsys", "henon", "freqdomain"]),
-    ];
-    for (krate, ok) in allowed {
-        for dep in workspace_deps(krate) {
-            assert!(
-                ok.contains(&dep.as_str()),
-                "{krate} must not depend on {dep}"
-            );
+    let crates = workspace_crates();
+    assert!(crates.len() >= 8, "workspace members: {crates:?}");
+    for krate in &crates {
+        let ok = ALLOWED
+            .iter()
+            .find(|(k, _)| k == krate)
+            .unwrap_or_else(|| panic!("crate {krate} is not placed in the layer table"))
+            .1;
+        for dep in direct_deps(&manifest(krate)) {
+            if crates.contains(&dep) {
+                assert!(
+                    ok.contains(&dep.as_str()),
+                    "{krate} must not depend on {dep}"
+                );
+            }
         }
     }
+}
+
+/// Normal dependencies a manifest names (what a downstream user of the crate compiles).
+fn normal_deps(doc: &toml::Table) -> Vec<String> {
+    doc.get("dependencies")
+        .and_then(|v| v.as_table())
+        .map(|t| t.keys().cloned().collect())
+        .unwrap_or_default()
+}
+
+/// Packages a user of workspace crate `start` compiles: its normal dependencies, theirs, and so
+/// on. Workspace crates are expanded from their manifests (Cargo.lock mixes in their
+/// dev-dependencies, e.g. criterion, which pulls clap for its own command line); registry
+/// packages from Cargo.lock (which holds only their normal and build dependencies).
+fn lock_closure(start: &str) -> BTreeSet<String> {
+    let text = std::fs::read_to_string(root().join("Cargo.lock")).unwrap();
+    let doc: toml::Table = text.parse().unwrap();
+    let packages = doc["package"].as_array().unwrap();
+    let members = workspace_crates();
+    let deps_of = |name: &str| -> Vec<String> {
+        if members.iter().any(|m| m == name) {
+            return normal_deps(&manifest(name));
+        }
+        packages
+            .iter()
+            .filter(|p| p["name"].as_str() == Some(name))
+            .flat_map(|p| {
+                p.get("dependencies")
+                    .and_then(|d| d.as_array())
+                    .into_iter()
+                    .flatten()
+                    // Entries are "name" or "name version" when several versions are locked.
+                    .filter_map(|d| d.as_str()?.split(' ').next().map(String::from))
+            })
+            .collect()
+    };
+    let mut seen = BTreeSet::new();
+    let mut todo = vec![start.to_string()];
+    while let Some(n) = todo.pop() {
+        for d in deps_of(&n) {
+            if seen.insert(d.clone()) {
+                todo.push(d);
+            }
+        }
+    }
+    seen
+}
+
+/// **Architecture invariant:** the command line (clap) lives in the program crate only. A user
+/// of the study library, the scenario layer or the aerodynamics does not compile it, directly
+/// or through another crate.
+#[test]
+fn only_the_program_depends_on_clap() {
+    for krate in workspace_crates() {
+        let direct = normal_deps(&manifest(&krate)).iter().any(|d| d == "clap");
+        let reached = lock_closure(&krate).contains("clap");
+        if krate == "freeplay" {
+            assert!(
+                direct,
+                "the freeplay program parses its command line with clap"
+            );
+        } else {
+            assert!(!direct && !reached, "{krate} must not depend on clap");
+        }
+    }
+    for other in ["xtask", "tests"] {
+        let text = std::fs::read_to_string(root().join(other).join("Cargo.toml")).unwrap();
+        let doc: toml::Table = text.parse().unwrap();
+        assert!(
+            !direct_deps(&doc).contains("clap"),
+            "{other} must not depend on clap"
+        );
+    }
+}
+
+/// The lock-file walk sees transitive dependencies (so the clap rule above can fail).
+#[test]
+fn lock_closure_is_transitive() {
+    let from_freeplay = lock_closure("freeplay");
+    assert!(from_freeplay.contains("clap") && from_freeplay.contains("clap_builder"));
+    assert!(lock_closure("studies").contains("faer"));
 }
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {

@@ -14,12 +14,12 @@ use std::f64::consts::PI;
 use crate::theodorsen::{TConstants, YConstants};
 use crate::theodorsen_fn::theodorsen;
 
-/// Hinge geometry of a typical section: semi-chord `b` [m] and the positions `a` (elastic
+/// Hinge geometry of a typical section: semi-chord `b` \[m\] and the positions `a` (elastic
 /// axis), `c` (control-surface hinge) and optionally `d` (tab hinge), in semi-chords from
 /// mid-chord, positive aft.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HingeGeometry {
-    /// Semi-chord [m].
+    /// Semi-chord \[m\].
     pub b: f64,
     /// Elastic axis position [semi-chords].
     pub a: f64,

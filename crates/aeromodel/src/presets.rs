@@ -47,7 +47,7 @@ impl Preset {
             })
     }
 
-    /// Round uncoupled frequencies [Hz] that define the stiffnesses, in DOF order.
+    /// Round uncoupled frequencies \[Hz\] that define the stiffnesses, in DOF order.
     pub fn uncoupled_frequencies_hz(self) -> &'static [f64] {
         match self {
             Preset::A1 => &[3.0, 10.0, 14.0],

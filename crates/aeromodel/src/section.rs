@@ -52,9 +52,9 @@ pub struct StructuralDamping {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SectionParams {
-    /// Span [m] (informational: the equations are per unit span).
+    /// Span \[m\] (informational: the equations are per unit span).
     pub span: f64,
-    /// Semi-chord [m].
+    /// Semi-chord \[m\].
     pub b: f64,
     /// Elastic axis position [semi-chords from mid-chord], `|a| < 1`.
     pub a: f64,
@@ -222,7 +222,7 @@ impl TypicalSection {
         self.params.n_dof()
     }
 
-    /// Semi-chord [m].
+    /// Semi-chord \[m\].
     pub fn b(&self) -> f64 {
         self.params.b
     }

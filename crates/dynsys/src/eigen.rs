@@ -12,7 +12,7 @@ pub struct Mode {
     pub lambda: Complex64,
     /// `g = Re λ / |λ|` (shared/SPEC-NOTES.md, "Eigenvalues").
     pub g: f64,
-    /// `f = Im λ / 2π` [Hz].
+    /// `f = Im λ / 2π` \[Hz\].
     pub freq_hz: f64,
     /// Right eigenvector, normalised to unit 2-norm.
     pub vector: Vec<Complex64>,

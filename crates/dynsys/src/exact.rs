@@ -31,7 +31,7 @@ use crate::error::{out_of_range, DynError};
 pub struct ExactFlutterPoint {
     /// Airspeed [m/s].
     pub speed: f64,
-    /// Frequency [Hz].
+    /// Frequency \[Hz\].
     pub freq_hz: f64,
     /// Reduced frequency `k = ωb/V`.
     pub k: f64,

@@ -22,7 +22,7 @@ pub enum Direction {
 pub struct Crossing {
     /// Airspeed [m/s], within the refinement tolerance.
     pub speed: f64,
-    /// Frequency `Im λ/2π` at the crossing [Hz].
+    /// Frequency `Im λ/2π` at the crossing \[Hz\].
     pub freq_hz: f64,
     /// Eigenvalue at the refined speed.
     pub lambda: Complex64,

@@ -203,7 +203,7 @@ impl AeroelasticModel {
         (self.n_lag() + 2) * self.n()
     }
 
-    /// Semi-chord [m].
+    /// Semi-chord \[m\].
     pub fn b(&self) -> f64 {
         self.b
     }

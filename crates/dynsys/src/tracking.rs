@@ -92,7 +92,7 @@ pub struct BranchPoint {
     pub lambda: Complex64,
     /// `Re λ/|λ|`.
     pub g: f64,
-    /// `Im λ/2π` [Hz].
+    /// `Im λ/2π` \[Hz\].
     pub freq_hz: f64,
     /// Unit eigenvector (for continuation and crossing refinement).
     pub vector: Vec<Complex64>,

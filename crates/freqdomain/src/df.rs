@@ -224,7 +224,7 @@ pub fn friction_damping(torque: f64, u1: f64, omega: f64, delta: f64) -> Result<
 }
 
 /// Equivalent damping ratio of the friction DF (§4.3, Fig. 34): `ξ_eq = d̂/(4π I f)` with `I`
-/// the inertia of the DOF and `f` the LCO frequency [Hz] (`d̂ = 2 ξ I ω`).
+/// the inertia of the DOF and `f` the LCO frequency \[Hz\] (`d̂ = 2 ξ I ω`).
 pub fn damping_ratio(d_hat: f64, inertia: f64, freq_hz: f64) -> f64 {
     d_hat / (4.0 * PI * inertia * freq_hz)
 }

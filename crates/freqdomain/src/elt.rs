@@ -133,7 +133,7 @@ pub struct EltPoint {
     pub u1_over_delta: f64,
     /// `V_{g=0}` [m/s].
     pub speed: f64,
-    /// `f_{g=0}` [Hz].
+    /// `f_{g=0}` \[Hz\].
     pub freq_hz: f64,
     /// The crossing eigenvalue.
     pub lambda: Complex64,
@@ -177,7 +177,7 @@ pub struct LcoCurvePoint {
     pub speed: f64,
     /// First-harmonic amplitude `U₁` in the unit of `δ` (rad for a hinge rotation).
     pub u1: f64,
-    /// LCO frequency [Hz].
+    /// LCO frequency \[Hz\].
     pub freq_hz: f64,
     /// `p = k̂/k`.
     pub p: f64,
@@ -497,7 +497,7 @@ pub struct SpeedRoot {
     pub p: f64,
     /// `Ū₁ = U₁/δ` (inverse of Eq. 16).
     pub u1_over_delta: f64,
-    /// Frequency [Hz].
+    /// Frequency \[Hz\].
     pub freq_hz: f64,
     /// Direction of the crossing with increasing `p`; [`Direction::Stabilising`] means
     /// `∂g/∂p < 0`: a stable LCO.

@@ -31,9 +31,9 @@ pub const SCAN_POINTS: usize = 256;
 /// The crossing angles of Eq. 18 for `z = (Ū₁, Ū₃)`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CrossingAngles {
-    /// `θ_δ1` [rad].
+    /// `θ_δ1` \[rad\].
     pub theta1: f64,
-    /// `θ_δ2` [rad] (`π/2` when Eq. 18 has one root in `(0, π/2]`).
+    /// `θ_δ2` \[rad\] (`π/2` when Eq. 18 has one root in `(0, π/2]`).
     pub theta2: f64,
     /// Number of roots of Eq. 18 found in `(0, π/2]` (1 or 2).
     pub n_roots: usize,

@@ -165,7 +165,7 @@ pub struct IterativePoint {
     pub u1: f64,
     /// `V_{g=0}` [m/s].
     pub speed: f64,
-    /// `f_{g=0}` [Hz].
+    /// `f_{g=0}` \[Hz\].
     pub freq_hz: f64,
     /// Direction of the crossing with increasing V.
     pub direction: Direction,

@@ -35,7 +35,7 @@ pub struct SectionSettings {
     /// Integration method.
     pub method: Method,
     /// The run stops as divergent once `max_i |x_i|` exceeds this bound.
-    /// Default 1e3: the state mixes angles [rad], rates [rad/s] and lag states, and an LCO of a
+    /// Default 1e3: the state mixes angles \[rad\], rates [rad/s] and lag states, and an LCO of a
     /// 26 Hz mode has rates of 10 rad/s at 1°, so a small bound stops LCOs as "divergent";
     /// flutter growth is exponential and passes any bound within a few periods.
     pub divergence_bound: f64,

@@ -116,7 +116,7 @@ fn hann_windowed(y: &[f64], mean: f64) -> Vec<f64> {
 /// Harmonic content of a steady signal.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Harmonics {
-    /// Fundamental frequency `f₁` [Hz].
+    /// Fundamental frequency `f₁` \[Hz\].
     pub f1_hz: f64,
     /// Mean value (the `U₀` offset, e.g. of an asymmetric-freeplay LCO).
     pub mean: f64,

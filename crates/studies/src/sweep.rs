@@ -58,16 +58,16 @@ fn bad(field: &str, value: f64, allowed: &str) -> SweepError {
 pub enum Parameter {
     /// Airspeed `V` [m/s].
     Airspeed,
-    /// Symmetric freeplay `δ_L = δ_R = value` [rad] of freeplay `index`.
+    /// Symmetric freeplay `δ_L = δ_R = value` \[rad\] of freeplay `index`.
     FreeplaySize {
         /// Freeplay index in the nonlinearities.
         index: usize,
     },
-    /// Asymmetry `p_R = δ_R/(δ_R + δ_L)` at fixed total gap `total` [rad] (§3.2.2, Fig. 10b).
+    /// Asymmetry `p_R = δ_R/(δ_R + δ_L)` at fixed total gap `total` \[rad\] (§3.2.2, Fig. 10b).
     AsymmetryRatio {
         /// Freeplay index.
         index: usize,
-        /// `δ_R + δ_L` [rad].
+        /// `δ_R + δ_L` \[rad\].
         total: f64,
     },
     /// Coulomb friction torque `C` [N m/m] of friction `index` (§3.2.3).
@@ -113,9 +113,9 @@ pub enum Classification {
 /// Settings of every run of a sweep.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunSettings {
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt: f64,
-    /// Maximum time per point [s] (the thesis uses up to 70 s in chapter 5).
+    /// Maximum time per point \[s\] (the thesis uses up to 70 s in chapter 5).
     pub t_max: f64,
     /// Integration method.
     pub method: Method,
@@ -125,7 +125,7 @@ pub struct RunSettings {
     pub lco_tol: f64,
     /// Identical consecutive packages (default 4).
     pub lco_packages: usize,
-    /// Sampling interval of the responses used for spectra [s].
+    /// Sampling interval of the responses used for spectra \[s\].
     pub sample_dt: f64,
     /// Fraction of a non-LCO run treated as steady (extremes, spectrum), from the end.
     pub steady_fraction: f64,
@@ -135,7 +135,7 @@ pub struct RunSettings {
     /// Harmonics reported (`U₁ … U_n`).
     pub n_harmonics: usize,
     /// `max |x|` beyond which a run is divergent.
-    /// Default 1e3: the state mixes angles [rad], rates [rad/s] and lag states, and an LCO of a
+    /// Default 1e3: the state mixes angles \[rad\], rates [rad/s] and lag states, and an LCO of a
     /// 26 Hz mode has rates of 10 rad/s at 1°, so a small bound stops LCOs as "divergent";
     /// flutter growth is exponential and passes any bound within a few periods.
     pub divergence_bound: f64,
@@ -186,15 +186,15 @@ pub struct Point {
     pub class: Classification,
     /// Steady extremes (inversion points) per observed DOF, in time order.
     pub extremes: Vec<Vec<f64>>,
-    /// Fundamental frequency of the first observed DOF [Hz] (0 when decayed).
+    /// Fundamental frequency of the first observed DOF \[Hz\] (0 when decayed).
     pub f1_hz: f64,
     /// Harmonic amplitudes `U₁ … U_n` of the first observed DOF.
     pub harmonics: Vec<f64>,
     /// Mean of the first observed DOF over the steady window.
     pub mean: f64,
-    /// Frequency from the LCO detector's period (events), when an LCO was detected [Hz].
+    /// Frequency from the LCO detector's period (events), when an LCO was detected \[Hz\].
     pub lco_frequency_hz: Option<f64>,
-    /// Time at which the run stopped [s].
+    /// Time at which the run stopped \[s\].
     pub t_stop: f64,
     /// For a [`Classification::QuasiPeriodicOrChaotic`] point, how close its steady motion is
     /// to periodic: [`periodicity`] of the first observed DOF's steady extremes (near 0: an
@@ -250,8 +250,8 @@ impl Case {
     }
 }
 
-/// Integrates `sys` from `x0` at `t = 0` with `method` (shared with [`crate::poincare`]).
-pub(crate) fn integrate<S>(
+/// Integrates `sys` from `x0` at `t = 0` with `method` (the one entry point of sweeps, [`crate::poincare`] and the scenario runner's `simulate`).
+pub fn integrate<S>(
     sys: &S,
     method: Method,
     x0: &[f64],
@@ -424,7 +424,7 @@ pub fn run_point(
 /// amplitude `amplitude` [rad or m], θ the phase of the eigenvector's `dof` entry (the thesis
 /// puts 1 on the mode's conjugate pair in modal coordinates, `x = φ + φ̄ = 2 Re φ`; only the
 /// scale differs). A mode that does not move `dof` (|φ_dof| < 1e-9) is scaled on its largest
-/// displacement instead. Returned with each mode's frequency [Hz].
+/// displacement instead. Returned with each mode's frequency \[Hz\].
 ///
 /// # Errors
 /// `dof` not a state of the model; a failing eigen-decomposition.
@@ -469,7 +469,7 @@ pub fn modal_initial_states(
 }
 
 /// `(min, max)` of `v` (`(+∞, −∞)` when empty).
-pub(crate) fn min_max(v: &[f64]) -> (f64, f64) {
+pub fn min_max(v: &[f64]) -> (f64, f64) {
     v.iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
             (a.min(x), b.max(x))

@@ -1,0 +1,400 @@
+//! `freeplay`: flutter, LCO and bifurcation analyses of a user's own typical section from a
+//! JSON scenario file (docs/scenario-reference.md), without writing Rust.
+//!
+//! A thin command line over [`scenario`]. Exit codes: 0 success; 1 I/O error;
+//! 2 bad input (one message per problem on stderr, each naming its JSON path); 3 the run
+//! completed and its results were written, but at least one analysis failed (see its
+//! `error` in the results).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Mutex;
+
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use aeromodel::Preset;
+use scenario::spec::{Airfoil, Analysis, AnalysisSpec, FlutterSpec, Scenario};
+use scenario::{self, output, Problem, Progress, RunOutput};
+
+#[derive(Parser)]
+#[command(
+    name = "freeplay",
+    version,
+    about = "Flutter and limit cycle oscillations of typical sections with freeplay and friction"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run every analysis of a scenario; write results.json, CSV and SVG files to a directory.
+    Run {
+        /// The scenario file (JSON).
+        scenario: PathBuf,
+        /// Output directory (default freeplay-out/STEM, STEM the scenario file name without its extension); replaced as a whole.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the results JSON on stdout (and nothing else there).
+        #[arg(long)]
+        json: bool,
+        /// No progress bars or messages on stderr (errors still go there).
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Validate a scenario and build its model, without running any analysis.
+    Check {
+        /// The scenario file (JSON).
+        scenario: PathBuf,
+        /// Print the problems as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the built-in airfoils (thesis Table 2) with their parameters.
+    Presets {
+        /// JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print the JSON Schema of scenario files.
+    Schema,
+    /// Flutter speed of a built-in airfoil (the `flutter` analysis with its defaults).
+    Flutter {
+        /// Airfoil preset: A1, A2 or A3.
+        #[arg(long)]
+        airfoil: String,
+        /// First speed [m/s].
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
+        v_min: f64,
+        /// Last speed [m/s].
+        #[arg(long, allow_negative_numbers = true, default_value_t = 80.0)]
+        v_max: f64,
+        /// Speed step [m/s].
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
+        step: f64,
+        /// Also write the output directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the results JSON on stdout.
+        #[arg(long)]
+        json: bool,
+        /// No messages on stderr.
+        #[arg(long)]
+        quiet: bool,
+    },
+}
+
+/// Progress bars on stderr (indicatif hides them when stderr is not a terminal).
+struct Bars {
+    quiet: bool,
+    bar: Mutex<Option<ProgressBar>>,
+}
+
+impl Progress for Bars {
+    fn start(&self, name: &str, total: u64) {
+        let bar = if self.quiet {
+            ProgressBar::hidden()
+        } else {
+            let b = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+            if let Ok(style) = ProgressStyle::with_template(
+                "{prefix:>16} [{bar:30}] {pos}/{len} {elapsed_precise}",
+            ) {
+                b.set_style(style.progress_chars("=> "));
+            }
+            b.set_prefix(name.to_string());
+            b
+        };
+        if let Ok(mut g) = self.bar.lock() {
+            *g = Some(bar);
+        }
+    }
+
+    fn inc(&self, n: u64) {
+        if let Ok(g) = self.bar.lock() {
+            if let Some(b) = g.as_ref() {
+                b.inc(n);
+            }
+        }
+    }
+
+    fn finish(&self) {
+        if let Ok(mut g) = self.bar.lock() {
+            if let Some(b) = g.take() {
+                b.finish_and_clear();
+            }
+        }
+    }
+}
+
+fn report_problems(path: &Path, problems: &[Problem]) -> ExitCode {
+    eprintln!(
+        "error: {} has {} problem(s):",
+        path.display(),
+        problems.len()
+    );
+    for p in problems {
+        eprintln!("  {p}");
+    }
+    ExitCode::from(2)
+}
+
+fn read(path: &Path) -> Result<String, ExitCode> {
+    std::fs::read_to_string(path).map_err(|e| {
+        eprintln!("error: reading {}: {e}", path.display());
+        if e.kind() == std::io::ErrorKind::InvalidData {
+            ExitCode::from(2)
+        } else {
+            ExitCode::from(1)
+        }
+    })
+}
+
+fn summary(out: &RunOutput) {
+    for a in &out.results.analyses {
+        let line = match (&a.error, &a.result) {
+            (Some(e), _) => format!("FAILED: {e}"),
+            (None, Some(r)) => match a.kind.as_str() {
+                "flutter" => match r.get("flutter_speed_m_s").and_then(|v| v.as_f64()) {
+                    Some(v) => format!(
+                        "flutter speed {v:.4} m/s at {:.3} Hz ({} crossings)",
+                        r.get("flutter_frequency_hz")
+                            .and_then(|v| v.as_f64())
+                            .unwrap_or(f64::NAN),
+                        r.get("crossings")
+                            .and_then(|v| v.as_array())
+                            .map_or(0, Vec::len)
+                    ),
+                    None => "no flutter crossing in the speed range".into(),
+                },
+                "simulate" => format!(
+                    "{}, f1 = {:.4} Hz",
+                    r.get("classification")
+                        .and_then(|v| v.as_str())
+                        .unwrap_or("?"),
+                    r.get("f1_hz").and_then(|v| v.as_f64()).unwrap_or(f64::NAN)
+                ),
+                "poincare" => format!(
+                    "{} section points, {} distinct",
+                    r.get("n_points").and_then(|v| v.as_u64()).unwrap_or(0),
+                    r.get("n_distinct_points")
+                        .and_then(|v| v.as_u64())
+                        .unwrap_or(0)
+                ),
+                "bifurcation" => format!(
+                    "{} branch(es)",
+                    r.get("branches")
+                        .and_then(|v| v.as_array())
+                        .map_or(0, Vec::len)
+                ),
+                _ => format!(
+                    "{} LCO branch(es)",
+                    r.get("n_branches").and_then(|v| v.as_u64()).unwrap_or(0)
+                ),
+            },
+            (None, None) => String::new(),
+        };
+        eprintln!("{:>20} ({}): {line}", a.name, a.kind);
+        for w in &a.warnings {
+            eprintln!("{:>20}   note: {w}", "");
+        }
+    }
+}
+
+/// Runs a loaded scenario and writes/prints its results.
+fn execute(
+    s: &Scenario,
+    out_dir: Option<&Path>,
+    json: bool,
+    quiet: bool,
+    label: &Path,
+) -> ExitCode {
+    let built = match scenario::build::build(s) {
+        Ok(b) => b,
+        Err(p) => return report_problems(label, &[p]),
+    };
+    let bars = Bars {
+        quiet,
+        bar: Mutex::new(None),
+    };
+    let out = scenario::run::run(s, &built, &bars);
+    if let Some(dir) = out_dir {
+        if let Err(e) = output::write(dir, &out) {
+            eprintln!("error: writing {}: {e}", dir.display());
+            return ExitCode::from(1);
+        }
+    }
+    if json {
+        print!("{}", output::results_json(&out));
+    }
+    if !quiet {
+        summary(&out);
+        if let Some(dir) = out_dir {
+            eprintln!("wrote {} files to {}", out.files.len() + 1, dir.display());
+        }
+    }
+    if out.results.any_failed() {
+        ExitCode::from(3)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn presets(json: bool) -> ExitCode {
+    let list: Vec<serde_json::Value> = Preset::ALL
+        .iter()
+        .map(|p| {
+            let params = p.params();
+            serde_json::json!({
+                "name": p.name(),
+                "n_dof": params.n_dof(),
+                "uncoupled_frequencies_hz": p.uncoupled_frequencies_hz(),
+                "parameters": params,
+            })
+        })
+        .collect();
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&list).unwrap_or_default()
+        );
+        return ExitCode::SUCCESS;
+    }
+    println!("Built-in airfoils (thesis Table 2; stiffnesses k = I(2 pi f)^2 from the frequencies, SPEC-NOTES):\n");
+    for p in Preset::ALL {
+        let q = p.params();
+        println!(
+            "{} ({}-DOF), uncoupled frequencies {:?} Hz",
+            p.name(),
+            q.n_dof(),
+            p.uncoupled_frequencies_hz()
+        );
+        println!(
+            "  span {} m, b {} m, a {}, c {}, m {} kg/m",
+            q.span, q.b, q.a, q.c, q.m
+        );
+        println!(
+            "  i_alpha {} kg m^2/m, i_beta {} kg m^2/m, s_alpha {} kg m/m, s_beta {} kg m/m",
+            q.i_alpha, q.i_beta, q.s_alpha, q.s_beta
+        );
+        println!(
+            "  k_h {:.6} N/m/m, k_alpha {:.6} N m/rad/m, k_beta {:.6} N m/rad/m",
+            q.k_h, q.k_alpha, q.k_beta
+        );
+        if let Some(t) = q.tab {
+            println!(
+                "  tab: d {}, i_gamma {} kg m^2/m, s_gamma {} kg m/m, k_gamma {:.6} N m/rad/m",
+                t.d, t.i_gamma, t.s_gamma, t.k_gamma
+            );
+        }
+        println!();
+    }
+    ExitCode::SUCCESS
+}
+
+fn main() -> ExitCode {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run {
+            scenario: path,
+            out,
+            json,
+            quiet,
+        } => {
+            let text = match read(&path) {
+                Ok(t) => t,
+                Err(c) => return c,
+            };
+            let s = match scenario::load(&text) {
+                Ok(s) => s,
+                Err(p) => return report_problems(&path, &p),
+            };
+            let stem = path
+                .file_stem()
+                .map_or("scenario".into(), |s| s.to_string_lossy().into_owned());
+            let dir = out.unwrap_or_else(|| PathBuf::from("freeplay-out").join(stem));
+            execute(&s, Some(&dir), json, quiet, &path)
+        }
+        Command::Check {
+            scenario: path,
+            json,
+        } => {
+            let text = match read(&path) {
+                Ok(t) => t,
+                Err(c) => return c,
+            };
+            match scenario::check(&text) {
+                Ok((s, b)) => {
+                    if json {
+                        println!(
+                            "{}",
+                            serde_json::json!({"ok": true, "problems": [], "n_dof": b.params.n_dof(), "analyses": s.analyses.len()})
+                        );
+                    } else {
+                        println!(
+                            "{}: ok ({}-DOF airfoil, {} nonlinearities, {} analyses)",
+                            path.display(),
+                            b.params.n_dof(),
+                            s.nonlinearities.len(),
+                            s.analyses.len()
+                        );
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(p) => {
+                    if json {
+                        println!("{}", serde_json::json!({"ok": false, "problems": p}));
+                    }
+                    report_problems(&path, &p)
+                }
+            }
+        }
+        Command::Presets { json } => presets(json),
+        Command::Schema => {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&scenario::schema::schema()).unwrap_or_default()
+            );
+            ExitCode::SUCCESS
+        }
+        Command::Flutter {
+            airfoil,
+            v_min,
+            v_max,
+            step,
+            out,
+            json,
+            quiet,
+        } => {
+            let s = Scenario {
+                version: scenario::spec::VERSION,
+                name: Some(format!("{airfoil} flutter")),
+                description: None,
+                airfoil: Airfoil::Preset(airfoil.clone()),
+                structural_damping: None,
+                aerodynamics: Default::default(),
+                nonlinearities: Vec::new(),
+                friction_model: Default::default(),
+                analyses: vec![Analysis {
+                    name: "flutter".into(),
+                    spec: AnalysisSpec::Flutter(FlutterSpec {
+                        v_min_m_s: v_min,
+                        v_max_m_s: v_max,
+                        speed_step_m_s: step,
+                        n_points: None,
+                        speed_tol_m_s: 1e-6,
+                        zero_stiffness_dofs: Vec::new(),
+                    }),
+                }],
+            };
+            let label = PathBuf::from(format!("--airfoil {airfoil}"));
+            let problems = scenario::validate::validate(&s);
+            if !problems.is_empty() {
+                return report_problems(&label, &problems);
+            }
+            execute(&s, out.as_deref(), json, quiet, &label)
+        }
+    }
+}

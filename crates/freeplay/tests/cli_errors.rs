@@ -1,0 +1,491 @@
+//! Bad scenario files: each class of problem exits with code 2 and one message per problem
+//! naming its JSON path, the value and what is allowed — from the program (`check` and
+//! `run`) and from the library's `scenario::check`.
+
+mod common;
+
+use common::{freeplay, scenario_file, tmp};
+
+/// A valid base scenario with every analysis kind and both nonlinearities, as a JSON value
+/// to break field by field.
+fn base() -> serde_json::Value {
+    serde_json::json!({
+        "version": 1,
+        "airfoil": {"preset": "A1"},
+        "nonlinearities": [
+            {"kind": "freeplay", "dof": 2, "delta_left_deg": 0.5, "delta_right_deg": 0.5},
+            {"kind": "friction", "dof": 2, "torque_nm_per_m": 0.001}
+        ],
+        "analyses": [
+            {"kind": "flutter", "v_min_m_s": 0.1, "v_max_m_s": 60.0},
+            {"kind": "simulate", "speed_m_s": 30.0, "t_end_s": 5.0,
+             "initial_conditions": [{"dof": 2, "displacement_deg": 1.0}],
+             "integration": {"dt_s": 0.001}},
+            {"kind": "describing-function", "v_max_m_s": 40.0}
+        ]
+    })
+}
+
+/// The problem lines `freeplay` printed on stderr (each indented under the header).
+fn problem_lines(stderr: &str) -> Vec<String> {
+    stderr
+        .lines()
+        .filter(|l| l.starts_with("  "))
+        .map(|l| l.trim().to_string())
+        .collect()
+}
+
+/// Asserts that `text` is rejected with exactly the problems at `paths` (in order) by the
+/// library, `freeplay check` and `freeplay run`, each with exit code 2; returns the messages.
+fn rejected(name: &str, text: &str, paths: &[&str]) -> Vec<String> {
+    let lib = match scenario::check(text) {
+        Ok(_) => panic!("{name}: accepted by the library"),
+        Err(p) => p,
+    };
+    let lib_paths: Vec<&str> = lib.iter().map(|p| p.path.as_str()).collect();
+    assert_eq!(lib_paths, paths, "{name}: {lib:?}");
+    let dir = tmp(&format!("err-{name}"));
+    let f = scenario_file(&dir, "s.json", text);
+    for cmd in ["check", "run"] {
+        let out = dir.join("out");
+        let o = freeplay(
+            &[cmd, f.to_str().unwrap(), "--out", out.to_str().unwrap()]
+                [..if cmd == "check" { 2 } else { 4 }],
+        );
+        assert_eq!(o.code, 2, "{name} {cmd}: {}", o.stderr);
+        assert!(o.stdout.is_empty(), "{name} {cmd}: stdout {}", o.stdout);
+        let lines = problem_lines(&o.stderr);
+        assert_eq!(lines.len(), paths.len(), "{name} {cmd}: {}", o.stderr);
+        for (l, p) in lines.iter().zip(paths) {
+            assert!(
+                l.starts_with(&format!("{p}: ")),
+                "{name} {cmd}: {l} does not name {p}"
+            );
+        }
+        assert!(!out.exists(), "{name}: bad input wrote an output directory");
+    }
+    lib.iter().map(|p| p.to_string()).collect()
+}
+
+fn with(edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    let mut v = base();
+    edit(&mut v);
+    v.to_string()
+}
+
+#[test]
+fn the_base_scenario_is_valid() {
+    scenario::check(&base().to_string()).unwrap();
+}
+
+#[test]
+fn unknown_fields_are_named_at_every_level() {
+    rejected(
+        "unknown-top",
+        &with(|v| v["airfoyl"] = 1.into()),
+        &["airfoyl"],
+    );
+    let m = rejected(
+        "unknown-analysis",
+        &with(|v| v["analyses"][0]["v_maxx_m_s"] = 3.into()),
+        &["analyses[0].v_maxx_m_s"],
+    );
+    assert!(
+        m[0].contains("expected one of") && m[0].contains("v_max_m_s"),
+        "{m:?}"
+    );
+    rejected(
+        "unknown-nested",
+        &with(|v| v["analyses"][1]["integration"]["step"] = 3.into()),
+        &["analyses[1].integration.step"],
+    );
+    rejected(
+        "unknown-kind",
+        &with(|v| v["analyses"][2]["kind"] = "df".into()),
+        &["analyses[2].kind"],
+    );
+}
+
+#[test]
+fn wrong_types_are_named() {
+    let m = rejected(
+        "type-number",
+        &with(|v| v["nonlinearities"][0]["delta_left_deg"] = "big".into()),
+        &["nonlinearities[0].delta_left_deg"],
+    );
+    assert!(m[0].contains("invalid type"), "{m:?}");
+    rejected(
+        "type-dof",
+        &with(|v| v["nonlinearities"][1]["dof"] = 1.5.into()),
+        &["nonlinearities[1].dof"],
+    );
+    rejected(
+        "type-list",
+        &with(|v| v["analyses"][1]["initial_conditions"] = "beta".into()),
+        &["analyses[1].initial_conditions"],
+    );
+    rejected(
+        "type-enum",
+        &with(|v| v["analyses"][1]["integration"]["method"] = "rk9".into()),
+        &["analyses[1].integration.method"],
+    );
+    // Problems in different sections are all reported.
+    rejected(
+        "type-two",
+        &with(|v| {
+            v["nonlinearities"][0]["dof"] = "beta".into();
+            v["analyses"][0]["n_points"] = (-3).into();
+        }),
+        &["nonlinearities[0].dof", "analyses[0].n_points"],
+    );
+}
+
+#[test]
+fn missing_required_fields_are_named() {
+    rejected(
+        "missing-top",
+        &with(|v| {
+            v.as_object_mut().unwrap().remove("airfoil");
+        }),
+        &["airfoil"],
+    );
+    rejected(
+        "missing-version",
+        &with(|v| {
+            v.as_object_mut().unwrap().remove("version");
+        }),
+        &["version"],
+    );
+    rejected(
+        "missing-speed",
+        &with(|v| {
+            v["analyses"][1]
+                .as_object_mut()
+                .unwrap()
+                .remove("speed_m_s");
+        }),
+        &["analyses[1].speed_m_s"],
+    );
+    rejected(
+        "missing-table1",
+        &with(
+            |v| v["airfoil"] = serde_json::json!({"table1": {"span": 0.5, "b": 0.15, "a": -0.4, "c": 0.6, "m": 7.5, "i_alpha": 0.05, "i_beta": 0.0004, "s_alpha": 0.28, "s_beta": 0.011, "k_h": 2669.0, "k_alpha": 188.0}}),
+        ),
+        &["airfoil.table1.k_beta"],
+    );
+    rejected(
+        "missing-gap",
+        &with(|v| {
+            v["nonlinearities"][0]
+                .as_object_mut()
+                .unwrap()
+                .remove("delta_right_deg");
+        }),
+        &["nonlinearities[0].delta_right_deg"],
+    );
+}
+
+#[test]
+fn wrong_version_is_rejected() {
+    let m = rejected("version", &with(|v| v["version"] = 2.into()), &["version"]);
+    assert!(m[0].contains("allowed 1"), "{m:?}");
+}
+
+#[test]
+fn out_of_range_values_from_the_lower_crates_are_mapped_to_json_paths() {
+    // aeromodel::SectionParams::validate: the mass matrix of Eq. 25 is not positive definite.
+    let m = rejected(
+        "mass-matrix",
+        &with(
+            |v| v["airfoil"] = serde_json::json!({"table1": {"span": 0.5, "b": 0.15, "a": -0.4, "c": 0.6, "m": 7.5, "i_alpha": 0.04, "i_beta": 0.0003, "s_alpha": 5.0, "s_beta": 0.01, "k_h": 2000.0, "k_alpha": 180.0, "k_beta": 3.0}}),
+        ),
+        &["airfoil.table1"],
+    );
+    assert!(m[0].contains("positive definite"), "{m:?}");
+    // aeromodel::PartMasses::inertia → SectionParams with the tab hinge ahead of the CS hinge.
+    rejected(
+        "parts-frequencies",
+        &with(
+            |v| v["airfoil"] = serde_json::json!({"parts": {"span": 0.5, "b": 0.15, "a": -0.4, "c": 0.6, "masses": {"m_w": 7.0, "g_w": 0.25, "i_w": 0.02, "m_cs": 0.5, "g_cs": 0.12, "i_cs": 0.0002}, "frequencies_hz": [3.0, 10.0]}}),
+        ),
+        &["airfoil.parts.frequencies_hz"],
+    );
+    rejected(
+        "rho",
+        &with(|v| v["aerodynamics"] = serde_json::json!({"rho_kg_m3": 0.0})),
+        &["aerodynamics.rho_kg_m3"],
+    );
+    rejected(
+        "lags",
+        &with(|v| v["aerodynamics"] = serde_json::json!({"lags": [0.2, 0.2]})),
+        &["aerodynamics.lags[1]"],
+    );
+    rejected(
+        "semichord",
+        &with(|v| v["airfoil"] = serde_json::json!({"preset": "A7"})),
+        &["airfoil.preset"],
+    );
+}
+
+#[test]
+fn negative_freeplay_is_rejected() {
+    let m = rejected(
+        "freeplay",
+        &with(|v| v["nonlinearities"][0]["delta_left_deg"] = (-0.5).into()),
+        &["nonlinearities[0].delta_left_deg"],
+    );
+    assert!(m[0].contains("-0.5") && m[0].contains("allowed"), "{m:?}");
+}
+
+#[test]
+fn negative_friction_is_rejected() {
+    let m = rejected(
+        "friction",
+        &with(|v| v["nonlinearities"][1]["torque_nm_per_m"] = (-1e-3).into()),
+        &["nonlinearities[1].torque_nm_per_m"],
+    );
+    assert!(m[0].contains("-0.001") && m[0].contains(">= 0"), "{m:?}");
+}
+
+#[test]
+fn non_positive_time_step_is_rejected() {
+    rejected(
+        "dt-zero",
+        &with(|v| v["analyses"][1]["integration"]["dt_s"] = 0.0.into()),
+        &["analyses[1].integration.dt_s"],
+    );
+    rejected(
+        "dt-negative",
+        &with(|v| v["analyses"][1]["integration"]["dt_s"] = (-1e-3).into()),
+        &["analyses[1].integration.dt_s"],
+    );
+}
+
+#[test]
+fn non_positive_end_time_is_rejected() {
+    rejected(
+        "t-end",
+        &with(|v| v["analyses"][1]["t_end_s"] = 0.0.into()),
+        &["analyses[1].t_end_s"],
+    );
+    rejected(
+        "t-end-neg",
+        &with(|v| v["analyses"][1]["t_end_s"] = (-5.0).into()),
+        &["analyses[1].t_end_s"],
+    );
+}
+
+#[test]
+fn empty_or_negative_speed_ranges_are_rejected() {
+    let m = rejected(
+        "range-empty",
+        &with(|v| {
+            v["analyses"][0]["v_min_m_s"] = 50.0.into();
+            v["analyses"][0]["v_max_m_s"] = 20.0.into();
+        }),
+        &["analyses[0].v_max_m_s"],
+    );
+    assert!(m[0].contains("empty"), "{m:?}");
+    rejected(
+        "range-negative",
+        &with(|v| v["analyses"][0]["v_min_m_s"] = (-1.0).into()),
+        &["analyses[0].v_min_m_s"],
+    );
+    rejected(
+        "speed-negative",
+        &with(|v| v["analyses"][1]["speed_m_s"] = (-3.0).into()),
+        &["analyses[1].speed_m_s"],
+    );
+    rejected(
+        "df-range",
+        &with(|v| v["analyses"][2]["v_max_m_s"] = 0.2.into()),
+        &["analyses[2].v_max_m_s"],
+    );
+}
+
+#[test]
+fn initial_conditions_and_nonlinearities_on_missing_dofs_are_rejected() {
+    let m = rejected(
+        "ic-dof",
+        &with(|v| v["analyses"][1]["initial_conditions"][0]["dof"] = 3.into()),
+        &["analyses[1].initial_conditions[0].dof"],
+    );
+    assert!(m[0].contains("3-DOF"), "{m:?}");
+    rejected(
+        "nl-dof",
+        &with(|v| v["nonlinearities"][1]["dof"] = 3.into()),
+        &["nonlinearities[1].dof"],
+    );
+    // A 4-DOF airfoil has the tab DOF.
+    let ok = with(|v| {
+        v["airfoil"]["preset"] = "A3".into();
+        v["nonlinearities"][1]["dof"] = 3.into();
+    });
+    scenario::check(&ok).unwrap();
+}
+
+#[test]
+fn non_finite_and_unrepresentable_numbers_are_rejected() {
+    let b = base().to_string();
+    for (name, lit) in [
+        ("nan", "NaN"),
+        ("inf", "Infinity"),
+        ("minus-inf", "-Infinity"),
+        ("huge", "1e999"),
+    ] {
+        let text = b.replace("\"v_max_m_s\":60.0", &format!("\"v_max_m_s\":{lit}"));
+        assert_ne!(text, b);
+        let m = rejected(name, &text, &["analyses[0].v_max_m_s"]);
+        assert!(m[0].contains("NaN or Infinity"), "{m:?}");
+    }
+}
+
+#[test]
+fn truncated_and_empty_files_are_rejected() {
+    let b = base().to_string();
+    let text = &b[..b.len() / 2];
+    let p = scenario::check(text).unwrap_err();
+    assert_eq!(p.len(), 1);
+    assert!(p[0].message.contains("line 1"), "{p:?}");
+    let dir = tmp("err-trunc");
+    let f = scenario_file(&dir, "s.json", text);
+    let o = freeplay(&["check", f.to_str().unwrap()]);
+    assert_eq!(o.code, 2);
+    assert_eq!(problem_lines(&o.stderr).len(), 1);
+    rejected("empty", "", &["$"]);
+}
+
+#[test]
+fn every_problem_gets_its_own_message() {
+    let m = rejected(
+        "many",
+        &with(|v| {
+            v["version"] = 3.into();
+            v["nonlinearities"][0]["delta_left_deg"] = (-1.0).into();
+            v["nonlinearities"][1]["torque_nm_per_m"] = (-1.0).into();
+            v["analyses"][0]["v_min_m_s"] = (-1.0).into();
+            v["analyses"][1]["t_end_s"] = 0.0.into();
+            v["analyses"][1]["integration"]["dt_s"] = 0.0.into();
+            v["analyses"][1]["initial_conditions"][0]["dof"] = 9.into();
+        }),
+        &[
+            "version",
+            "nonlinearities[0].delta_left_deg",
+            "nonlinearities[1].torque_nm_per_m",
+            "analyses[0].v_min_m_s",
+            "analyses[1].t_end_s",
+            "analyses[1].integration.dt_s",
+            "analyses[1].initial_conditions[0].dof",
+        ],
+    );
+    assert_eq!(m.len(), 7);
+}
+
+#[test]
+fn check_json_lists_the_problems_on_stdout() {
+    let dir = tmp("err-check-json");
+    let f = scenario_file(
+        &dir,
+        "s.json",
+        &with(|v| v["analyses"][1]["t_end_s"] = 0.0.into()),
+    );
+    let o = freeplay(&["check", f.to_str().unwrap(), "--json"]);
+    assert_eq!(o.code, 2);
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+    assert_eq!(v["ok"], false);
+    assert_eq!(v["problems"][0]["path"], "analyses[1].t_end_s");
+    let g = scenario_file(&dir, "g.json", &base().to_string());
+    let o = freeplay(&["check", g.to_str().unwrap(), "--json"]);
+    assert_eq!(o.code, 0);
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+    assert_eq!(v["ok"], true);
+}
+
+#[test]
+fn a_top_level_array_is_not_a_scenario() {
+    rejected("array", "[1, 2]", &["$"]);
+}
+
+#[test]
+fn a_value_in_the_wrong_unit_is_one_problem() {
+    let m = rejected(
+        "unit",
+        &with(|v| {
+            v["analyses"][1]["initial_conditions"][0] =
+                serde_json::json!({"dof": 2, "displacement_m": 0.01})
+        }),
+        &["analyses[1].initial_conditions[0].displacement_m"],
+    );
+    assert!(m[0].contains("deg"), "{m:?}");
+    rejected(
+        "unit-freeplay",
+        &with(|v| {
+            v["nonlinearities"][0] =
+                serde_json::json!({"kind": "freeplay", "dof": 0, "delta_deg": 0.5})
+        }),
+        &["nonlinearities[0].delta_deg"],
+    );
+}
+
+#[test]
+fn the_quick_flutter_command_validates_like_a_scenario() {
+    let o = freeplay(&["flutter", "--airfoil", "A1", "--v-min", "-1"]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert_eq!(
+        problem_lines(&o.stderr),
+        ["analyses[0].v_min_m_s: value -1 is out of range: allowed 0 <= v_min <= 1000 m/s"]
+    );
+    let o = freeplay(&["flutter", "--airfoil", "A9"]);
+    assert_eq!(o.code, 2);
+    assert!(
+        problem_lines(&o.stderr)[0].starts_with("airfoil.preset: "),
+        "{}",
+        o.stderr
+    );
+}
+
+#[test]
+fn duplicate_fields_are_rejected_not_silently_overwritten() {
+    let b = base().to_string();
+    let text = b.replacen(
+        "\"speed_m_s\":30.0",
+        "\"speed_m_s\":30.0,\"speed_m_s\":10.0",
+        1,
+    );
+    assert_ne!(text, b);
+    let m = rejected("duplicate", &text, &["analyses[1].speed_m_s"]);
+    assert!(m[0].contains("duplicate field"), "{m:?}");
+    let text = b.replacen("\"version\":1", "\"version\":1,\"version\":1", 1);
+    rejected("duplicate-top", &text, &["version"]);
+}
+
+#[test]
+fn a_parse_error_in_one_analysis_does_not_hide_the_problems_elsewhere() {
+    rejected(
+        "partial",
+        &with(|v| {
+            v["analyses"][0]["v_max_m_s"] = "fast".into();
+            v["nonlinearities"][1]["torque_nm_per_m"] = (-1.0).into();
+            v["analyses"][2]["v_max_m_s"] = (-40.0).into();
+        }),
+        &[
+            "analyses[0].v_max_m_s",
+            "nonlinearities[1].torque_nm_per_m",
+            "analyses[2].v_max_m_s",
+        ],
+    );
+    // With every analysis broken, only their own problems are reported.
+    rejected(
+        "partial-none",
+        &with(|v| {
+            for i in 0..3 {
+                v["analyses"][i]["speed_m_s"] = serde_json::json!([]);
+            }
+        }),
+        &[
+            "analyses[0].speed_m_s",
+            "analyses[1].speed_m_s",
+            "analyses[2].speed_m_s",
+        ],
+    );
+}

@@ -1,0 +1,569 @@
+//! Every example scenario of `examples/` run by the built `freeplay` program, the A1 flutter
+//! speed against the library's own reproduction path (thesis Fig. 20, 47.09 m/s), the schema
+//! against the examples, and the all-or-nothing output directory.
+
+mod common;
+
+use std::path::Path;
+
+use aeromodel::{AeroConfig, Preset, TypicalSection};
+use dynsys::{AeroelasticModel, SweepSettings};
+use serde_json::Value;
+
+use common::{examples, examples_dir, freeplay, scenario_file, tmp};
+
+/// Runs one example with `--json --quiet` into a fresh directory and checks what any run must
+/// satisfy: exit 0, stdout is exactly the results JSON also written to the directory, every
+/// analysis ok, every listed file present and free of NaN/inf.
+fn run_example(name: &str) -> Value {
+    let path = examples_dir().join(format!("{name}.json"));
+    let dir = tmp(&format!("ex-{name}"));
+    let out_dir = dir.join("out");
+    let o = freeplay(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--json",
+        "--quiet",
+    ]);
+    assert_eq!(o.code, 0, "{name}: stderr {}", o.stderr);
+    assert!(o.stderr.is_empty(), "--quiet printed: {}", o.stderr);
+    let r: Value = serde_json::from_str(&o.stdout).expect("stdout is one JSON document");
+    let on_disk = std::fs::read_to_string(out_dir.join("results.json")).unwrap();
+    assert_eq!(on_disk, o.stdout);
+    let analyses = r["analyses"].as_array().unwrap();
+    assert!(!analyses.is_empty());
+    for a in analyses {
+        assert_eq!(a["status"], "ok", "{name}: {a}");
+        let files = a["files"].as_array().unwrap();
+        assert!(
+            files.iter().any(|f| f.as_str().unwrap().ends_with(".csv")),
+            "{name}: no CSV"
+        );
+        assert!(
+            files.iter().any(|f| f.as_str().unwrap().ends_with(".svg")),
+            "{name}: no SVG"
+        );
+        for f in files {
+            let text = std::fs::read_to_string(out_dir.join(f.as_str().unwrap())).unwrap();
+            for bad in ["NaN", "inf"] {
+                assert!(!text.contains(bad), "{name}: {f} contains {bad}");
+            }
+        }
+    }
+    assert!(!on_disk.contains("NaN") && !on_disk.contains("inf"));
+    r
+}
+
+fn result(r: &Value, i: usize) -> &Value {
+    &r["analyses"][i]["result"]
+}
+
+/// The flutter speed of A1 exactly as the reproduction computes it (reproduce::linear:
+/// 0.1 m/s steps over 0.1–80 m/s, crossings refined to 1e-6 m/s).
+fn a1_flutter_speed_library() -> f64 {
+    let model = AeroelasticModel::from_section(
+        &TypicalSection::new(Preset::A1.params()).unwrap(),
+        &AeroConfig::default(),
+    )
+    .unwrap();
+    let n = ((80.0f64 - 0.1) / 0.1).round() as usize + 1;
+    model
+        .flutter_analysis(&SweepSettings::new(0.1, 80.0, n), 1e-6)
+        .unwrap()
+        .flutter()
+        .unwrap()
+        .speed
+}
+
+#[test]
+fn a1_flutter_reproduces_the_library_bit_for_bit_and_the_thesis() {
+    let r = run_example("a1-flutter");
+    let cli = result(&r, 0)["flutter_speed_m_s"].as_f64().unwrap();
+    let lib = a1_flutter_speed_library();
+    assert_eq!(cli.to_bits(), lib.to_bits(), "CLI {cli} vs library {lib}");
+    // Fig. 20: V_F = 47.09 m/s.
+    assert!((cli - 47.09).abs() / 47.09 < 1e-3, "{cli}");
+    let crossings = result(&r, 0)["crossings"].as_array().unwrap();
+    assert!(crossings.iter().any(|c| c["direction"] == "destabilising"));
+    // The quick command is the same analysis.
+    let o = freeplay(&["flutter", "--airfoil", "A1", "--json", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let q: Value = serde_json::from_str(&o.stdout).unwrap();
+    assert_eq!(
+        result(&q, 0)["flutter_speed_m_s"]
+            .as_f64()
+            .unwrap()
+            .to_bits(),
+        lib.to_bits()
+    );
+}
+
+#[test]
+fn a1_simulate_finds_the_symmetric_lco() {
+    let r = run_example("a1-simulate");
+    let s = result(&r, 0);
+    assert_eq!(s["classification"], "lco");
+    assert_eq!(s["lco_detected"], true);
+    let beta = &s["dofs"][0];
+    assert_eq!(beta["dof"], 2);
+    let (mx, mn) = (
+        beta["max_deg"].as_f64().unwrap(),
+        beta["min_deg"].as_f64().unwrap(),
+    );
+    // Symmetric freeplay gives a symmetric LCO, larger than the gap.
+    assert!((mx + mn).abs() < 1e-6 * mx, "{mx} {mn}");
+    assert!(mx > 0.5);
+    let f1 = s["f1_hz"].as_f64().unwrap();
+    let f_lco = s["lco_frequency_hz"].as_f64().unwrap();
+    assert!((f1 - f_lco).abs() < 1e-4 * f_lco);
+    let h = s["harmonics_deg"].as_array().unwrap();
+    assert_eq!(h.len(), 6);
+    assert!(h[0].as_f64().unwrap() > 10.0 * h[2].as_f64().unwrap());
+}
+
+#[test]
+fn a1_bifurcation_has_both_branches_with_the_requested_points() {
+    let r = run_example("a1-bifurcation");
+    let b = result(&r, 0)["branches"].as_array().unwrap();
+    assert_eq!(b.len(), 3);
+    // §5.3.2: one run per oscillatory mode of A(V) (three for the 3-DOF A1) at each speed.
+    assert_eq!(b[2]["branch"], "modal");
+    let modal = b[2]["points"].as_array().unwrap();
+    assert_eq!(modal.len(), 7 * 3, "{modal:?}");
+    for p in modal {
+        assert!(p["mode"].as_u64().unwrap() < 3);
+        assert!(p["mode_frequency_hz"].as_f64().unwrap() > 0.0);
+    }
+    let up: Vec<f64> = b[0]["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["value"].as_f64().unwrap())
+        .collect();
+    let down: Vec<f64> = b[1]["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["value"].as_f64().unwrap())
+        .collect();
+    assert_eq!(up, vec![15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0]);
+    assert_eq!(down.iter().rev().copied().collect::<Vec<_>>(), up);
+    for p in b[0]["points"].as_array().unwrap() {
+        assert!(!p["dofs"][0]["extremes_deg"].as_array().unwrap().is_empty());
+    }
+}
+
+#[test]
+fn a3_poincare_section_is_filled_quasi_periodically() {
+    let r = run_example("a3-poincare");
+    let s = result(&r, 0);
+    // §5.3 (sweep.rs' known answer): between V_F1 and V_F2 of the inner-tab system the
+    // motion is quasi-periodic, so the section points do not repeat.
+    assert_eq!(s["end"], "end-time");
+    assert!(s["n_points"].as_u64().unwrap() > 20);
+    assert!(s["n_distinct_points"].as_u64().unwrap() > 20);
+}
+
+fn branch_points(r: &Value) -> Vec<Value> {
+    result(r, 0)["branches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|b| b["points"].as_array().unwrap().clone())
+        .collect()
+}
+
+#[test]
+fn a1_describing_function_has_stable_observable_branch_points() {
+    let r = run_example("a1-describing-function");
+    let pts = branch_points(&r);
+    assert!(!pts.is_empty());
+    assert!(pts.iter().any(|p| p["observable"] == true));
+    for p in &pts {
+        // The inverse of Eq. 16: U1 = delta·Ū1(p), so U1 >= delta.
+        let u1 = 0.5 * freqdomain::amplitude_ratio(p["p"].as_f64().unwrap()).unwrap();
+        let a = p["amplitude_deg"].as_f64().unwrap();
+        assert!((a - u1).abs() < 1e-12 * u1, "{a} vs {u1}");
+        assert!(a >= 0.5 - 1e-12);
+        assert!(p["speed_m_s"].as_f64().unwrap() <= 50.0);
+    }
+}
+
+#[test]
+fn a1_hb3_amplitudes_continue_the_classic_df() {
+    let r = run_example("a1-hb3");
+    let pts = branch_points(&r);
+    assert!(!pts.is_empty());
+    // HB3 on the example's p grid (p_count 40), computed here through the library.
+    let grid = freqdomain::elt::uniform_p(40);
+    let hb =
+        freqdomain::hb3::universal_curves(&grid, &freqdomain::NewtonSettings::default()).unwrap();
+    let delta = 0.5;
+    let mut differs = false;
+    for p in &pts {
+        let i = grid
+            .iter()
+            .position(|&q| q == p["p"].as_f64().unwrap())
+            .expect("p from the grid");
+        let (hb1, df) = (
+            p["amplitude_deg"]
+                .as_f64()
+                .expect("HB3 converged on A1's branch"),
+            p["df_amplitude_deg"].as_f64().unwrap(),
+        );
+        assert!(
+            (hb1 - delta * hb[i].u1).abs() < 1e-12 * hb1,
+            "{hb1} vs {}",
+            delta * hb[i].u1
+        );
+        assert!((p["u3_deg"].as_f64().unwrap() - delta * hb[i].u3).abs() < 1e-12);
+        // The followed HB3 branch stays close to the one-harmonic DF (freqdomain::hb3).
+        assert!((hb1 - df).abs() < 0.25 * df, "{hb1} vs {df}");
+        differs |= (hb1 - df).abs() > 1e-6 * df;
+    }
+    assert!(differs, "HB3 amplitudes identical to the DF's");
+}
+
+#[test]
+fn a1_iterative_elt_reports_converged_points_with_friction() {
+    let r = run_example("a1-iterative-elt");
+    assert_eq!(result(&r, 0)["torque_nm_per_m"].as_f64(), Some(0.0025));
+    let pts = branch_points(&r);
+    assert!(pts.len() > 10);
+    assert!(pts.iter().all(|p| p["converged"] == true));
+    assert!(pts
+        .iter()
+        .any(|p| p["d_hat_nm_s_per_rad_per_m"].as_f64().unwrap() > 0.0));
+}
+
+#[test]
+fn custom_table1_and_parts_airfoils_run() {
+    let r = run_example("custom-table1");
+    assert_eq!(r["analyses"].as_array().unwrap().len(), 2);
+    assert!(result(&r, 0)["flutter_speed_m_s"].as_f64().is_some());
+    assert_eq!(r["section"]["damping"]["d_beta"].as_f64(), Some(0.0001));
+    let r = run_example("custom-parts");
+    // Eq. 26: m = m_w + m_cs; §2.4: k_alpha = I_alpha (2 pi 10 Hz)^2.
+    let s = &r["section"];
+    assert!((s["m"].as_f64().unwrap() - 7.5).abs() < 1e-12);
+    // Eq. 26: I_alpha = b²(m_w g_w² + m_cs (g_cs + c − a)²) + I_w + I_cs with the example's
+    // parts (b 0.15, a −0.4, c 0.6; wing 7.0, 0.25, 0.02; CS 0.5, 0.12, 0.0002).
+    let i_alpha = 0.15f64.powi(2) * (7.0 * 0.25f64.powi(2) + 0.5 * (0.12f64 + 0.6 + 0.4).powi(2))
+        + 0.02
+        + 0.0002;
+    assert!(
+        (s["i_alpha"].as_f64().unwrap() - i_alpha).abs() < 1e-12,
+        "{}",
+        s["i_alpha"]
+    );
+    let w = (2.0 * std::f64::consts::PI * 10.0).powi(2);
+    assert!((s["k_alpha"].as_f64().unwrap() - s["i_alpha"].as_f64().unwrap() * w).abs() < 1e-9);
+    let pts = result(&r, 1)["branches"][0]["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 3);
+    // With one freeplay the system is piecewise linear and homogeneous in (x, δ): the LCO
+    // amplitude is proportional to the gap (values 0.25°, 0.5°, 1°).
+    let amp: Vec<f64> = pts
+        .iter()
+        .map(|p| p["dofs"][0]["max_deg"].as_f64().unwrap())
+        .collect();
+    assert!(pts.iter().all(|p| p["classification"] == "lco"), "{pts:?}");
+    assert!(
+        (amp[1] / amp[0] - 2.0).abs() < 1e-6 && (amp[2] / amp[1] - 2.0).abs() < 1e-6,
+        "{amp:?}"
+    );
+}
+
+/// A minimal JSON Schema checker for the keywords `freeplay schema` uses.
+fn conforms(v: &Value, s: &Value, path: &str, errs: &mut Vec<String>) {
+    if let Some(alts) = s.get("oneOf").and_then(Value::as_array) {
+        let n = alts
+            .iter()
+            .filter(|a| {
+                let mut e = Vec::new();
+                conforms(v, a, path, &mut e);
+                e.is_empty()
+            })
+            .count();
+        if n != 1 {
+            errs.push(format!("{path}: matches {n} of the oneOf alternatives"));
+        }
+        return;
+    }
+    if let Some(c) = s.get("const") {
+        if v != c {
+            errs.push(format!("{path}: {v} != const {c}"));
+        }
+    }
+    if let Some(e) = s.get("enum").and_then(Value::as_array) {
+        if !e.contains(v) {
+            errs.push(format!("{path}: {v} not in {e:?}"));
+        }
+    }
+    let ty = s.get("type").and_then(Value::as_str);
+    let ok = match ty {
+        Some("object") => v.is_object(),
+        Some("array") => v.is_array(),
+        Some("number") => v.is_number(),
+        Some("integer") => v.is_u64() || v.is_i64(),
+        Some("string") => v.is_string(),
+        Some("boolean") => v.is_boolean(),
+        _ => true,
+    };
+    if !ok {
+        errs.push(format!("{path}: {v} is not {ty:?}"));
+        return;
+    }
+    if let Some(x) = v.as_f64() {
+        if let Some(m) = s.get("minimum").and_then(Value::as_f64) {
+            if x < m {
+                errs.push(format!("{path}: {x} < minimum {m}"));
+            }
+        }
+        if let Some(m) = s.get("exclusiveMinimum").and_then(Value::as_f64) {
+            if x <= m {
+                errs.push(format!("{path}: {x} <= exclusiveMinimum {m}"));
+            }
+        }
+    }
+    if let (Some(o), Some(props)) = (
+        v.as_object(),
+        s.get("properties").and_then(Value::as_object),
+    ) {
+        for (k, x) in o {
+            match props.get(k) {
+                Some(ps) => conforms(x, ps, &format!("{path}.{k}"), errs),
+                None => errs.push(format!("{path}.{k}: not in the schema")),
+            }
+        }
+        for r in s
+            .get("required")
+            .and_then(Value::as_array)
+            .into_iter()
+            .flatten()
+        {
+            if !o.contains_key(r.as_str().unwrap()) {
+                errs.push(format!("{path}.{r}: required"));
+            }
+        }
+    }
+    if let (Some(a), Some(items)) = (v.as_array(), s.get("items")) {
+        for (i, x) in a.iter().enumerate() {
+            conforms(x, items, &format!("{path}[{i}]"), errs);
+        }
+    }
+}
+
+#[test]
+fn every_example_conforms_to_the_printed_schema_and_the_schema_catches_typos() {
+    let o = freeplay(&["schema"]);
+    assert_eq!(o.code, 0);
+    let schema: Value = serde_json::from_str(&o.stdout).unwrap();
+    let list = examples();
+    assert!(list.len() >= 9, "{list:?}");
+    for p in &list {
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
+        let mut errs = Vec::new();
+        conforms(&v, &schema, "$", &mut errs);
+        assert!(errs.is_empty(), "{}: {errs:?}", p.display());
+    }
+    // The checker is not vacuous: a misspelt field and a wrong kind are caught.
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&list[0]).unwrap()).unwrap();
+    v["analyses"][0]["v_maxx_m_s"] = 3.into();
+    let mut errs = Vec::new();
+    conforms(&v, &schema, "$", &mut errs);
+    assert!(!errs.is_empty());
+}
+
+/// Every example of `examples/` has a test above that runs it.
+#[test]
+fn every_example_is_run_by_a_test() {
+    let tested = [
+        "a1-bifurcation",
+        "a1-describing-function",
+        "a1-flutter",
+        "a1-hb3",
+        "a1-iterative-elt",
+        "a1-simulate",
+        "a3-poincare",
+        "custom-parts",
+        "custom-table1",
+    ];
+    let found: Vec<String> = examples()
+        .iter()
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(found, tested, "add a test for each new example");
+}
+
+#[test]
+fn every_example_passes_check_and_the_results_echo_a_loadable_scenario() {
+    for p in examples() {
+        let o = freeplay(&["check", p.to_str().unwrap()]);
+        assert_eq!(o.code, 0, "{}: {}", p.display(), o.stderr);
+        let text = std::fs::read_to_string(&p).unwrap();
+        let s = scenario::load(&text).unwrap();
+        // The scenario as echoed in the results (defaults filled in) is itself a scenario
+        // file that loads to the same thing.
+        let echoed = serde_json::to_string(&s).unwrap();
+        let again = scenario::load(&echoed).unwrap_or_else(|e| panic!("{}: {e:?}", p.display()));
+        assert_eq!(again, s);
+    }
+}
+
+#[test]
+fn presets_are_listed_as_text_and_json() {
+    let o = freeplay(&["presets", "--json"]);
+    assert_eq!(o.code, 0);
+    let v: Value = serde_json::from_str(&o.stdout).unwrap();
+    let names: Vec<&str> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["A1", "A2", "A3"]);
+    assert_eq!(v[2]["n_dof"], 4);
+    assert_eq!(
+        v[0]["parameters"]["b"].as_f64(),
+        Some(Preset::A1.params().b)
+    );
+    let o = freeplay(&["presets"]);
+    assert!(o.stdout.contains("A2") && o.stdout.contains("k_alpha"));
+}
+
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let p = e.unwrap().path();
+            (
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                std::fs::read(&p).unwrap(),
+            )
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn output_directory_is_replaced_whole_and_kept_on_failure() {
+    let dir = tmp("atomic");
+    let out = dir.join("out");
+    let flutter = examples_dir().join("a1-flutter.json");
+    let o = freeplay(&[
+        "run",
+        flutter.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    std::fs::write(out.join("stale.txt"), "from an older run").unwrap();
+    let before = snapshot(&out);
+    // Bad input: exit 2, the previous results untouched.
+    let bad = scenario_file(
+        &dir,
+        "bad.json",
+        r#"{"version": 1, "airfoil": {"preset": "A1"}, "analyses": [{"kind": "flutter", "v_min_m_s": -1}]}"#,
+    );
+    let o = freeplay(&["run", bad.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.code, 2);
+    assert_eq!(snapshot(&out), before);
+    // A run replaces the directory as a whole: the stale file is gone, nothing half-written
+    // is left next to it.
+    let sim = examples_dir().join("a1-simulate.json");
+    let o = freeplay(&[
+        "run",
+        sim.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let after = snapshot(&out);
+    assert!(after
+        .iter()
+        .all(|(n, _)| n != "stale.txt" && !n.starts_with("flutter")));
+    assert!(after.iter().any(|(n, _)| n == "simulate.history.csv"));
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    // An I/O failure (the target is a file) exits 1 and leaves the file alone.
+    let file = dir.join("plain-file");
+    std::fs::write(&file, "keep me").unwrap();
+    let o = freeplay(&[
+        "run",
+        flutter.to_str().unwrap(),
+        "--out",
+        file.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.code, 1, "{}", o.stderr);
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep me");
+    // A missing scenario file is an I/O error too.
+    let o = freeplay(&["run", dir.join("missing.json").to_str().unwrap()]);
+    assert_eq!(o.code, 1);
+}
+
+#[test]
+fn default_output_directory_is_named_after_the_scenario() {
+    let dir = tmp("default-out");
+    let src = std::fs::read_to_string(examples_dir().join("a1-flutter.json")).unwrap();
+    scenario_file(&dir, "my-wing.json", &src);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_freeplay"))
+        .args(["run", "my-wing.json", "--quiet"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert!(dir.join("freeplay-out/my-wing/results.json").is_file());
+}
+
+#[test]
+fn runtime_failures_are_reported_in_the_results_not_as_a_crash() {
+    let dir = tmp("runtime");
+    // k_beta = 0: the describing function of Eq. 16 cannot be formed on β (it scales k_beta),
+    // which only the frequency-domain layer finds out; 70 m/s is far above A1's flutter speed.
+    let f = scenario_file(
+        &dir,
+        "rt.json",
+        r#"{"version": 1,
+            "airfoil": {"table1": {"span": 0.5, "b": 0.15, "a": -0.4, "c": 0.6, "m": 7.5122,
+                "i_alpha": 0.047741, "i_beta": 0.00036423, "s_alpha": 0.276426, "s_beta": 0.011187,
+                "k_h": 2669.13, "k_alpha": 188.47, "k_beta": 0.0}},
+            "nonlinearities": [{"kind": "freeplay", "dof": 2, "delta_deg": 0.5}],
+            "analyses": [
+                {"kind": "describing-function", "v_max_m_s": 30},
+                {"kind": "simulate", "speed_m_s": 70, "t_end_s": 5}
+            ]}"#,
+    );
+    let out = dir.join("out");
+    let o = freeplay(&[
+        "run",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+        "--quiet",
+    ]);
+    assert_eq!(o.code, 3, "{}", o.stderr);
+    let r: Value = serde_json::from_str(&o.stdout).unwrap();
+    assert_eq!(r["analyses"][0]["status"], "failed");
+    assert!(r["analyses"][0]["error"]
+        .as_str()
+        .unwrap()
+        .contains("stiffness"));
+    assert!(r["analyses"][0].get("result").is_none());
+    assert_eq!(r["analyses"][1]["status"], "ok");
+    assert_eq!(result(&r, 1)["classification"], "divergent");
+    let text = std::fs::read_to_string(out.join("results.json")).unwrap();
+    assert!(!text.contains("NaN") && !text.contains("inf"));
+    let history = std::fs::read_to_string(out.join("simulate.history.csv")).unwrap();
+    assert!(!history.contains("NaN") && !history.contains("inf"));
+}

@@ -1,0 +1,347 @@
+//! Fuzz-style robustness of scenario handling: 10⁴ mutants of the example scenarios (fields
+//! deleted, types swapped, extreme and non-finite numbers, unknown keys, truncation) through
+//! the library's parse + validate + model build (`scenario::check`, what `freeplay check`
+//! does), and a few hundred through the built program. Nothing may panic; every input is
+//! either accepted or rejected with at least one message naming a path.
+
+mod common;
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use rayon::prelude::*;
+use serde_json::Value;
+
+use common::{examples, freeplay, scenario_file, tmp};
+
+/// xorshift64* (Vigna 2016): small, deterministic, good enough to pick mutations.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+    fn pick<'a, T>(&mut self, v: &'a [T]) -> &'a T {
+        &v[self.below(v.len())]
+    }
+}
+
+/// Every node of `v` as a path of object keys / array indices.
+fn paths(v: &Value, here: &mut Vec<Seg>, out: &mut Vec<Vec<Seg>>) {
+    out.push(here.clone());
+    match v {
+        Value::Object(m) => {
+            for (k, x) in m {
+                here.push(Seg::Key(k.clone()));
+                paths(x, here, out);
+                here.pop();
+            }
+        }
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                here.push(Seg::Index(i));
+                paths(x, here, out);
+                here.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+#[derive(Clone)]
+enum Seg {
+    Key(String),
+    Index(usize),
+}
+
+fn node<'a>(v: &'a mut Value, path: &[Seg]) -> Option<&'a mut Value> {
+    let mut cur = v;
+    for s in path {
+        cur = match s {
+            Seg::Key(k) => cur.get_mut(k.as_str())?,
+            Seg::Index(i) => cur.get_mut(*i)?,
+        };
+    }
+    Some(cur)
+}
+
+const EXTREME: &[f64] = &[
+    0.0,
+    -0.0,
+    -1.0,
+    1.0,
+    2.0,
+    3.0,
+    4.0,
+    0.5,
+    -1e-9,
+    1e-300,
+    5e-324,
+    1e-12,
+    1e6,
+    1e20,
+    1e308,
+    -1e308,
+    f64::MAX,
+    f64::MIN_POSITIVE,
+    0.999999,
+    -0.999999,
+    1.0000001,
+];
+const WORDS: &[&str] = &[
+    "A1",
+    "A2",
+    "A3",
+    "a1",
+    "",
+    "flutter",
+    "simulate",
+    "bifurcation",
+    "poincare",
+    "hb3",
+    "iterative-elt",
+    "describing-function",
+    "freeplay",
+    "friction",
+    "up",
+    "down",
+    "both",
+    "velocity",
+    "displacement",
+    "slip-only",
+    "stick",
+    "exact",
+    "rk4-henon",
+    "airspeed",
+    "freeplay-size",
+    "asymmetry-ratio",
+    "friction-torque",
+    "freeplay-ratio",
+    "é∂\u{0}",
+];
+
+/// One structural mutation of the JSON tree.
+fn mutate_tree(v: &mut Value, rng: &mut Rng) {
+    let mut all = Vec::new();
+    paths(v, &mut Vec::new(), &mut all);
+    let path = rng.pick(&all).clone();
+    let op = rng.below(8);
+    if op == 0 {
+        // Delete the node from its parent.
+        if let Some((last, parent)) = path.split_last() {
+            if let Some(p) = node(v, parent) {
+                match (p, last) {
+                    (Value::Object(m), Seg::Key(k)) => {
+                        m.remove(k);
+                    }
+                    (Value::Array(a), Seg::Index(i)) if *i < a.len() => {
+                        a.remove(*i);
+                    }
+                    _ => {}
+                }
+            }
+        }
+        return;
+    }
+    let Some(n) = node(v, &path) else { return };
+    match op {
+        1 => {
+            *n = match rng.below(7) {
+                0 => Value::Null,
+                1 => Value::Bool(rng.below(2) == 0),
+                2 => Value::String((*rng.pick(WORDS)).into()),
+                3 => Value::Array(vec![]),
+                4 => serde_json::json!({}),
+                5 => serde_json::json!([1, 2, 3]),
+                _ => serde_json::json!(rng.below(5)),
+            }
+        }
+        2 | 3 => {
+            if n.is_number() || rng.below(3) == 0 {
+                let x = *rng.pick(EXTREME);
+                *n = if rng.below(4) == 0 {
+                    serde_json::json!(x as i64)
+                } else {
+                    serde_json::json!(x)
+                };
+            }
+        }
+        4 => {
+            if let Value::Object(m) = n {
+                m.insert(format!("extra_{}", rng.below(100)), serde_json::json!(1));
+            }
+        }
+        5 => {
+            if let Value::Array(a) = n {
+                if let Some(x) = a.first().cloned() {
+                    a.push(x);
+                }
+            }
+        }
+        6 => {
+            if n.is_string() || rng.below(4) == 0 {
+                *n = Value::String((*rng.pick(WORDS)).into());
+            }
+        }
+        _ => {
+            if let Value::Number(_) = n {
+                *n = serde_json::json!(rng.below(6));
+            }
+        }
+    }
+}
+
+/// One textual mutation: truncation, a non-finite number literal, or a stray character.
+fn mutate_text(t: &str, rng: &mut Rng) -> String {
+    let cut = |t: &str, at: usize| {
+        let mut at = at.min(t.len());
+        while !t.is_char_boundary(at) {
+            at -= 1;
+        }
+        at
+    };
+    match rng.below(3) {
+        0 => {
+            let at = cut(t, rng.below(t.len() + 1));
+            t[..at].to_string()
+        }
+        1 => {
+            let lit = *rng.pick(&[
+                "NaN",
+                "Infinity",
+                "-Infinity",
+                "1e999",
+                "-1e999",
+                "0x10",
+                "1.",
+                "--1",
+            ]);
+            let digits: Vec<usize> = t
+                .char_indices()
+                .filter(|(_, c)| c.is_ascii_digit())
+                .map(|(i, _)| i)
+                .collect();
+            if digits.is_empty() {
+                return t.to_string();
+            }
+            let i = *rng.pick(&digits);
+            format!("{}{lit}{}", &t[..i], &t[i + 1..])
+        }
+        _ => {
+            let at = cut(t, rng.below(t.len() + 1));
+            let ch = *rng.pick(&["{", "}", "[", "]", ",", ":", "\"", "\\", "\u{0}", "é"]);
+            format!("{}{ch}{}", &t[..at], &t[at..])
+        }
+    }
+}
+
+fn mutants(n: usize, seed: u64) -> Vec<String> {
+    let bases: Vec<Value> = examples()
+        .iter()
+        .map(|p| serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap())
+        .collect();
+    let mut rng = Rng(seed);
+    (0..n)
+        .map(|_| {
+            let mut v = rng.pick(&bases).clone();
+            for _ in 0..1 + rng.below(3) {
+                mutate_tree(&mut v, &mut rng);
+            }
+            let t = v.to_string();
+            if rng.below(5) == 0 {
+                mutate_text(&t, &mut rng)
+            } else {
+                t
+            }
+        })
+        .collect()
+}
+
+#[derive(Debug, PartialEq)]
+enum Verdict {
+    Accepted,
+    Rejected,
+}
+
+fn verdict(text: &str) -> Result<Verdict, String> {
+    match catch_unwind(AssertUnwindSafe(|| scenario::check(text))) {
+        Err(_) => Err(format!("panic on input: {text}")),
+        Ok(Ok(_)) => Ok(Verdict::Accepted),
+        Ok(Err(problems)) => {
+            if problems.is_empty() {
+                return Err(format!("rejected without a message: {text}"));
+            }
+            for p in &problems {
+                if p.path.is_empty() || p.message.is_empty() {
+                    return Err(format!("empty path or message {p:?} for {text}"));
+                }
+            }
+            Ok(Verdict::Rejected)
+        }
+    }
+}
+
+#[test]
+fn ten_thousand_mutants_never_panic_and_are_accepted_or_explained() {
+    let inputs = mutants(10_000, 0x9E37_79B9_7F4A_7C15);
+    let started = std::time::Instant::now();
+    let verdicts: Vec<Result<Verdict, String>> = inputs.par_iter().map(|t| verdict(t)).collect();
+    let failures: Vec<&String> = verdicts.iter().filter_map(|v| v.as_ref().err()).collect();
+    assert!(
+        failures.is_empty(),
+        "{} failures, first: {}",
+        failures.len(),
+        failures[0]
+    );
+    let accepted = verdicts
+        .iter()
+        .filter(|v| v.as_ref().ok() == Some(&Verdict::Accepted))
+        .count();
+    // Not vacuous: the mutants reach both the model build and the rejection paths.
+    assert!(
+        accepted > 500 && accepted < 9_500,
+        "{accepted} of 10000 accepted"
+    );
+    eprintln!(
+        "10000 mutants in {:.2} s: {accepted} accepted",
+        started.elapsed().as_secs_f64()
+    );
+}
+
+#[test]
+fn mutants_through_the_program_exit_0_or_2_with_messages() {
+    let dir = tmp("fuzz-bin");
+    let inputs = mutants(300, 0xD1B5_4A32_D192_ED03);
+    let mut counts = [0usize; 2];
+    for (i, t) in inputs.iter().enumerate() {
+        let f = scenario_file(&dir, &format!("m{i}.json"), t);
+        let o = freeplay(&["check", f.to_str().unwrap()]);
+        match o.code {
+            0 => {
+                assert!(o.stdout.contains(": ok"), "{t}");
+                counts[0] += 1;
+            }
+            2 => {
+                assert!(o.stderr.starts_with("error:"), "{t}: {}", o.stderr);
+                assert!(
+                    o.stderr
+                        .lines()
+                        .skip(1)
+                        .any(|l| l.starts_with("  ") && l.contains(": ")),
+                    "{t}: {}",
+                    o.stderr
+                );
+                counts[1] += 1;
+            }
+            c => panic!("exit code {c} for {t}: {}", o.stderr),
+        }
+        // The library agrees with the program.
+        assert_eq!(verdict(t).unwrap() == Verdict::Accepted, o.code == 0, "{t}");
+    }
+    assert!(counts[0] > 10 && counts[1] > 10, "{counts:?}");
+}

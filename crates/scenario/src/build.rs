@@ -1,0 +1,224 @@
+//! From a validated scenario to the library objects: Table 1 parameters (direct, Table 2
+//! preset, or parts by Eq. 26–30 with `k = I(2πf)²` of §2.4), the aeroelastic model of
+//! Eq. 22–24 with its Roger fit (Eq. 7), and the nonlinearities of Eq. 1–2 in radians.
+//!
+//! The lower crates' typed errors name their fields in their own terms (`"tab.d"`, `"rho"`,
+//! `"lags[2]"`); `param_path` maps them onto the scenario's JSON paths.
+
+use aeromodel::{
+    stiffness_from_frequencies, AeroConfig, ParamError, Preset, RfaSettings, SectionParams,
+    TypicalSection,
+};
+use dynsys::{AeroelasticModel, DynError, Freeplay, Friction, FrictionModel, Nonlinearities};
+
+use super::spec::{Airfoil, FrictionModelSpec, Nonlinearity, Scenario};
+use super::Problem;
+
+/// The library objects of a scenario.
+#[derive(Debug, Clone)]
+pub struct Built {
+    /// The Table 1 parameters used (after presets, parts and damping).
+    pub params: SectionParams,
+    /// The aerodynamic settings used.
+    pub aero: AeroConfig,
+    /// The nominal model.
+    pub model: AeroelasticModel,
+    /// Freeplays and frictions in radians (the scenario's order within each kind).
+    pub nonlinearities: Nonlinearities,
+    /// For each scenario nonlinearity: `(is_freeplay, index in its kind's list)`.
+    pub index: Vec<(bool, usize)>,
+}
+
+/// The JSON path of a lower-crate field name, for the airfoil form used.
+fn param_path(airfoil: &Airfoil, damping_top: bool, field: &str) -> String {
+    if field.starts_with("damping.") {
+        let f = field.trim_start_matches("damping.");
+        return if damping_top {
+            format!("structural_damping.{f}")
+        } else {
+            format!("airfoil.table1.damping.{f}")
+        };
+    }
+    match airfoil {
+        Airfoil::Preset(_) => "airfoil.preset".into(),
+        Airfoil::Table1(_) => format!("airfoil.table1.{field}"),
+        Airfoil::Parts(_) => match field {
+            "span" | "b" | "a" | "c" => format!("airfoil.parts.{field}"),
+            "tab.d" => "airfoil.parts.d".into(),
+            f if f.starts_with("frequencies_hz") => format!("airfoil.parts.{f}"),
+            "stiffness" => "airfoil.parts.stiffness".into(),
+            "k_h" => "airfoil.parts.stiffness[0]".into(),
+            "k_alpha" => "airfoil.parts.stiffness[1]".into(),
+            "k_beta" => "airfoil.parts.stiffness[2]".into(),
+            "tab.k_gamma" => "airfoil.parts.stiffness[3]".into(),
+            // Derived mass properties (m, i_alpha, …) come from the parts as a whole.
+            _ => "airfoil.parts.masses".into(),
+        },
+    }
+}
+
+fn param_problem(airfoil: &Airfoil, damping_top: bool, e: ParamError) -> Problem {
+    let field = match &e {
+        ParamError::NotFinite { field, .. }
+        | ParamError::OutOfRange { field, .. }
+        | ParamError::BadLength { field, .. }
+        | ParamError::Duplicate { field, .. } => Some(field.clone()),
+        ParamError::MassNotPositiveDefinite { .. } | ParamError::UnknownPreset { .. } => None,
+    };
+    let path = match field {
+        Some(f) => param_path(airfoil, damping_top, &f),
+        None => match airfoil {
+            Airfoil::Preset(_) => "airfoil.preset".into(),
+            Airfoil::Table1(_) => "airfoil.table1".into(),
+            Airfoil::Parts(_) => "airfoil.parts.masses".into(),
+        },
+    };
+    Problem::new(path, e.to_string())
+}
+
+fn aero_problem(e: ParamError) -> Problem {
+    let path = match &e {
+        ParamError::NotFinite { field, .. }
+        | ParamError::OutOfRange { field, .. }
+        | ParamError::BadLength { field, .. }
+        | ParamError::Duplicate { field, .. } => {
+            if field == "rho" {
+                "aerodynamics.rho_kg_m3".to_string()
+            } else {
+                format!("aerodynamics.{field}")
+            }
+        }
+        _ => "aerodynamics".into(),
+    };
+    Problem::new(path, e.to_string())
+}
+
+/// Table 1 parameters of the scenario's airfoil (Table 2 presets; Eq. 26–30 for parts).
+pub fn section_params(s: &Scenario) -> Result<SectionParams, Problem> {
+    let top = s.structural_damping.is_some();
+    let err = |e| param_problem(&s.airfoil, top, e);
+    let mut p = match &s.airfoil {
+        Airfoil::Preset(name) => Preset::from_name(name).map_err(err)?.params(),
+        Airfoil::Table1(p) => p.clone(),
+        Airfoil::Parts(parts) => {
+            let mass = parts
+                .masses
+                .inertia(parts.b, parts.a, parts.c, parts.d)
+                .map_err(|e| match e {
+                    // PartMasses names its own fields; they live under `masses`.
+                    ParamError::OutOfRange {
+                        field,
+                        value,
+                        allowed,
+                    } if field != "tab.d" => Problem::new(
+                        format!("airfoil.parts.masses.{field}"),
+                        ParamError::OutOfRange {
+                            field,
+                            value,
+                            allowed,
+                        }
+                        .to_string(),
+                    ),
+                    other => err(other),
+                })?;
+            let k = match (&parts.frequencies_hz, &parts.stiffness) {
+                (Some(f), _) => stiffness_from_frequencies(&mass, f).map_err(err)?,
+                (None, Some(k)) => k.clone(),
+                (None, None) => {
+                    return Err(Problem::new(
+                        "airfoil.parts.frequencies_hz",
+                        "missing: give frequencies_hz or stiffness",
+                    ))
+                }
+            };
+            SectionParams::from_mass_properties(
+                parts.span, parts.b, parts.a, parts.c, parts.d, &mass, &k,
+            )
+            .map_err(err)?
+        }
+    };
+    if let Some(d) = s.structural_damping {
+        p.damping = d;
+    }
+    Ok(p)
+}
+
+/// The aerodynamic configuration.
+pub fn aero_config(s: &Scenario) -> AeroConfig {
+    let a = &s.aerodynamics;
+    AeroConfig {
+        rho: a.rho_kg_m3,
+        rfa: RfaSettings {
+            lags: a.lags.clone(),
+            k_max: a.k_max,
+            n_k: a.n_k,
+            k_values: a.k_values.clone(),
+        },
+    }
+}
+
+/// The scenario's nonlinearities in radians (metres on the plunge) and their index map.
+pub fn nonlinearities(s: &Scenario) -> (Nonlinearities, Vec<(bool, usize)>) {
+    let rad = |dof: usize, v: f64| if dof == 0 { v } else { v.to_radians() };
+    let mut nl = Nonlinearities {
+        friction_model: match s.friction_model {
+            FrictionModelSpec::Stick => FrictionModel::Stick,
+            FrictionModelSpec::SlipOnly => FrictionModel::SlipOnly,
+        },
+        ..Default::default()
+    };
+    let mut index = Vec::new();
+    for item in &s.nonlinearities {
+        match item {
+            Nonlinearity::Freeplay(f) => {
+                let sym = f.delta_deg.or(f.delta_m);
+                let l = sym.or(f.delta_left_deg).or(f.delta_left_m).unwrap_or(0.0);
+                let r = sym.or(f.delta_right_deg).or(f.delta_right_m).unwrap_or(0.0);
+                index.push((true, nl.freeplays.len()));
+                nl.freeplays.push(Freeplay {
+                    dof: f.dof,
+                    delta_left: rad(f.dof, l),
+                    delta_right: rad(f.dof, r),
+                });
+            }
+            Nonlinearity::Friction(f) => {
+                index.push((false, nl.frictions.len()));
+                nl.frictions.push(Friction {
+                    dof: f.dof,
+                    torque: f.torque_nm_per_m.or(f.force_n_per_m).unwrap_or(0.0),
+                });
+            }
+        }
+    }
+    (nl, index)
+}
+
+/// Builds everything `check` needs to call the scenario runnable: the validated section, the
+/// Roger fit and the state space (so `M_a` singular, a rank-deficient fit, … are caught), and
+/// the piecewise system at one speed (so the nonlinearities fit the model).
+pub fn build(s: &Scenario) -> Result<Built, Problem> {
+    let params = section_params(s)?;
+    let top = s.structural_damping.is_some();
+    let section =
+        TypicalSection::new(params.clone()).map_err(|e| param_problem(&s.airfoil, top, e))?;
+    let aero = aero_config(s);
+    aero.validate().map_err(aero_problem)?;
+    let model = AeroelasticModel::from_section(&section, &aero).map_err(|e| match e {
+        DynError::Param(p) => aero_problem(p),
+        DynError::SingularMass => Problem::new(
+            "airfoil",
+            format!("{e}: the apparent mass cancels the structural mass (check m, i_alpha, i_beta, b, rho)"),
+        ),
+        other => Problem::new("airfoil", other.to_string()),
+    })?;
+    let (nonlinearities, index) = nonlinearities(s);
+    dynsys::AeroPiecewise::new(&model, 1.0, &nonlinearities)
+        .map_err(|e| Problem::new("nonlinearities", e.to_string()))?;
+    Ok(Built {
+        params,
+        aero,
+        model,
+        nonlinearities,
+        index,
+    })
+}

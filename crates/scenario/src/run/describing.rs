@@ -1,0 +1,271 @@
+//! The `describing-function` and `hb3` analyses: the classic ELT with Eq. 16 (§4.1.2) and HB3
+//! (Eq. 17–19) along its branches, and the LCO tables and figures they share with
+//! `iterative-elt`.
+
+use std::fmt::Write as _;
+
+use dynsys::SweepSettings;
+use freqdomain::{classic_elt, hb3, EltSettings, NewtonSettings};
+use serde_json::{json, Value};
+
+use super::flutter::direction_name;
+use super::{c, err, j, svg_file, to_user, Ctx, Produced, Res};
+use crate::spec::{Analysis, EltSpec};
+use crate::validate::{elt_freeplay, unit};
+use studies::plot::scatter_svg;
+
+/// The freeplay (DOF, symmetric δ in the library unit) an ELT acts on, and warnings about the
+/// nonlinearities it does not model.
+pub(super) fn elt_target(
+    ctx: &Ctx,
+    dof: Option<usize>,
+    with_friction: bool,
+) -> Res<(usize, f64, f64, Vec<String>)> {
+    let nl = &ctx.scenario.nonlinearities;
+    let i = elt_freeplay(nl, dof).ok_or("no freeplay on the requested DOF")?;
+    let (_, k) = ctx.built.index[i];
+    let fp = ctx.built.nonlinearities.freeplays[k];
+    let torque = ctx
+        .built
+        .nonlinearities
+        .frictions
+        .iter()
+        .find(|f| f.dof == fp.dof)
+        .map_or(0.0, |f| f.torque);
+    let mut w = Vec::new();
+    if nl.len() > 1 + usize::from(with_friction && torque > 0.0) {
+        w.push(format!("only the freeplay on DOF {} is linearised; the other nonlinearities are not modelled (their DOFs keep the nominal stiffness)", fp.dof));
+    }
+    if !with_friction && torque > 0.0 {
+        w.push("the friction on this DOF is ignored by this method (use iterative-elt)".into());
+    }
+    Ok((fp.dof, fp.delta_right, torque, w))
+}
+
+pub(super) fn elt_sweep(v_min: f64, v_max: f64, step: f64) -> SweepSettings {
+    let n = ((v_max - v_min) / step).round() as usize + 1;
+    SweepSettings::new(v_min, v_max, n.max(2))
+}
+
+/// A branch point as JSON, with the amplitude in the DOF's unit.
+pub(super) fn lco_point(
+    dof: usize,
+    speed: f64,
+    u1: f64,
+    f: f64,
+    extra: Vec<(&str, Value)>,
+) -> Value {
+    let mut m = serde_json::Map::new();
+    m.insert("speed_m_s".into(), j(speed));
+    m.insert(format!("amplitude_{}", unit(dof)), j(to_user(dof, u1)));
+    m.insert("frequency_hz".into(), j(f));
+    for (k, v) in extra {
+        m.insert(k.into(), v);
+    }
+    Value::Object(m)
+}
+
+/// How a branch point is drawn and listed.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum Kind {
+    /// Stable, and every other mode stable: an LCO one can see.
+    Observable,
+    /// Stable in its own mode, but another mode is unstable there.
+    StableOtherUnstable,
+    /// Stable in its own mode (the other modes not examined: iterative ELT).
+    Stable,
+    /// Unstable (∂g/∂p > 0).
+    Unstable,
+    /// No neighbour on the branch to judge from.
+    Unknown,
+}
+
+impl Kind {
+    fn label(self) -> &'static str {
+        match self {
+            Kind::Observable => "stable LCO, other modes stable (observable)",
+            Kind::StableOtherUnstable => "stable LCO, another mode unstable",
+            Kind::Stable => "stable LCO",
+            Kind::Unstable => "unstable LCO",
+            Kind::Unknown => "stability unknown",
+        }
+    }
+}
+
+/// One LCO branch point of the CSV and the figure.
+pub(super) struct Row {
+    pub(super) branch: usize,
+    pub(super) speed: f64,
+    /// In the DOF's unit.
+    pub(super) amplitude: f64,
+    pub(super) freq_hz: f64,
+    pub(super) stable: Option<bool>,
+    pub(super) kind: Kind,
+}
+
+/// CSV and figure of LCO branches.
+pub(super) fn lco_files(
+    name: &str,
+    title: &str,
+    dof: usize,
+    rows: &[Row],
+    warnings: &mut Vec<String>,
+) -> Vec<(String, Vec<u8>)> {
+    let u = unit(dof);
+    let mut csv = format!("branch,speed_m_s,amplitude_{u},frequency_hz,stable\n");
+    for &Row {
+        branch: b,
+        speed: v,
+        amplitude: a,
+        freq_hz: f,
+        stable: s,
+        ..
+    } in rows
+    {
+        let _ = writeln!(
+            csv,
+            "{b},{},{},{},{}",
+            c(v),
+            c(a),
+            c(f),
+            s.map_or(String::new(), |s| s.to_string())
+        );
+    }
+    let mut files = vec![(format!("{name}.branches.csv"), csv.into_bytes())];
+    let series: Vec<(String, Vec<(f64, f64)>)> = [
+        Kind::Observable,
+        Kind::StableOtherUnstable,
+        Kind::Stable,
+        Kind::Unstable,
+        Kind::Unknown,
+    ]
+    .into_iter()
+    .map(|k| {
+        (
+            k.label().to_string(),
+            rows.iter()
+                .filter(|r| r.kind == k)
+                .map(|r| (r.speed, r.amplitude))
+                .collect::<Vec<_>>(),
+        )
+    })
+    .filter(|(_, pts)| !pts.is_empty())
+    .collect();
+    svg_file(
+        &format!("{name}.branches.svg"),
+        scatter_svg(
+            title,
+            "V [m/s]",
+            &format!("LCO amplitude U1 [{u}]"),
+            &series,
+        ),
+        warnings,
+        &mut files,
+    );
+    files
+}
+
+/// §4.1.2 (Fig. 19–21): the classic ELT, amplitudes from the inverse of Eq. 16 or, with
+/// `with_hb3`, from HB3's first harmonic at the same `p` (§4.2.1, Eq. 17–19).
+pub(super) fn elt(ctx: &Ctx, a: &Analysis, e: &EltSpec, with_hb3: bool) -> Res<Produced> {
+    let (dof, delta, _, mut warnings) = elt_target(ctx, e.dof, false)?;
+    let settings = EltSettings::new(dof, elt_sweep(e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s))
+        .with_p_count(e.p_count)
+        .map_err(err)?;
+    ctx.progress.start(&a.name, 1);
+    let r = classic_elt(ctx.model(), &settings).map_err(err)?;
+    let hb = if with_hb3 {
+        Some(hb3::universal_curves(&r.settings.p_values, &NewtonSettings::default()).map_err(err)?)
+    } else {
+        None
+    };
+    ctx.progress.inc(1);
+    let p_index = |p: f64| r.settings.p_values.iter().position(|&q| q == p);
+    let mut rows = Vec::new();
+    let mut branches = Vec::new();
+    let mut n_unconverged = 0usize;
+    for b in &r.branches {
+        let mut pts = Vec::new();
+        for q in &b.points {
+            let (u1, u3) = match &hb {
+                None => (delta * q.u1_over_delta, None),
+                Some(h) => match p_index(q.p)
+                    .map(|i| &h[i])
+                    .filter(|x| x.stop == hb3::NewtonStop::Converged)
+                {
+                    Some(x) => (delta * x.u1, Some(delta * x.u3)),
+                    None => {
+                        n_unconverged += 1;
+                        (f64::NAN, None)
+                    }
+                },
+            };
+            let mut extra = vec![
+                ("p", j(q.p)),
+                ("stable", json!(q.stable)),
+                ("others_stable", json!(q.others_stable)),
+                ("observable", json!(q.observable())),
+                ("direction", json!(direction_name(q.direction))),
+                ("reduced_frequency", j(q.reduced_frequency)),
+            ];
+            let u3_key = format!("u3_{}", unit(dof));
+            let df_key = format!("df_amplitude_{}", unit(dof));
+            if with_hb3 {
+                extra.push((
+                    u3_key.as_str(),
+                    u3.map_or(Value::Null, |x| j(to_user(dof, x))),
+                ));
+                extra.push((df_key.as_str(), j(to_user(dof, delta * q.u1_over_delta))));
+            }
+            pts.push(lco_point(dof, q.speed, u1, q.freq_hz, extra));
+            let kind = match (q.stable, q.others_stable) {
+                (true, true) => Kind::Observable,
+                (true, false) => Kind::StableOtherUnstable,
+                (false, _) => Kind::Unstable,
+            };
+            rows.push(Row {
+                branch: b.id,
+                speed: q.speed,
+                amplitude: to_user(dof, u1),
+                freq_hz: q.freq_hz,
+                stable: Some(q.stable),
+                kind,
+            });
+        }
+        branches.push(
+            json!({"id": b.id, "folds": b.folds, "observable": b.has_observable(), "points": pts}),
+        );
+    }
+    if n_unconverged > 0 {
+        warnings.push(format!("HB3's Newton iteration did not converge at {n_unconverged} branch points (amplitude null)"));
+    }
+    if r.branches.is_empty() {
+        warnings.push(format!(
+            "no LCO branch in {}–{} m/s",
+            e.v_min_m_s, e.v_max_m_s
+        ));
+    }
+    let method = if with_hb3 {
+        "HB3"
+    } else {
+        "classic DF (Eq. 16)"
+    };
+    let files = lco_files(
+        &a.name,
+        &format!("{}: LCO branches, ELT with {method}", ctx.title(a)),
+        dof,
+        &rows,
+        &mut warnings,
+    );
+    Ok(Produced {
+        result: json!({
+            "dof": dof,
+            format!("delta_{}", unit(dof)): j(to_user(dof, delta)),
+            "method": if with_hb3 { "hb3" } else { "describing-function" },
+            "n_branches": r.branches.len(),
+            "branches": branches,
+        }),
+        warnings,
+        files,
+    })
+}

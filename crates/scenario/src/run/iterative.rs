@@ -1,0 +1,158 @@
+//! The `iterative-elt` analysis: the iterative ELT for freeplay with friction (§4.2.2 steps
+//! 1–9).
+
+use dynsys::Direction;
+use freqdomain::{iterative_elt, IterativeSettings};
+use serde_json::{json, Value};
+
+use super::describing::{elt_target, lco_files, lco_point, Kind, Row};
+use super::flutter::direction_name;
+use super::{err, j, to_user, Ctx, Produced, Res};
+use crate::spec::{Analysis, IterativeSpec};
+use crate::validate::unit;
+
+/// §4.2.2 steps 1–9: the iterative ELT with the friction DF of Eq. 20 on the freeplay DOF.
+pub(super) fn iterative(ctx: &Ctx, a: &Analysis, e: &IterativeSpec) -> Res<Produced> {
+    let (dof, delta, torque, mut warnings) = elt_target(ctx, e.dof, true)?;
+    let mut s = IterativeSettings::new(
+        dof,
+        delta,
+        torque,
+        e.v_min_m_s,
+        e.v_max_m_s,
+        e.speed_step_m_s,
+    );
+    s.p_values = freqdomain::elt::uniform_p(e.p_count);
+    s.omega_tol = e.omega_tol_rad_s;
+    s.max_iter = e.max_iter;
+    ctx.progress.start(&a.name, 1);
+    let r = iterative_elt(ctx.model(), &s).map_err(err)?;
+    ctx.progress.inc(1);
+    let chains = link(&r.per_p);
+    let mut branches = Vec::new();
+    let mut rows = Vec::new();
+    for (id, chain) in chains.iter().enumerate() {
+        let mut pts = Vec::new();
+        for (k, &(jp, i)) in chain.iter().enumerate() {
+            let q = &r.per_p[jp][i];
+            // The branch-slope form of the ELT criterion (freqdomain::elt): with ∂g/∂V > 0
+            // (destabilising) the LCO is stable where V* grows with p, and conversely.
+            let nb = if k + 1 < chain.len() {
+                Some(chain[k + 1])
+            } else if k > 0 {
+                Some(chain[k - 1])
+            } else {
+                None
+            };
+            let stable = nb.map(|(jn, i_n)| {
+                let o = &r.per_p[jn][i_n];
+                let slope = (o.speed - q.speed) / (o.p - q.p);
+                match q.direction {
+                    Direction::Destabilising => slope > 0.0,
+                    Direction::Stabilising => slope < 0.0,
+                }
+            });
+            pts.push(lco_point(
+                dof,
+                q.speed,
+                q.u1,
+                q.freq_hz,
+                vec![
+                    ("p", j(q.p)),
+                    ("stable", stable.map_or(Value::Null, |s| json!(s))),
+                    ("direction", json!(direction_name(q.direction))),
+                    ("d_hat_nm_s_per_rad_per_m", j(q.d_hat)),
+                    ("xi_eq", j(q.xi_eq)),
+                    ("iterations", json!(q.iterations)),
+                    ("converged", json!(q.converged)),
+                ],
+            ));
+            let kind = match stable {
+                Some(true) => Kind::Stable,
+                Some(false) => Kind::Unstable,
+                None => Kind::Unknown,
+            };
+            rows.push(Row {
+                branch: id,
+                speed: q.speed,
+                amplitude: to_user(dof, q.u1),
+                freq_hz: q.freq_hz,
+                stable,
+                kind,
+            });
+        }
+        branches.push(json!({"id": id, "points": pts}));
+    }
+    let unconverged = r.n_unconverged();
+    if unconverged > 0 {
+        warnings.push(format!(
+            "{unconverged} crossings did not converge in frequency (left out of the branches)"
+        ));
+    }
+    let files = lco_files(
+        &a.name,
+        &format!(
+            "{}: LCO branches, iterative ELT (C = {torque} N m/m)",
+            ctx.title(a)
+        ),
+        dof,
+        &rows,
+        &mut warnings,
+    );
+    Ok(Produced {
+        result: json!({
+            "dof": dof,
+            format!("delta_{}", unit(dof)): j(to_user(dof, delta)),
+            "torque_nm_per_m": j(torque),
+            "method": "iterative-elt",
+            "n_branches": branches.len(),
+            "n_unconverged": unconverged,
+            "branches": branches,
+        }),
+        warnings,
+        files,
+    })
+}
+
+/// Links the converged crossings of consecutive `p` into branches: same direction, frequency
+/// within 5 % (the reproduction's same-mode rule), nearest in speed; returns
+/// `(p index, point index)` chains in increasing `p`.
+pub(super) fn link(per_p: &[Vec<freqdomain::IterativePoint>]) -> Vec<Vec<(usize, usize)>> {
+    let mut chains: Vec<Vec<(usize, usize)>> = Vec::new();
+    let mut open: Vec<usize> = Vec::new();
+    for (jp, pts) in per_p.iter().enumerate() {
+        let mut next_open = Vec::new();
+        let mut taken = vec![false; pts.len()];
+        for &ci in &open {
+            let &(lj, li) = chains[ci].last().unwrap_or(&(0, 0));
+            let last = &per_p[lj][li];
+            let best = pts
+                .iter()
+                .enumerate()
+                .filter(|(i, q)| {
+                    !taken[*i]
+                        && q.converged
+                        && q.direction == last.direction
+                        && (q.freq_hz - last.freq_hz).abs() < 0.05 * last.freq_hz.abs()
+                })
+                .min_by(|x, y| {
+                    (x.1.speed - last.speed)
+                        .abs()
+                        .total_cmp(&(y.1.speed - last.speed).abs())
+                });
+            if let Some((i, _)) = best {
+                taken[i] = true;
+                chains[ci].push((jp, i));
+                next_open.push(ci);
+            }
+        }
+        for (i, q) in pts.iter().enumerate() {
+            if !taken[i] && q.converged {
+                chains.push(vec![(jp, i)]);
+                next_open.push(chains.len() - 1);
+            }
+        }
+        open = next_open;
+    }
+    chains
+}

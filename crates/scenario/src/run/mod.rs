@@ -1,0 +1,474 @@
+//! Running a scenario's analyses: V-g-f flutter (§4.1.2, Fig. 20), time histories with LCO
+//! detection (§3.1–3.3, Eq. 15), bifurcation sweeps (§3.3, §5.3.2 modal initial conditions),
+//! Poincaré sections (§5.3.1), and the chapter-4 frequency-domain methods (classic ELT with
+//! Eq. 16, HB3 of Eq. 17–19, iterative ELT of §4.2.2).
+//!
+//! Each analysis returns its JSON result and its files; a failure of one analysis (an
+//! integration that cannot start, a failed eigen-decomposition) is recorded in its result and
+//! the others still run. Results never hold NaN: a non-finite number becomes JSON `null` and
+//! an empty CSV cell.
+//!
+//! One module per analysis kind (`flutter`, `simulate`, `bifurcation`, `poincare`,
+//! `describing` for the describing function and HB3, `iterative`); this module holds what
+//! they share and the dispatch in [`run`]. A new kind is one new file and one match arm.
+
+mod bifurcation;
+mod describing;
+mod flutter;
+mod iterative;
+mod poincare;
+mod simulate;
+
+pub use flutter::flutter_sweep;
+
+use std::fmt::Write as _;
+
+use dynsys::AeroelasticModel;
+use serde::Serialize;
+use serde_json::{json, Value};
+
+use crate::build::Built;
+use crate::spec::{
+    Analysis, AnalysisSpec, InitialCondition, Integration, LcoDetection, MethodSpec, Nonlinearity,
+    Scenario,
+};
+use crate::validate::unit;
+use studies::sweep::{Case, Classification, Method, Point, RunSettings};
+
+/// Progress of long analyses (a sweep's points, a section run); implemented by the program
+/// with progress bars.
+pub trait Progress: Sync {
+    /// A new analysis with `total` steps begins.
+    fn start(&self, name: &str, total: u64);
+    /// `n` more steps are done.
+    fn inc(&self, n: u64);
+    /// The analysis is done.
+    fn finish(&self);
+}
+
+/// No progress reporting.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoProgress;
+
+impl Progress for NoProgress {
+    fn start(&self, _: &str, _: u64) {}
+    fn inc(&self, _: u64) {}
+    fn finish(&self) {}
+}
+
+/// Outcome of one analysis in the results file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    /// Completed.
+    Ok,
+    /// Could not be computed; see `error`.
+    Failed,
+}
+
+/// One analysis in the results file.
+#[derive(Debug, Clone, Serialize)]
+pub struct AnalysisResult {
+    /// The analysis name (prefix of its files).
+    pub name: String,
+    /// Its kind tag.
+    pub kind: String,
+    /// Ok or failed.
+    pub status: Status,
+    /// Why it failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Things the user should know about the result (e.g. a nonlinearity a method ignores).
+    pub warnings: Vec<String>,
+    /// Files written for it, relative to the output directory.
+    pub files: Vec<String>,
+    /// The computed quantities (per kind; docs/scenario-reference.md).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub result: Option<Value>,
+}
+
+/// The results file.
+#[derive(Debug, Clone, Serialize)]
+pub struct Results {
+    /// Results format version.
+    pub results_version: u32,
+    /// Program name and version.
+    pub program: String,
+    /// The scenario as run, with every default filled in.
+    pub scenario: Scenario,
+    /// The Table 1 parameters used (SI, per unit span).
+    pub section: aeromodel::SectionParams,
+    /// DOF names in index order.
+    pub dof_names: Vec<String>,
+    /// Every analysis, in scenario order.
+    pub analyses: Vec<AnalysisResult>,
+}
+
+impl Results {
+    /// Whether any analysis failed.
+    pub fn any_failed(&self) -> bool {
+        self.analyses.iter().any(|a| a.status == Status::Failed)
+    }
+}
+
+/// Results and the files to write.
+#[derive(Debug, Clone)]
+pub struct RunOutput {
+    /// The results (written as `results.json`).
+    pub results: Results,
+    /// Every other file, relative path → contents.
+    pub files: Vec<(String, Vec<u8>)>,
+}
+
+/// What one analysis produced.
+struct Produced {
+    result: Value,
+    warnings: Vec<String>,
+    files: Vec<(String, Vec<u8>)>,
+}
+
+type Res<T> = Result<T, String>;
+
+/// Most samples drawn in one time-history figure (each is a marker in the SVG).
+const FIGURE_POINTS: usize = 1500;
+
+fn err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// A number for CSV: empty when not finite (no NaN in any output).
+fn c(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x}")
+    } else {
+        String::new()
+    }
+}
+
+/// A number for JSON: `null` when not finite.
+fn j(x: f64) -> Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        Value::Null
+    }
+}
+
+/// Radians (metres on the plunge) to the scenario's unit of a DOF.
+fn to_user(dof: usize, x: f64) -> f64 {
+    if dof == 0 {
+        x
+    } else {
+        x.to_degrees()
+    }
+}
+
+fn to_internal(dof: usize, x: f64) -> f64 {
+    if dof == 0 {
+        x
+    } else {
+        x.to_radians()
+    }
+}
+
+struct Ctx<'a> {
+    built: &'a Built,
+    scenario: &'a Scenario,
+    progress: &'a dyn Progress,
+}
+
+impl Ctx<'_> {
+    /// Figure title prefix: the scenario's name (when given and short) and the analysis'.
+    fn title(&self, a: &Analysis) -> String {
+        match &self.scenario.name {
+            // Long names would be cut off at the figure's edge.
+            Some(n) if !n.is_empty() && n.chars().count() <= 28 => format!("{n} ({})", a.name),
+            _ => a.name.clone(),
+        }
+    }
+
+    fn model(&self) -> &AeroelasticModel {
+        &self.built.model
+    }
+
+    fn name(&self, l: usize) -> String {
+        self.model()
+            .dof_names()
+            .get(l)
+            .cloned()
+            .unwrap_or_else(|| format!("dof{l}"))
+    }
+
+    /// `<name>_<unit>` column label of a DOF displacement.
+    fn col(&self, l: usize) -> String {
+        format!("{}_{}", self.name(l), unit(l))
+    }
+
+    fn disp(&self, l: usize) -> Res<usize> {
+        self.model()
+            .displacement_index(l)
+            .ok_or_else(|| format!("DOF {l} is not a state of the model"))
+    }
+
+    fn vel(&self, l: usize) -> Res<usize> {
+        self.model()
+            .velocity_index(l)
+            .ok_or_else(|| format!("DOF {l} is not a state of the model"))
+    }
+
+    /// The nonlinear DOFs in scenario order (each once); all DOFs for a linear scenario.
+    fn default_observe(&self) -> Vec<usize> {
+        let mut v = Vec::new();
+        for n in &self.scenario.nonlinearities {
+            let d = match n {
+                Nonlinearity::Freeplay(f) => f.dof,
+                Nonlinearity::Friction(f) => f.dof,
+            };
+            if !v.contains(&d) {
+                v.push(d);
+            }
+        }
+        if v.is_empty() {
+            v = (0..self.model().n_phys()).collect();
+        }
+        v
+    }
+
+    fn observe(&self, given: &[usize]) -> Vec<usize> {
+        if given.is_empty() {
+            self.default_observe()
+        } else {
+            given.to_vec()
+        }
+    }
+
+    /// The initial state: the given conditions, or 1° (1 cm on the plunge) on `default_dof`.
+    fn x0(&self, ics: &[InitialCondition], default_dof: usize) -> Res<Vec<f64>> {
+        let mut x = vec![0.0; self.model().n_states()];
+        if ics.is_empty() {
+            let v = if default_dof == 0 { 0.01 } else { 1.0 };
+            x[self.disp(default_dof)?] = to_internal(default_dof, v);
+            return Ok(x);
+        }
+        for ic in ics {
+            let l = ic.dof;
+            if let Some(u) = ic.displacement_deg.or(ic.displacement_m) {
+                x[self.disp(l)?] = to_internal(l, u);
+            }
+            if let Some(v) = ic.velocity_deg_s.or(ic.velocity_m_s) {
+                x[self.vel(l)?] = to_internal(l, v);
+            }
+        }
+        Ok(x)
+    }
+
+    fn case(&self, speed: f64, observe: Vec<usize>) -> Case {
+        Case {
+            model: self.model().clone(),
+            speed,
+            nonlinearities: self.built.nonlinearities.clone(),
+            observe,
+        }
+    }
+}
+
+fn method(m: MethodSpec) -> Method {
+    match m {
+        MethodSpec::Exact => Method::Exact,
+        MethodSpec::Rk4Henon => Method::Rk4Henon,
+        MethodSpec::Rk5Henon => Method::Rk5Henon,
+    }
+}
+
+fn run_settings(i: &Integration, l: &LcoDetection, t_max: f64) -> RunSettings {
+    RunSettings {
+        dt: i.dt_s,
+        t_max,
+        method: method(i.method),
+        lco_package: l.package,
+        lco_tol: l.tolerance,
+        lco_packages: l.identical_packages,
+        sample_dt: l.sample_dt(i.dt_s),
+        n_harmonics: l.n_harmonics,
+        divergence_bound: i.divergence_bound,
+        ..RunSettings::default()
+    }
+}
+
+fn class_name(c: Classification) -> &'static str {
+    match c {
+        Classification::Decay => "decay",
+        Classification::Lco => "lco",
+        Classification::QuasiPeriodicOrChaotic => "quasi-periodic-or-chaotic",
+        Classification::Divergent => "divergent",
+    }
+}
+
+fn svg_file(
+    name: &str,
+    svg: Result<String, studies::plot::PlotError>,
+    warnings: &mut Vec<String>,
+    files: &mut Vec<(String, Vec<u8>)>,
+) {
+    match svg {
+        Ok(s) => files.push((name.to_string(), s.into_bytes())),
+        // A figure without data (e.g. a run that diverged at once) is a note, not a failure.
+        Err(e) => warnings.push(format!("figure {name} not drawn: {e}")),
+    }
+}
+
+// ---------------------------------------------------------------- flutter
+
+/// Per observed DOF: extremes (inversion points) and their range, in the DOF's unit.
+fn dof_summaries(ctx: &Ctx, observe: &[usize], p: &Point) -> Vec<Value> {
+    observe
+        .iter()
+        .zip(&p.extremes)
+        .map(|(&l, e)| {
+            let u = unit(l);
+            let e: Vec<f64> = e.iter().map(|&x| to_user(l, x)).collect();
+            let (lo, hi) = studies::sweep::min_max(&e);
+            let mut m = serde_json::Map::new();
+            m.insert("dof".into(), json!(l));
+            m.insert("name".into(), json!(ctx.name(l)));
+            m.insert(
+                format!("extremes_{u}"),
+                json!(e.iter().map(|&x| j(x)).collect::<Vec<_>>()),
+            );
+            let some = !e.is_empty();
+            m.insert(format!("max_{u}"), if some { j(hi) } else { Value::Null });
+            m.insert(format!("min_{u}"), if some { j(lo) } else { Value::Null });
+            m.insert(
+                format!("peak_to_peak_{u}"),
+                if some { j(hi - lo) } else { Value::Null },
+            );
+            Value::Object(m)
+        })
+        .collect()
+}
+
+fn point_json(ctx: &Ctx, observe: &[usize], p: &Point, value: f64) -> Value {
+    let l0 = observe[0];
+    let u = unit(l0);
+    let mut m = serde_json::Map::new();
+    m.insert("value".into(), j(value));
+    m.insert("classification".into(), json!(class_name(p.class)));
+    m.insert("lco_detected".into(), json!(p.class == Classification::Lco));
+    m.insert("f1_hz".into(), j(p.f1_hz));
+    m.insert(
+        "lco_frequency_hz".into(),
+        p.lco_frequency_hz.map_or(Value::Null, j),
+    );
+    m.insert("harmonics_dof".into(), json!(l0));
+    m.insert(
+        format!("harmonics_{u}"),
+        json!(p
+            .harmonics
+            .iter()
+            .map(|&x| j(to_user(l0, x)))
+            .collect::<Vec<_>>()),
+    );
+    m.insert(format!("mean_{u}"), j(to_user(l0, p.mean)));
+    m.insert("t_stop_s".into(), j(p.t_stop));
+    m.insert("dofs".into(), Value::Array(dof_summaries(ctx, observe, p)));
+    Value::Object(m)
+}
+
+/// §3.1–3.3: one run with the LCO detector of Eq. 15 (inversion points, f₁, `U₁…U_n` of
+/// the steady window), and the sampled history of the same system and method.
+/// The (displacement, rate) state indices of every physical DOF.
+fn state_indices(ctx: &Ctx) -> Res<Vec<(usize, usize)>> {
+    (0..ctx.model().n_phys())
+        .map(|l| Ok((ctx.disp(l)?, ctx.vel(l)?)))
+        .collect()
+}
+
+/// `t_s` and every DOF's displacement and rate in the scenario's units, one row per state
+/// (time histories and Poincaré points).
+fn state_csv<'a>(
+    ctx: &Ctx,
+    idx: &[(usize, usize)],
+    rows: impl Iterator<Item = (f64, &'a [f64])>,
+) -> String {
+    let mut csv = String::from("t_s");
+    for l in 0..idx.len() {
+        let _ = write!(csv, ",{},{}_dot_{}_s", ctx.col(l), ctx.name(l), unit(l));
+    }
+    csv.push('\n');
+    for (t, x) in rows {
+        csv.push_str(&c(t));
+        for (l, &(k, v)) in idx.iter().enumerate() {
+            let _ = write!(csv, ",{},{}", c(to_user(l, x[k])), c(to_user(l, x[v])));
+        }
+        csv.push('\n');
+    }
+    csv
+}
+
+/// Runs every analysis of a built scenario.
+///
+/// The scenario is validated again (it is cheap): a library caller that skipped
+/// [`super::load`] gets every analysis failed with the problems, not undefined behaviour of
+/// the analyses on out-of-range input.
+pub fn run(scenario: &Scenario, built: &Built, progress: &dyn Progress) -> RunOutput {
+    let ctx = Ctx {
+        built,
+        scenario,
+        progress,
+    };
+    let problems = super::validate::validate(scenario);
+    let invalid = (!problems.is_empty()).then(|| {
+        let list: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
+        format!("invalid scenario: {}", list.join("; "))
+    });
+    let mut analyses = Vec::new();
+    let mut files = Vec::new();
+    for a in &scenario.analyses {
+        let produced = match &a.spec {
+            _ if invalid.is_some() => Err(invalid.clone().unwrap_or_default()),
+            AnalysisSpec::Flutter(f) => flutter::flutter(&ctx, a, f),
+            AnalysisSpec::Simulate(s) => simulate::simulate(&ctx, a, s),
+            AnalysisSpec::Bifurcation(b) => bifurcation::bifurcation(&ctx, a, b),
+            AnalysisSpec::Poincare(p) => poincare::poincare(&ctx, a, p),
+            AnalysisSpec::DescribingFunction(e) => describing::elt(&ctx, a, e, false),
+            AnalysisSpec::Hb3(e) => describing::elt(&ctx, a, e, true),
+            AnalysisSpec::IterativeElt(e) => iterative::iterative(&ctx, a, e),
+        };
+        progress.finish();
+        analyses.push(match produced {
+            Ok(p) => {
+                let names = p.files.iter().map(|f| f.0.clone()).collect();
+                files.extend(p.files);
+                AnalysisResult {
+                    name: a.name.clone(),
+                    kind: a.spec.kind().into(),
+                    status: Status::Ok,
+                    error: None,
+                    warnings: p.warnings,
+                    files: names,
+                    result: Some(p.result),
+                }
+            }
+            Err(e) => AnalysisResult {
+                name: a.name.clone(),
+                kind: a.spec.kind().into(),
+                status: Status::Failed,
+                error: Some(e),
+                warnings: Vec::new(),
+                files: Vec::new(),
+                result: None,
+            },
+        });
+    }
+    RunOutput {
+        results: Results {
+            results_version: 1,
+            program: format!("freeplay {}", env!("CARGO_PKG_VERSION")),
+            scenario: scenario.clone(),
+            section: built.params.clone(),
+            dof_names: built.model.dof_names().to_vec(),
+            analyses,
+        },
+        files,
+    }
+}

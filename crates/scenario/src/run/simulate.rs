@@ -1,0 +1,130 @@
+//! The `simulate` analysis: one time history with LCO detection (§3.1–3.3, Eq. 15),
+//! inversion points, f₁ and harmonics.
+
+use serde_json::{json, Value};
+
+use super::{
+    err, j, method, point_json, run_settings, state_csv, state_indices, svg_file, to_user, Ctx,
+    Produced, Res, FIGURE_POINTS,
+};
+use crate::spec::{Analysis, SimulateSpec};
+use crate::validate::unit;
+use studies::plot::line_plot_svg;
+use studies::sweep::run_point;
+
+pub(super) fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
+    let observe = ctx.observe(&s.observe);
+    let x0 = ctx.x0(&s.initial_conditions, observe[0])?;
+    let case = ctx.case(s.speed_m_s, observe.clone());
+    let rs = run_settings(&s.integration, &s.lco, s.t_end_s);
+    ctx.progress.start(&a.name, 2);
+    let summary = run_point(&case, s.speed_m_s, &x0, &rs).map_err(err)?;
+    ctx.progress.inc(1);
+    // The time history: the same system and method, sampled, without the LCO stop.
+    let sys = dynsys::AeroPiecewise::new(ctx.model(), s.speed_m_s, &ctx.built.nonlinearities)
+        .map_err(err)?;
+    let stride = (s.history_dt() / s.integration.dt_s).round().max(1.0) as usize;
+    let settings = henon::Settings::new(s.integration.dt_s, s.t_end_s)
+        .and_then(|st| st.with_divergence_bound(s.integration.divergence_bound))
+        .map_err(err)?
+        .with_sampling(stride)
+        .with_event_recording(false);
+    let out = studies::sweep::integrate(&sys, method(s.integration.method), &x0, &settings, &[])
+        .map_err(err)?;
+    ctx.progress.inc(1);
+    let idx = state_indices(ctx)?;
+    let csv = state_csv(ctx, &idx, out.samples.iter().map(|q| (q.t, q.x.as_slice())));
+    let mut warnings = Vec::new();
+    let mut files = vec![(format!("{}.history.csv", a.name), csv.into_bytes())];
+    // The figures show the steady end of the run: the last 8 periods of f₁ (a 15 Hz LCO over
+    // 60 s is a solid band otherwise), thinned to at most FIGURE_POINTS samples; the CSV has
+    // every sample.
+    let t_last = out.samples.last().map_or(0.0, |x| x.t);
+    let window = if summary.f1_hz > 0.0 {
+        8.0 / summary.f1_hz
+    } else {
+        f64::INFINITY
+    };
+    let t_from = (t_last - window).max(0.0);
+    let shown: Vec<&henon::Sample> = out.samples.iter().filter(|x| x.t >= t_from).collect();
+    let every = shown.len().div_ceil(FIGURE_POINTS).max(1);
+    let shown: Vec<&henon::Sample> = shown.into_iter().step_by(every).collect();
+    let series: Vec<(String, Vec<(f64, f64)>)> = observe
+        .iter()
+        .map(|&l| {
+            let k = idx[l].0;
+            (
+                ctx.col(l),
+                shown.iter().map(|s| (s.t, to_user(l, s.x[k]))).collect(),
+            )
+        })
+        .collect();
+    svg_file(
+        &format!("{}.history.svg", a.name),
+        line_plot_svg(
+            &format!(
+                "{}: time history at {} m/s, t = {:.3}-{:.3} s",
+                ctx.title(a),
+                s.speed_m_s,
+                t_from,
+                t_last
+            ),
+            "t [s]",
+            "displacement [deg, m]",
+            &series,
+            false,
+            false,
+        ),
+        &mut warnings,
+        &mut files,
+    );
+    let l0 = observe[0];
+    let (k, v) = idx[l0];
+    let portrait = vec![(
+        ctx.name(l0),
+        shown
+            .iter()
+            .map(|s| (to_user(l0, s.x[k]), to_user(l0, s.x[v])))
+            .collect(),
+    )];
+    svg_file(
+        &format!("{}.phase.svg", a.name),
+        line_plot_svg(
+            &format!(
+                "{}: phase portrait of {}, t = {:.3}-{:.3} s",
+                ctx.title(a),
+                ctx.name(l0),
+                t_from,
+                t_last
+            ),
+            &format!("{} [{}]", ctx.name(l0), unit(l0)),
+            &format!("d{}/dt [{}/s]", ctx.name(l0), unit(l0)),
+            &portrait,
+            false,
+            false,
+        ),
+        &mut warnings,
+        &mut files,
+    );
+    let history_end = match out.stop {
+        henon::StopReason::Diverged { .. } => "diverged",
+        henon::StopReason::TooManyEvents { .. } => "too-many-events",
+        _ => "end-time",
+    };
+    if history_end == "too-many-events" {
+        warnings.push("the time history stopped early: too many switching events in one step (chattering; try friction_model stick or a smaller dt_s)".into());
+    }
+    let mut result = point_json(ctx, &observe, &summary, s.speed_m_s);
+    if let Value::Object(m) = &mut result {
+        m.remove("value");
+        m.insert("speed_m_s".into(), j(s.speed_m_s));
+        m.insert("history_end".into(), json!(history_end));
+        m.insert("history_t_end_s".into(), j(out.t));
+        m.insert("n_samples".into(), json!(out.samples.len()));
+    }
+    Ok(Produced {
+        result,
+        warnings,
+        files,
+    })
+}

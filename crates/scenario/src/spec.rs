@@ -1,0 +1,665 @@
+//! The scenario file format, version 1: serde types with their defaults
+//! (docs/scenario-reference.md documents every field).
+//!
+//! Units are in the field names (`speed_m_s`, `delta_left_deg`, `torque_nm_per_m`); angles are
+//! degrees here and radians from [`super::build`] on, as everywhere inside the libraries.
+//! Every struct denies unknown fields, so a misspelt field is an error, not a silent default.
+//! Lists whose items come in several kinds (`nonlinearities`, `analyses`) are parsed item by
+//! item in [`super::parse`], so that each bad item gets its own message.
+
+use aeromodel::{PartMasses, SectionParams, StructuralDamping, DEFAULT_LAGS, RHO_SEA_LEVEL};
+use serde::{Deserialize, Serialize};
+
+/// The only scenario format version this program reads.
+pub const VERSION: u32 = 1;
+
+/// A parsed scenario (not yet validated: see [`super::validate`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Scenario {
+    /// Format version, must be [`VERSION`].
+    pub version: u32,
+    /// Free-text name, copied to the results.
+    pub name: Option<String>,
+    /// Free-text description.
+    pub description: Option<String>,
+    /// The typical section.
+    pub airfoil: Airfoil,
+    /// Structural viscous damping per DOF (Eq. 3's `D`); replaces the airfoil's own.
+    pub structural_damping: Option<StructuralDamping>,
+    /// Air density and Roger-fit settings.
+    pub aerodynamics: Aerodynamics,
+    /// Freeplays and frictions, in file order.
+    pub nonlinearities: Vec<Nonlinearity>,
+    /// Friction behaviour at `u̇ = 0`.
+    pub friction_model: FrictionModelSpec,
+    /// Analyses, run in file order.
+    pub analyses: Vec<Analysis>,
+}
+
+/// The airfoil: a Table 2 preset, every Table 1 parameter, or parts (App. A.2–A.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Airfoil {
+    /// `"A1"`, `"A2"` or `"A3"` (Table 2, stiffnesses from round frequencies).
+    Preset(String),
+    /// Every Table 1 parameter, SI per unit span.
+    Table1(SectionParams),
+    /// Part masses and geometry (Eq. 26–30) with stiffnesses or uncoupled frequencies.
+    Parts(PartsSpec),
+}
+
+/// An airfoil built from its parts (thesis App. A.2, A.3, Eq. 26–30; §2.4 for frequencies).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PartsSpec {
+    /// Span \[m\] (informational).
+    pub span: f64,
+    /// Semi-chord \[m\].
+    pub b: f64,
+    /// Elastic axis [semi-chords from mid-chord].
+    pub a: f64,
+    /// Control-surface hinge [semi-chords from mid-chord].
+    pub c: f64,
+    /// Tab hinge [semi-chords from mid-chord], required with a tab part.
+    #[serde(default)]
+    pub d: Option<f64>,
+    /// The part masses, inertias and centres of gravity.
+    pub masses: PartMasses,
+    /// Uncoupled natural frequencies per DOF \[Hz\] (`k = I(2πf)²`, §2.4).
+    #[serde(default)]
+    pub frequencies_hz: Option<Vec<f64>>,
+    /// Hinge stiffnesses per DOF [(N/m)/m, (N m/rad)/m], instead of frequencies.
+    #[serde(default)]
+    pub stiffness: Option<Vec<f64>>,
+}
+
+/// Flow and Roger-fit settings (§2.4, Eq. 7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Aerodynamics {
+    /// Air density [kg/m³].
+    #[serde(default = "default_rho")]
+    pub rho_kg_m3: f64,
+    /// Roger lag parameters `ϱⱼ`.
+    #[serde(default = "default_lags")]
+    pub lags: Vec<f64>,
+    /// Largest reduced frequency of the fit grid.
+    #[serde(default = "default_k_max")]
+    pub k_max: f64,
+    /// Number of reduced frequencies in `[0, k_max]`.
+    #[serde(default = "default_n_k")]
+    pub n_k: usize,
+    /// Explicit reduced-frequency grid (replaces `k_max`, `n_k` when non-empty).
+    #[serde(default)]
+    pub k_values: Vec<f64>,
+}
+
+fn default_rho() -> f64 {
+    RHO_SEA_LEVEL
+}
+fn default_lags() -> Vec<f64> {
+    DEFAULT_LAGS.to_vec()
+}
+fn default_k_max() -> f64 {
+    2.0
+}
+fn default_n_k() -> usize {
+    100
+}
+
+impl Default for Aerodynamics {
+    fn default() -> Self {
+        Self {
+            rho_kg_m3: default_rho(),
+            lags: default_lags(),
+            k_max: default_k_max(),
+            n_k: default_n_k(),
+            k_values: Vec::new(),
+        }
+    }
+}
+
+/// Friction model (dynsys::FrictionModel).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum FrictionModelSpec {
+    /// Stick phase while the holding torque is below C (shared/SPEC-NOTES.md).
+    #[default]
+    #[serde(rename = "stick")]
+    Stick,
+    /// The thesis' Eq. 2 literally: slip only.
+    #[serde(rename = "slip-only")]
+    SlipOnly,
+}
+
+/// One hinge nonlinearity.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Nonlinearity {
+    /// Eq. 1: freeplay `−δ_L < u < δ_R`.
+    Freeplay(FreeplaySpec),
+    /// Eq. 2: Coulomb friction.
+    Friction(FrictionSpec),
+}
+
+/// Freeplay on one DOF. Rotations (DOF ≥ 1) in degrees, plunge (DOF 0) in metres; either
+/// both sides or the symmetric `delta_deg` / `delta_m`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FreeplaySpec {
+    /// Physical DOF: 0 h, 1 α, 2 β, 3 γ.
+    pub dof: usize,
+    /// Symmetric gap `δ_L = δ_R` \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delta_deg: Option<f64>,
+    /// `δ_L` \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delta_left_deg: Option<f64>,
+    /// `δ_R` \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delta_right_deg: Option<f64>,
+    /// Symmetric plunge gap \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delta_m: Option<f64>,
+    /// Plunge `δ_L` \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delta_left_m: Option<f64>,
+    /// Plunge `δ_R` \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delta_right_m: Option<f64>,
+}
+
+/// Coulomb friction on one DOF: a torque on a rotation, a force on the plunge.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionSpec {
+    /// Physical DOF.
+    pub dof: usize,
+    /// Friction torque `C` [N m/m] (rotations).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_nm_per_m: Option<f64>,
+    /// Friction force [N/m] (plunge).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force_n_per_m: Option<f64>,
+}
+
+/// An analysis with its name (output file prefix).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Analysis {
+    /// Name, unique in the scenario, `[A-Za-z0-9_-]+`; default from the kind.
+    pub name: String,
+    /// What to compute (serialised flat, with its `kind` tag, as in the scenario file).
+    #[serde(flatten)]
+    pub spec: AnalysisSpec,
+}
+
+/// The analysis kinds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum AnalysisSpec {
+    /// V-g-f and every `g = 0` crossing.
+    Flutter(FlutterSpec),
+    /// One time history.
+    Simulate(SimulateSpec),
+    /// A bifurcation sweep.
+    Bifurcation(BifurcationSpec),
+    /// A Poincaré section.
+    Poincare(PoincareSpec),
+    /// Classic ELT with Eq. 16's DF.
+    DescribingFunction(EltSpec),
+    /// ELT with HB3 amplitudes.
+    Hb3(EltSpec),
+    /// Iterative ELT with friction.
+    IterativeElt(IterativeSpec),
+}
+
+impl AnalysisSpec {
+    /// The `kind` tag.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            AnalysisSpec::Flutter(_) => "flutter",
+            AnalysisSpec::Simulate(_) => "simulate",
+            AnalysisSpec::Bifurcation(_) => "bifurcation",
+            AnalysisSpec::Poincare(_) => "poincare",
+            AnalysisSpec::DescribingFunction(_) => "describing-function",
+            AnalysisSpec::Hb3(_) => "hb3",
+            AnalysisSpec::IterativeElt(_) => "iterative-elt",
+        }
+    }
+}
+
+/// Every analysis kind tag.
+pub const ANALYSIS_KINDS: &[&str] = &[
+    "flutter",
+    "simulate",
+    "bifurcation",
+    "poincare",
+    "describing-function",
+    "hb3",
+    "iterative-elt",
+];
+
+/// Default speed step of V-g-f sweeps [m/s] (the reproduction's `linear::SPEED_STEP`).
+pub const DEFAULT_FLUTTER_STEP: f64 = 0.1;
+
+/// `flutter`: V-g-f sweep with MAC tracking, every `g = 0` crossing (§4.1.2, Fig. 20).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlutterSpec {
+    /// First speed [m/s].
+    #[serde(default = "default_v_min")]
+    pub v_min_m_s: f64,
+    /// Last speed [m/s].
+    #[serde(default = "default_v_max")]
+    pub v_max_m_s: f64,
+    /// Grid step [m/s] (ignored when `n_points` is given).
+    #[serde(default = "default_flutter_step")]
+    pub speed_step_m_s: f64,
+    /// Number of grid speeds (overrides `speed_step_m_s`).
+    #[serde(default)]
+    pub n_points: Option<usize>,
+    /// Crossing refinement tolerance [m/s].
+    #[serde(default = "default_speed_tol")]
+    pub speed_tol_m_s: f64,
+    /// DOFs whose hinge stiffness is zero (a sub-linear system of Table 4, inside the gaps).
+    #[serde(default)]
+    pub zero_stiffness_dofs: Vec<usize>,
+}
+
+fn default_v_min() -> f64 {
+    0.1
+}
+fn default_v_max() -> f64 {
+    80.0
+}
+fn default_flutter_step() -> f64 {
+    DEFAULT_FLUTTER_STEP
+}
+fn default_speed_tol() -> f64 {
+    1e-6
+}
+
+/// Integration method (studies::sweep::Method).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MethodSpec {
+    /// Exact piecewise-affine propagator.
+    #[default]
+    Exact,
+    /// RK4 + Hénon's step (Eq. 13, 38).
+    Rk4Henon,
+    /// RK5 + Hénon's step (Eq. 13, 39).
+    Rk5Henon,
+}
+
+/// An initial displacement and/or velocity of one DOF (degrees for rotations, metres for the
+/// plunge).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialCondition {
+    /// Physical DOF.
+    pub dof: usize,
+    /// Rotation \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub displacement_deg: Option<f64>,
+    /// Rotation rate [deg/s].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_deg_s: Option<f64>,
+    /// Plunge \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub displacement_m: Option<f64>,
+    /// Plunge rate [m/s].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_m_s: Option<f64>,
+}
+
+/// Time-integration settings shared by `simulate`, `bifurcation` and `poincare`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Integration {
+    /// Method.
+    #[serde(default)]
+    pub method: MethodSpec,
+    /// Time step \[s\].
+    #[serde(default = "default_dt")]
+    pub dt_s: f64,
+    /// `max |x|` beyond which the run is divergent.
+    #[serde(default = "default_divergence")]
+    pub divergence_bound: f64,
+}
+
+fn default_dt() -> f64 {
+    1e-3
+}
+/// The bound applies to every state, rates in rad/s and lag states included: a 6° LCO at
+/// 15 Hz already has |β̇| ≈ 10 rad/s, so the reproduction's 10 would call it divergent.
+/// Flutter grows exponentially and reaches 1000 a few periods later.
+fn default_divergence() -> f64 {
+    1000.0
+}
+
+impl Default for Integration {
+    fn default() -> Self {
+        Self {
+            method: MethodSpec::default(),
+            dt_s: default_dt(),
+            divergence_bound: default_divergence(),
+        }
+    }
+}
+
+/// LCO detection (Eq. 15) and spectrum settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LcoDetection {
+    /// Extremes per package.
+    #[serde(default = "default_package")]
+    pub package: usize,
+    /// ε_LCO of Eq. 15.
+    #[serde(default = "default_lco_tol")]
+    pub tolerance: f64,
+    /// Identical consecutive packages required.
+    #[serde(default = "default_packages")]
+    pub identical_packages: usize,
+    /// Harmonics reported, `U₁ … U_n`.
+    #[serde(default = "default_harmonics")]
+    pub n_harmonics: usize,
+    /// Sampling interval of the spectrum window \[s\] (default: the time step).
+    #[serde(default)]
+    pub sample_dt_s: Option<f64>,
+}
+
+fn default_package() -> usize {
+    50
+}
+fn default_lco_tol() -> f64 {
+    1e-10
+}
+fn default_packages() -> usize {
+    4
+}
+fn default_harmonics() -> usize {
+    6
+}
+
+impl Default for LcoDetection {
+    fn default() -> Self {
+        Self {
+            package: default_package(),
+            tolerance: default_lco_tol(),
+            identical_packages: default_packages(),
+            n_harmonics: default_harmonics(),
+            sample_dt_s: None,
+        }
+    }
+}
+
+/// `simulate`: one time history at one speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulateSpec {
+    /// Airspeed [m/s].
+    pub speed_m_s: f64,
+    /// End time of the time history \[s\]; also the LCO search limit.
+    #[serde(default = "default_t_end")]
+    pub t_end_s: f64,
+    /// Time-history sampling interval \[s\] (default: 5 ms, or the time step if longer).
+    #[serde(default)]
+    pub sample_dt_s: Option<f64>,
+    /// Initial conditions (default: 1° on the first observed DOF).
+    #[serde(default)]
+    pub initial_conditions: Vec<InitialCondition>,
+    /// Observed DOFs (default: the nonlinear DOFs, else all).
+    #[serde(default)]
+    pub observe: Vec<usize>,
+    /// Integration settings.
+    #[serde(default)]
+    pub integration: Integration,
+    /// LCO detection settings.
+    #[serde(default)]
+    pub lco: LcoDetection,
+}
+
+fn default_t_end() -> f64 {
+    20.0
+}
+
+impl LcoDetection {
+    /// The spectrum sampling interval: as given, or the time step `dt`.
+    pub fn sample_dt(&self, dt: f64) -> f64 {
+        self.sample_dt_s.unwrap_or(dt)
+    }
+}
+
+impl SimulateSpec {
+    /// The time-history sampling interval: as given, or 5 ms (the time step if longer).
+    pub fn history_dt(&self) -> f64 {
+        self.sample_dt_s.unwrap_or(self.integration.dt_s.max(5e-3))
+    }
+}
+
+/// The swept quantity of a `bifurcation`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ParameterSpec {
+    /// Airspeed [m/s].
+    Airspeed,
+    /// Symmetric freeplay of nonlinearity `nonlinearity` [deg, or m on the plunge].
+    FreeplaySize,
+    /// `p_R = δ_R/(δ_L + δ_R)` at fixed `total_deg` (§3.2.2).
+    AsymmetryRatio,
+    /// Friction torque of nonlinearity `nonlinearity` [N m/m].
+    FrictionTorque,
+    /// `R = δ_varied/δ_reference` (chapter 5).
+    FreeplayRatio,
+}
+
+/// Sweep direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SweepDirection {
+    /// Increasing values.
+    #[default]
+    Up,
+    /// Decreasing values.
+    Down,
+    /// Both, in parallel.
+    Both,
+}
+
+/// `bifurcation`: a continuation sweep (§3.3) in a parameter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BifurcationSpec {
+    /// The swept quantity.
+    pub parameter: ParameterSpec,
+    /// Index in `nonlinearities` of the freeplay/friction the parameter acts on (the varied
+    /// freeplay for `freeplay-ratio`).
+    #[serde(default)]
+    pub nonlinearity: Option<usize>,
+    /// Index of the reference freeplay of `freeplay-ratio`.
+    #[serde(default)]
+    pub reference: Option<usize>,
+    /// Total gap `δ_L + δ_R` of `asymmetry-ratio` \[deg\].
+    #[serde(default)]
+    pub total_deg: Option<f64>,
+    /// Explicit values (instead of `from`/`to`/`n_points`).
+    #[serde(default)]
+    pub values: Option<Vec<f64>>,
+    /// First value of a uniform grid.
+    #[serde(default)]
+    pub from: Option<f64>,
+    /// Last value of a uniform grid.
+    #[serde(default)]
+    pub to: Option<f64>,
+    /// Number of grid values.
+    #[serde(default)]
+    pub n_points: Option<usize>,
+    /// Airspeed [m/s] when the parameter is not the airspeed.
+    #[serde(default)]
+    pub speed_m_s: Option<f64>,
+    /// Direction(s).
+    #[serde(default)]
+    pub direction: SweepDirection,
+    /// Maximum time per point \[s\].
+    #[serde(default = "default_t_max")]
+    pub t_max_s: f64,
+    /// Initial conditions of the first point (default: 1° on the first observed DOF).
+    #[serde(default)]
+    pub initial_conditions: Vec<InitialCondition>,
+    /// Also run from every mode of `A(V)` at every value (§5.3.2).
+    #[serde(default)]
+    pub modal_initial_conditions: bool,
+    /// Amplitude of the modal initial conditions on the first observed DOF [deg or m].
+    #[serde(default = "default_modal_amplitude")]
+    pub modal_amplitude: f64,
+    /// Observed DOFs (the first drives the LCO detector).
+    #[serde(default)]
+    pub observe: Vec<usize>,
+    /// Integration settings.
+    #[serde(default)]
+    pub integration: Integration,
+    /// LCO detection settings.
+    #[serde(default)]
+    pub lco: LcoDetection,
+}
+
+fn default_t_max() -> f64 {
+    30.0
+}
+fn default_modal_amplitude() -> f64 {
+    0.5
+}
+
+/// What the Poincaré surface cuts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SectionQuantity {
+    /// `u_l = value`.
+    Displacement,
+    /// `u̇_l = value`.
+    Velocity,
+}
+
+/// Crossing direction kept.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CrossingSpec {
+    /// Upwards.
+    #[default]
+    Increasing,
+    /// Downwards.
+    Decreasing,
+    /// Both.
+    Both,
+}
+
+/// The section surface `u_l = c` or `u̇_l = c`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectionSpec {
+    /// Physical DOF.
+    pub dof: usize,
+    /// Displacement or velocity.
+    pub quantity: SectionQuantity,
+    /// Level [deg, deg/s, m or m/s].
+    #[serde(default)]
+    pub value: f64,
+    /// Direction kept.
+    #[serde(default)]
+    pub direction: CrossingSpec,
+}
+
+/// `poincare`: a Poincaré section (§5.3.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoincareSpec {
+    /// Airspeed [m/s].
+    pub speed_m_s: f64,
+    /// The surface.
+    pub section: SectionSpec,
+    /// Length of the run \[s\].
+    #[serde(default = "default_section_end")]
+    pub t_end_s: f64,
+    /// Crossings before this are dropped \[s\].
+    #[serde(default = "default_section_from")]
+    pub t_from_s: f64,
+    /// DOF whose `(u, u̇)` plane the section is plotted in (default: first nonlinear DOF).
+    #[serde(default)]
+    pub plot_dof: Option<usize>,
+    /// Initial conditions (default: 1° on the plot DOF).
+    #[serde(default)]
+    pub initial_conditions: Vec<InitialCondition>,
+    /// Integration settings.
+    #[serde(default)]
+    pub integration: Integration,
+}
+
+fn default_section_end() -> f64 {
+    300.0
+}
+fn default_section_from() -> f64 {
+    100.0
+}
+
+/// `describing-function` and `hb3`: the ELT on the freeplay of one DOF (§4.1.2, §4.2.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EltSpec {
+    /// DOF with the freeplay (default: the first freeplay's).
+    #[serde(default)]
+    pub dof: Option<usize>,
+    /// First speed [m/s].
+    #[serde(default = "default_elt_v_min")]
+    pub v_min_m_s: f64,
+    /// Last speed [m/s].
+    pub v_max_m_s: f64,
+    /// Sweep step [m/s].
+    #[serde(default = "default_elt_step")]
+    pub speed_step_m_s: f64,
+    /// Number of `p = k̂/k` values, `p_i = i/(n+1)`.
+    #[serde(default = "default_p_count")]
+    pub p_count: usize,
+}
+
+fn default_elt_v_min() -> f64 {
+    0.5
+}
+fn default_elt_step() -> f64 {
+    0.5
+}
+fn default_p_count() -> usize {
+    freqdomain::elt::DEFAULT_P_COUNT
+}
+
+/// `iterative-elt`: freeplay with friction on one DOF (§4.2.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IterativeSpec {
+    /// DOF with the freeplay (default: the first freeplay's); its friction, if any, is used.
+    #[serde(default)]
+    pub dof: Option<usize>,
+    /// `V_sta` [m/s].
+    #[serde(default = "default_elt_v_min")]
+    pub v_min_m_s: f64,
+    /// `V_sto` [m/s].
+    pub v_max_m_s: f64,
+    /// Scan step `ΔV` [m/s].
+    #[serde(default = "default_elt_step")]
+    pub speed_step_m_s: f64,
+    /// Number of `p` values.
+    #[serde(default = "default_p_count")]
+    pub p_count: usize,
+    /// Frequency tolerance of step 9 [rad/s].
+    #[serde(default = "default_omega_tol")]
+    pub omega_tol_rad_s: f64,
+    /// Frequency updates per crossing.
+    #[serde(default = "default_max_iter")]
+    pub max_iter: usize,
+}
+
+fn default_omega_tol() -> f64 {
+    1e-6
+}
+fn default_max_iter() -> usize {
+    50
+}

@@ -1,0 +1,1015 @@
+//! Validation of a parsed scenario: every problem, each with its JSON path, value and
+//! allowed range (docs/scenario-reference.md lists the same ranges).
+//!
+//! Cross-field physics the lower crates know better (positive-definite mass matrix of Eq. 25/28,
+//! a tab aft of the hinge, `M_a` of Eq. 24 invertible) is left to [`super::build`], which runs
+//! only when these checks pass, so its single typed error cannot hide a problem found here.
+
+use aeromodel::{Preset, StructuralDamping};
+
+use super::spec::{
+    Aerodynamics, Airfoil, AnalysisSpec, BifurcationSpec, EltSpec, FlutterSpec, InitialCondition,
+    Integration, IterativeSpec, LcoDetection, Nonlinearity, ParameterSpec, PoincareSpec, Scenario,
+    SimulateSpec,
+};
+use super::Problem;
+
+/// Largest airspeed accepted [m/s]: far beyond incompressible theory's validity, low enough
+/// that `(V/b)ϱ` and the step counts stay representable.
+pub const MAX_SPEED: f64 = 1000.0;
+/// Largest number of time steps of one run (`t_end/Δt`).
+pub const MAX_STEPS: f64 = 1e8;
+/// Largest number of speeds of a V-g-f grid, values of a sweep, or `p` values.
+pub const MAX_GRID: usize = 100_000;
+
+/// Collects problems.
+#[derive(Debug, Default)]
+pub(crate) struct Checker {
+    pub problems: Vec<Problem>,
+}
+
+impl Checker {
+    pub fn fail(&mut self, path: impl Into<String>, message: impl Into<String>) {
+        self.problems.push(Problem::new(path, message));
+    }
+
+    /// `v` finite and `ok(v)`, else a problem naming `allowed`.
+    pub fn num(&mut self, path: &str, v: f64, ok: impl Fn(f64) -> bool, allowed: &str) -> bool {
+        if !v.is_finite() {
+            self.fail(path, format!("value {v} is not a finite number"));
+            false
+        } else if !ok(v) {
+            self.fail(
+                path,
+                format!("value {v} is out of range: allowed {allowed}"),
+            );
+            false
+        } else {
+            true
+        }
+    }
+
+    fn count(&mut self, path: &str, v: usize, lo: usize, hi: usize) -> bool {
+        if v < lo || v > hi {
+            self.fail(
+                path,
+                format!("value {v} is out of range: allowed {lo} <= n <= {hi}"),
+            );
+            false
+        } else {
+            true
+        }
+    }
+
+    fn dof(&mut self, path: &str, dof: usize, n_dof: usize) -> bool {
+        if dof >= n_dof {
+            self.fail(
+                path,
+                format!(
+                    "value {dof} is not a DOF of this {n_dof}-DOF airfoil: allowed 0 (h), 1 (alpha), 2 (beta){}",
+                    if n_dof == 4 { ", 3 (gamma)" } else { "" }
+                ),
+            );
+            false
+        } else {
+            true
+        }
+    }
+}
+
+/// Number of DOFs the airfoil will have (3, or 4 with a tab); `None` for an unknown preset.
+pub fn n_dof(airfoil: &Airfoil) -> Option<usize> {
+    match airfoil {
+        Airfoil::Preset(name) => Preset::from_name(name).ok().map(|p| p.params().n_dof()),
+        Airfoil::Table1(p) => Some(p.n_dof()),
+        Airfoil::Parts(p) => Some(if p.masses.tab.is_some() { 4 } else { 3 }),
+    }
+}
+
+/// The unit of a DOF's displacement in the scenario file.
+pub fn unit(dof: usize) -> &'static str {
+    if dof == 0 {
+        "m"
+    } else {
+        "deg"
+    }
+}
+
+fn positive(v: f64) -> bool {
+    v > 0.0
+}
+fn nonneg(v: f64) -> bool {
+    v >= 0.0
+}
+fn inside(v: f64) -> bool {
+    v.abs() < 1.0
+}
+fn speed(v: f64) -> bool {
+    (0.0..=MAX_SPEED).contains(&v)
+}
+
+fn airfoil(c: &mut Checker, a: &Airfoil) {
+    match a {
+        Airfoil::Preset(name) => {
+            if let Err(e) = Preset::from_name(name) {
+                c.fail("airfoil.preset", e.to_string());
+            }
+        }
+        Airfoil::Table1(p) => {
+            let f = |s: &str| format!("airfoil.table1.{s}");
+            c.num(&f("span"), p.span, positive, "span > 0 m");
+            c.num(&f("b"), p.b, positive, "b > 0 m");
+            c.num(&f("a"), p.a, inside, "-1 < a < 1 (semi-chords)");
+            c.num(&f("c"), p.c, inside, "-1 < c < 1 (semi-chords)");
+            c.num(&f("m"), p.m, positive, "m > 0 kg/m");
+            c.num(&f("i_alpha"), p.i_alpha, positive, "i_alpha > 0 kg m^2/m");
+            c.num(&f("i_beta"), p.i_beta, positive, "i_beta > 0 kg m^2/m");
+            c.num(&f("s_alpha"), p.s_alpha, |_| true, "any finite value");
+            c.num(&f("s_beta"), p.s_beta, |_| true, "any finite value");
+            c.num(&f("k_h"), p.k_h, nonneg, "k_h >= 0 N/m/m");
+            c.num(&f("k_alpha"), p.k_alpha, nonneg, "k_alpha >= 0 N m/rad/m");
+            c.num(&f("k_beta"), p.k_beta, nonneg, "k_beta >= 0 N m/rad/m");
+            if let Some(t) = p.tab {
+                let ok = c.num(&f("tab.d"), t.d, inside, "-1 < d < 1 (semi-chords)");
+                if ok && p.c.is_finite() && t.d <= p.c {
+                    c.fail(
+                        f("tab.d"),
+                        format!(
+                            "value {} is out of range: allowed d > c = {} (the tab is aft of the CS hinge)",
+                            t.d, p.c
+                        ),
+                    );
+                }
+                c.num(
+                    &f("tab.i_gamma"),
+                    t.i_gamma,
+                    positive,
+                    "i_gamma > 0 kg m^2/m",
+                );
+                c.num(&f("tab.s_gamma"), t.s_gamma, |_| true, "any finite value");
+                c.num(
+                    &f("tab.k_gamma"),
+                    t.k_gamma,
+                    nonneg,
+                    "k_gamma >= 0 N m/rad/m",
+                );
+            }
+            damping(c, "airfoil.table1.damping", &p.damping);
+        }
+        Airfoil::Parts(p) => {
+            let f = |s: &str| format!("airfoil.parts.{s}");
+            c.num(&f("span"), p.span, positive, "span > 0 m");
+            c.num(&f("b"), p.b, positive, "b > 0 m");
+            c.num(&f("a"), p.a, inside, "-1 < a < 1 (semi-chords)");
+            c.num(&f("c"), p.c, inside, "-1 < c < 1 (semi-chords)");
+            let m = &p.masses;
+            c.num(&f("masses.m_w"), m.m_w, positive, "m_w > 0 kg/m");
+            c.num(&f("masses.m_cs"), m.m_cs, positive, "m_cs > 0 kg/m");
+            c.num(&f("masses.i_w"), m.i_w, nonneg, "i_w >= 0 kg m^2/m");
+            c.num(&f("masses.i_cs"), m.i_cs, nonneg, "i_cs >= 0 kg m^2/m");
+            c.num(&f("masses.g_w"), m.g_w, |_| true, "any finite value");
+            c.num(&f("masses.g_cs"), m.g_cs, |_| true, "any finite value");
+            let n = if let Some(t) = m.tab {
+                c.num(&f("masses.tab.m_t"), t.m_t, positive, "m_t > 0 kg/m");
+                c.num(&f("masses.tab.i_t"), t.i_t, nonneg, "i_t >= 0 kg m^2/m");
+                c.num(&f("masses.tab.g_t"), t.g_t, |_| true, "any finite value");
+                match p.d {
+                    None => c.fail(f("d"), "missing: a tab part needs the tab hinge d"),
+                    Some(d) => {
+                        if c.num(&f("d"), d, inside, "-1 < d < 1 (semi-chords)")
+                            && p.c.is_finite()
+                            && d <= p.c
+                        {
+                            c.fail(
+                                f("d"),
+                                format!("value {d} is out of range: allowed d > c = {}", p.c),
+                            );
+                        }
+                    }
+                }
+                4
+            } else {
+                if p.d.is_some() {
+                    c.fail(f("d"), "given without a tab part (masses.tab)");
+                }
+                3
+            };
+            match (&p.frequencies_hz, &p.stiffness) {
+                (Some(_), Some(_)) => c.fail(
+                    f("stiffness"),
+                    "given together with frequencies_hz: give exactly one of them",
+                ),
+                (None, None) => c.fail(
+                    f("frequencies_hz"),
+                    "missing: give frequencies_hz or stiffness (one value per DOF)",
+                ),
+                (Some(v), None) | (None, Some(v)) => {
+                    let name = if p.frequencies_hz.is_some() {
+                        "frequencies_hz"
+                    } else {
+                        "stiffness"
+                    };
+                    if v.len() != n {
+                        c.fail(
+                            f(name),
+                            format!("has {} entries: allowed one per DOF ({n})", v.len()),
+                        );
+                    }
+                    for (i, &x) in v.iter().enumerate() {
+                        c.num(&f(&format!("{name}[{i}]")), x, nonneg, ">= 0");
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn damping(c: &mut Checker, prefix: &str, d: &StructuralDamping) {
+    for (name, v) in [
+        ("d_h", d.d_h),
+        ("d_alpha", d.d_alpha),
+        ("d_beta", d.d_beta),
+        ("d_gamma", d.d_gamma),
+    ] {
+        c.num(
+            &format!("{prefix}.{name}"),
+            v,
+            nonneg,
+            ">= 0 (viscous damping)",
+        );
+    }
+}
+
+fn aero(c: &mut Checker, a: &Aerodynamics) {
+    c.num(
+        "aerodynamics.rho_kg_m3",
+        a.rho_kg_m3,
+        positive,
+        "rho > 0 kg/m^3",
+    );
+    if a.lags.is_empty() {
+        c.fail(
+            "aerodynamics.lags",
+            "is empty: allowed at least one lag > 0",
+        );
+    }
+    for (j, &l) in a.lags.iter().enumerate() {
+        let p = format!("aerodynamics.lags[{j}]");
+        if c.num(&p, l, positive, "lag > 0") && a.lags[..j].contains(&l) {
+            c.fail(
+                p,
+                format!("value {l} repeats an earlier lag: lags must be distinct"),
+            );
+        }
+    }
+    let unknowns = a.lags.len() + 3;
+    if a.k_values.is_empty() {
+        c.num("aerodynamics.k_max", a.k_max, positive, "k_max > 0");
+        if a.n_k < unknowns || a.n_k > MAX_GRID {
+            c.fail(
+                "aerodynamics.n_k",
+                format!(
+                    "value {} is out of range: allowed n_lag + 3 = {unknowns} <= n_k <= {MAX_GRID}",
+                    a.n_k
+                ),
+            );
+        }
+    } else {
+        for (u, &k) in a.k_values.iter().enumerate() {
+            let p = format!("aerodynamics.k_values[{u}]");
+            if c.num(&p, k, nonneg, "k >= 0") && a.k_values[..u].contains(&k) {
+                c.fail(
+                    p,
+                    format!("value {k} repeats an earlier entry: must be distinct"),
+                );
+            }
+        }
+        if a.k_values.len() < unknowns || a.k_values.len() > MAX_GRID {
+            c.fail(
+                "aerodynamics.k_values",
+                format!(
+                    "has {} entries: allowed n_lag + 3 = {unknowns} to {MAX_GRID}",
+                    a.k_values.len()
+                ),
+            );
+        }
+    }
+}
+
+fn nonlinearities(c: &mut Checker, nl: &[Nonlinearity], n: usize) {
+    let mut fp_dofs = Vec::new();
+    let mut fr_dofs = Vec::new();
+    for (i, item) in nl.iter().enumerate() {
+        let p = |s: &str| format!("nonlinearities[{i}].{s}");
+        match item {
+            Nonlinearity::Freeplay(f) => {
+                if c.dof(&p("dof"), f.dof, n) {
+                    if fp_dofs.contains(&f.dof) {
+                        c.fail(
+                            p("dof"),
+                            format!(
+                                "value {}: a second freeplay on the same DOF (allowed one per DOF)",
+                                f.dof
+                            ),
+                        );
+                    }
+                    fp_dofs.push(f.dof);
+                }
+                let (u, sym, l, r, wrong) = if f.dof == 0 {
+                    (
+                        "m",
+                        ("delta_m", f.delta_m),
+                        ("delta_left_m", f.delta_left_m),
+                        ("delta_right_m", f.delta_right_m),
+                        [
+                            ("delta_deg", f.delta_deg),
+                            ("delta_left_deg", f.delta_left_deg),
+                            ("delta_right_deg", f.delta_right_deg),
+                        ],
+                    )
+                } else {
+                    (
+                        "deg",
+                        ("delta_deg", f.delta_deg),
+                        ("delta_left_deg", f.delta_left_deg),
+                        ("delta_right_deg", f.delta_right_deg),
+                        [
+                            ("delta_m", f.delta_m),
+                            ("delta_left_m", f.delta_left_m),
+                            ("delta_right_m", f.delta_right_m),
+                        ],
+                    )
+                };
+                for (name, v) in wrong {
+                    if v.is_some() {
+                        c.fail(
+                            p(name),
+                            format!(
+                                "not allowed on DOF {}: its gap is given in {u} (use {})",
+                                f.dof, sym.0
+                            ),
+                        );
+                    }
+                }
+                match (sym.1, l.1, r.1) {
+                    (Some(d), None, None) => {
+                        c.num(&p(sym.0), d, nonneg, &format!("delta >= 0 {u}"));
+                    }
+                    (None, Some(dl), Some(dr)) => {
+                        c.num(&p(l.0), dl, nonneg, &format!("delta_left >= 0 {u}"));
+                        c.num(&p(r.0), dr, nonneg, &format!("delta_right >= 0 {u}"));
+                    }
+                    // A gap given in the wrong unit is reported above, not again as missing.
+                    (None, None, None) if wrong.iter().any(|(_, v)| v.is_some()) => {}
+                    (None, None, None) => c.fail(
+                        p(sym.0),
+                        format!("missing: give {} or both {} and {}", sym.0, l.0, r.0),
+                    ),
+                    (Some(_), _, _) => c.fail(
+                        p(sym.0),
+                        format!("given with {} / {}: give one form", l.0, r.0),
+                    ),
+                    (None, Some(_), None) => {
+                        c.fail(p(r.0), format!("missing: {} needs {}", l.0, r.0))
+                    }
+                    (None, None, Some(_)) => {
+                        c.fail(p(l.0), format!("missing: {} needs {}", r.0, l.0))
+                    }
+                }
+            }
+            Nonlinearity::Friction(f) => {
+                if c.dof(&p("dof"), f.dof, n) {
+                    if fr_dofs.contains(&f.dof) {
+                        c.fail(
+                            p("dof"),
+                            format!(
+                                "value {}: a second friction on the same DOF (allowed one per DOF)",
+                                f.dof
+                            ),
+                        );
+                    }
+                    fr_dofs.push(f.dof);
+                }
+                let (want, other) = if f.dof == 0 {
+                    (
+                        ("force_n_per_m", f.force_n_per_m, "N/m"),
+                        ("torque_nm_per_m", f.torque_nm_per_m),
+                    )
+                } else {
+                    (
+                        ("torque_nm_per_m", f.torque_nm_per_m, "N m/m"),
+                        ("force_n_per_m", f.force_n_per_m),
+                    )
+                };
+                if other.1.is_some() {
+                    c.fail(
+                        p(other.0),
+                        format!("not allowed on DOF {}: use {}", f.dof, want.0),
+                    );
+                }
+                match want.1 {
+                    Some(v) => {
+                        c.num(&p(want.0), v, nonneg, &format!("C >= 0 {}", want.2));
+                    }
+                    None => c.fail(p(want.0), "missing: the friction level"),
+                }
+            }
+        }
+    }
+}
+
+fn integration(c: &mut Checker, prefix: &str, s: &Integration, t_end: f64) {
+    let dt_ok = c.num(
+        &format!("{prefix}.integration.dt_s"),
+        s.dt_s,
+        positive,
+        "dt > 0 s",
+    );
+    if dt_ok && t_end.is_finite() && t_end > 0.0 && t_end / s.dt_s > MAX_STEPS {
+        c.fail(
+            format!("{prefix}.integration.dt_s"),
+            format!(
+                "value {} gives {:.3e} steps: allowed at most {MAX_STEPS:e} steps per run",
+                s.dt_s,
+                t_end / s.dt_s
+            ),
+        );
+    }
+    c.num(
+        &format!("{prefix}.integration.divergence_bound"),
+        s.divergence_bound,
+        positive,
+        "> 0",
+    );
+}
+
+/// Largest number of samples one run keeps in memory (each is a full state vector).
+pub const MAX_SAMPLES: f64 = 1e6;
+/// Longest run \[s\]: every located event of a run is kept, so its length bounds the memory
+/// (the thesis' longest runs are 300 s).
+pub const MAX_TIME: f64 = 1e4;
+
+fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64) {
+    c.count(&format!("{prefix}.lco.package"), l.package, 2, 100_000);
+    c.num(
+        &format!("{prefix}.lco.tolerance"),
+        l.tolerance,
+        positive,
+        "> 0",
+    );
+    c.count(
+        &format!("{prefix}.lco.identical_packages"),
+        l.identical_packages,
+        1,
+        1000,
+    );
+    c.count(&format!("{prefix}.lco.n_harmonics"), l.n_harmonics, 1, 50);
+    // Left out, it is the time step, whose own problems are reported at dt_s.
+    let ok = match l.sample_dt_s {
+        Some(v) => c.num(&format!("{prefix}.lco.sample_dt_s"), v, positive, "> 0 s"),
+        None => dt.is_finite() && dt > 0.0,
+    };
+    let sample = l.sample_dt(dt);
+    if ok && dt.is_finite() && sample < dt {
+        c.fail(
+            format!("{prefix}.lco.sample_dt_s"),
+            format!("value {sample} is out of range: allowed >= integration.dt_s = {dt}"),
+        );
+    } else if ok && t.is_finite() && t / sample > MAX_SAMPLES {
+        c.fail(
+            format!("{prefix}.lco.sample_dt_s"),
+            format!(
+                "value {sample} gives {:.3e} samples per run: allowed at most {MAX_SAMPLES:e} (a larger sample_dt_s or a shorter run)",
+                t / sample
+            ),
+        );
+    }
+}
+
+fn initial(c: &mut Checker, prefix: &str, ics: &[InitialCondition], n: usize) {
+    let mut seen = Vec::new();
+    for (i, ic) in ics.iter().enumerate() {
+        let p = |s: &str| format!("{prefix}.initial_conditions[{i}].{s}");
+        if c.dof(&p("dof"), ic.dof, n) {
+            if seen.contains(&ic.dof) {
+                c.fail(p("dof"), format!("value {}: DOF given twice", ic.dof));
+            }
+            seen.push(ic.dof);
+        }
+        let (right, wrong) = if ic.dof == 0 {
+            (
+                [
+                    ("displacement_m", ic.displacement_m),
+                    ("velocity_m_s", ic.velocity_m_s),
+                ],
+                [
+                    ("displacement_deg", ic.displacement_deg),
+                    ("velocity_deg_s", ic.velocity_deg_s),
+                ],
+            )
+        } else {
+            (
+                [
+                    ("displacement_deg", ic.displacement_deg),
+                    ("velocity_deg_s", ic.velocity_deg_s),
+                ],
+                [
+                    ("displacement_m", ic.displacement_m),
+                    ("velocity_m_s", ic.velocity_m_s),
+                ],
+            )
+        };
+        for (name, v) in wrong {
+            if v.is_some() {
+                c.fail(
+                    p(name),
+                    format!("not allowed on DOF {} (unit {})", ic.dof, unit(ic.dof)),
+                );
+            }
+        }
+        // A state beyond the divergence bound's order is no initial condition but a typo.
+        for (name, v) in right {
+            if let Some(v) = v {
+                c.num(&p(name), v, |x| x.abs() <= 1e4, "|value| <= 1e4");
+            }
+        }
+        // A value given in the wrong unit is reported above, not again as missing.
+        if right.iter().all(|(_, v)| v.is_none()) && wrong.iter().all(|(_, v)| v.is_none()) {
+            c.fail(
+                p(right[0].0),
+                format!("missing: give {} and/or {}", right[0].0, right[1].0),
+            );
+        }
+    }
+}
+
+fn observe(c: &mut Checker, path: &str, dofs: &[usize], n: usize) {
+    for (i, &d) in dofs.iter().enumerate() {
+        let p = format!("{path}[{i}]");
+        if c.dof(&p, d, n) && dofs[..i].contains(&d) {
+            c.fail(p, format!("value {d}: DOF listed twice"));
+        }
+    }
+}
+
+fn time(c: &mut Checker, path: &str, t: f64) -> bool {
+    c.num(path, t, |v| v > 0.0 && v <= MAX_TIME, "0 < t <= 1e4 s")
+}
+
+fn flutter(c: &mut Checker, pre: &str, f: &FlutterSpec, n: usize) {
+    let a = c.num(
+        &format!("{pre}.v_min_m_s"),
+        f.v_min_m_s,
+        speed,
+        &format!("0 <= v_min <= {MAX_SPEED} m/s"),
+    );
+    let b = c.num(
+        &format!("{pre}.v_max_m_s"),
+        f.v_max_m_s,
+        speed,
+        &format!("0 <= v_max <= {MAX_SPEED} m/s"),
+    );
+    if a && b && f.v_max_m_s <= f.v_min_m_s {
+        c.fail(
+            format!("{pre}.v_max_m_s"),
+            format!(
+                "value {} is out of range: allowed v_max > v_min = {} (the speed range is empty)",
+                f.v_max_m_s, f.v_min_m_s
+            ),
+        );
+    }
+    match f.n_points {
+        Some(np) => {
+            c.count(&format!("{pre}.n_points"), np, 2, MAX_GRID);
+        }
+        None => {
+            if c.num(
+                &format!("{pre}.speed_step_m_s"),
+                f.speed_step_m_s,
+                positive,
+                "step > 0 m/s",
+            ) && a
+                && b
+            {
+                let np = (f.v_max_m_s - f.v_min_m_s) / f.speed_step_m_s;
+                if np > MAX_GRID as f64 {
+                    c.fail(
+                        format!("{pre}.speed_step_m_s"),
+                        format!(
+                            "value {} gives {np:.0} speeds: allowed at most {MAX_GRID}",
+                            f.speed_step_m_s
+                        ),
+                    );
+                }
+            }
+        }
+    }
+    c.num(
+        &format!("{pre}.speed_tol_m_s"),
+        f.speed_tol_m_s,
+        |v| v > 0.0 && v <= 1.0,
+        "0 < tol <= 1 m/s",
+    );
+    observe(
+        c,
+        &format!("{pre}.zero_stiffness_dofs"),
+        &f.zero_stiffness_dofs,
+        n,
+    );
+}
+
+fn simulate(c: &mut Checker, pre: &str, s: &SimulateSpec, n: usize) {
+    c.num(
+        &format!("{pre}.speed_m_s"),
+        s.speed_m_s,
+        speed,
+        &format!("0 <= V <= {MAX_SPEED} m/s"),
+    );
+    time(c, &format!("{pre}.t_end_s"), s.t_end_s);
+    integration(c, pre, &s.integration, s.t_end_s);
+    lco(c, pre, &s.lco, s.integration.dt_s, s.t_end_s);
+    let ok = c.num(
+        &format!("{pre}.sample_dt_s"),
+        s.history_dt(),
+        positive,
+        "> 0 s",
+    );
+    if ok && s.integration.dt_s.is_finite() && s.history_dt() < s.integration.dt_s {
+        c.fail(
+            format!("{pre}.sample_dt_s"),
+            format!(
+                "value {} is out of range: allowed >= integration.dt_s = {}",
+                s.history_dt(),
+                s.integration.dt_s
+            ),
+        );
+    }
+    if ok && s.t_end_s.is_finite() && s.t_end_s / s.history_dt() > 1e6 {
+        c.fail(
+            format!("{pre}.sample_dt_s"),
+            format!(
+                "value {} gives more than 1e6 samples: allowed t_end_s / sample_dt_s <= 1e6",
+                s.history_dt()
+            ),
+        );
+    }
+    initial(c, pre, &s.initial_conditions, n);
+    observe(c, &format!("{pre}.observe"), &s.observe, n);
+}
+
+/// Where a bifurcation parameter acts: (needs a nonlinearity of this kind, needs a speed).
+fn bifurcation(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlinearity], n: usize) {
+    let p = |s: &str| format!("{pre}.{s}");
+    let is_fp = |i: usize| matches!(nl.get(i), Some(Nonlinearity::Freeplay(_)));
+    let is_fr = |i: usize| matches!(nl.get(i), Some(Nonlinearity::Friction(_)));
+    let need = |c: &mut Checker, field: &str, idx: Option<usize>, want_fp: bool| match idx {
+        None => c.fail(
+            p(field),
+            format!(
+                "missing: the index in nonlinearities of the {} this parameter acts on",
+                if want_fp { "freeplay" } else { "friction" }
+            ),
+        ),
+        Some(i) if (want_fp && !is_fp(i)) || (!want_fp && !is_fr(i)) => c.fail(
+            p(field),
+            format!(
+                "value {i} is not the index of a {} in nonlinearities (which has {} items)",
+                if want_fp { "freeplay" } else { "friction" },
+                nl.len()
+            ),
+        ),
+        Some(_) => {}
+    };
+    let (lo, hi, unit_s): (f64, f64, &str) = match b.parameter {
+        ParameterSpec::Airspeed => (0.0, MAX_SPEED, "m/s"),
+        ParameterSpec::FreeplaySize => {
+            need(c, "nonlinearity", b.nonlinearity, true);
+            (0.0, 1e4, "deg (m on the plunge)")
+        }
+        ParameterSpec::AsymmetryRatio => {
+            need(c, "nonlinearity", b.nonlinearity, true);
+            match b.total_deg {
+                Some(t) => {
+                    c.num(
+                        &p("total_deg"),
+                        t,
+                        |v| v > 0.0 && v <= 1e4,
+                        "0 < total <= 1e4 deg",
+                    );
+                }
+                None => c.fail(
+                    p("total_deg"),
+                    "missing: asymmetry-ratio needs the total gap delta_L + delta_R",
+                ),
+            }
+            (0.0, 1.0, "(p_R)")
+        }
+        ParameterSpec::FrictionTorque => {
+            need(c, "nonlinearity", b.nonlinearity, false);
+            (0.0, 1e4, "N m/m")
+        }
+        ParameterSpec::FreeplayRatio => {
+            need(c, "nonlinearity", b.nonlinearity, true);
+            need(c, "reference", b.reference, true);
+            if b.reference.is_some() && b.reference == b.nonlinearity {
+                c.fail(
+                    p("reference"),
+                    "is the varied freeplay itself: allowed another freeplay",
+                );
+            }
+            (0.0, 1e4, "(R)")
+        }
+    };
+    if b.parameter != ParameterSpec::AsymmetryRatio && b.total_deg.is_some() {
+        c.fail(
+            p("total_deg"),
+            "only allowed with parameter asymmetry-ratio",
+        );
+    }
+    if b.parameter != ParameterSpec::FreeplayRatio && b.reference.is_some() {
+        c.fail(p("reference"), "only allowed with parameter freeplay-ratio");
+    }
+    if b.parameter == ParameterSpec::Airspeed && b.nonlinearity.is_some() {
+        c.fail(p("nonlinearity"), "not used by parameter airspeed");
+    }
+    let allowed = format!("{lo} <= value <= {hi} {unit_s}");
+    let in_range = |v: f64| v >= lo && v <= hi;
+    match (&b.values, b.from, b.to, b.n_points) {
+        (Some(v), None, None, None) => {
+            if v.is_empty() || v.len() > MAX_GRID {
+                c.fail(
+                    p("values"),
+                    format!("has {} entries: allowed 1 to {MAX_GRID}", v.len()),
+                );
+            }
+            for (i, &x) in v.iter().enumerate() {
+                c.num(&format!("{pre}.values[{i}]"), x, in_range, &allowed);
+            }
+        }
+        (None, Some(f), Some(t), Some(np)) => {
+            c.num(&p("from"), f, in_range, &allowed);
+            c.num(&p("to"), t, in_range, &allowed);
+            c.count(&p("n_points"), np, 1, MAX_GRID);
+        }
+        (Some(_), ..) => c.fail(p("values"), "given with from/to/n_points: give one form"),
+        (None, f, t, np) => {
+            for (name, missing) in [
+                ("from", f.is_none()),
+                ("to", t.is_none()),
+                ("n_points", np.is_none()),
+            ] {
+                if missing {
+                    c.fail(p(name), "missing: give values, or from, to and n_points");
+                }
+            }
+        }
+    }
+    match (b.parameter, b.speed_m_s) {
+        (ParameterSpec::Airspeed, Some(_)) => {
+            c.fail(p("speed_m_s"), "not used when sweeping the airspeed")
+        }
+        (ParameterSpec::Airspeed, None) => {}
+        (_, None) => c.fail(p("speed_m_s"), "missing: the airspeed of the sweep"),
+        (_, Some(v)) => {
+            c.num(
+                &p("speed_m_s"),
+                v,
+                speed,
+                &format!("0 <= V <= {MAX_SPEED} m/s"),
+            );
+        }
+    }
+    time(c, &p("t_max_s"), b.t_max_s);
+    integration(c, pre, &b.integration, b.t_max_s);
+    lco(c, pre, &b.lco, b.integration.dt_s, b.t_max_s);
+    c.num(
+        &p("modal_amplitude"),
+        b.modal_amplitude,
+        |v| v > 0.0 && v <= 1e4,
+        "0 < amplitude <= 1e4 (deg, m on the plunge)",
+    );
+    initial(c, pre, &b.initial_conditions, n);
+    observe(c, &p("observe"), &b.observe, n);
+}
+
+fn poincare(c: &mut Checker, pre: &str, s: &PoincareSpec, n: usize) {
+    let p = |x: &str| format!("{pre}.{x}");
+    c.num(
+        &p("speed_m_s"),
+        s.speed_m_s,
+        speed,
+        &format!("0 <= V <= {MAX_SPEED} m/s"),
+    );
+    c.dof(&p("section.dof"), s.section.dof, n);
+    c.num(
+        &p("section.value"),
+        s.section.value,
+        |v| v.abs() <= 1e4,
+        "|value| <= 1e4",
+    );
+    let end_ok = time(c, &p("t_end_s"), s.t_end_s);
+    if c.num(&p("t_from_s"), s.t_from_s, nonneg, ">= 0 s") && end_ok && s.t_from_s > s.t_end_s {
+        c.fail(
+            p("t_from_s"),
+            format!(
+                "value {} is out of range: allowed 0 <= t_from <= t_end_s = {}",
+                s.t_from_s, s.t_end_s
+            ),
+        );
+    }
+    if let Some(d) = s.plot_dof {
+        c.dof(&p("plot_dof"), d, n);
+    }
+    integration(c, pre, &s.integration, s.t_end_s);
+    initial(c, pre, &s.initial_conditions, n);
+}
+
+/// The freeplay an ELT acts on: index of the first freeplay on `dof` (or the first freeplay).
+pub fn elt_freeplay(nl: &[Nonlinearity], dof: Option<usize>) -> Option<usize> {
+    nl.iter().position(|x| match x {
+        Nonlinearity::Freeplay(f) => dof.is_none_or(|d| d == f.dof),
+        _ => false,
+    })
+}
+
+fn elt_common(
+    c: &mut Checker,
+    pre: &str,
+    nl: &[Nonlinearity],
+    dof: Option<usize>,
+    n: usize,
+    v: (f64, f64, f64),
+    p_count: usize,
+    iterative: bool,
+) {
+    let p = |x: &str| format!("{pre}.{x}");
+    if let Some(d) = dof {
+        c.dof(&p("dof"), d, n);
+    }
+    match elt_freeplay(nl, dof) {
+        None => c.fail(
+            if dof.is_some() { p("dof") } else { pre.to_string() },
+            "no freeplay on this DOF: the describing function needs one (nonlinearities, kind freeplay)",
+        ),
+        Some(i) => {
+            if let Nonlinearity::Freeplay(f) = &nl[i] {
+                let sides = [f.delta_left_deg.or(f.delta_left_m), f.delta_right_deg.or(f.delta_right_m)];
+                let sym = f.delta_deg.or(f.delta_m);
+                // Bad gap values are the freeplay's own problem, reported there already.
+                let valid = |x: &Option<f64>| x.is_none_or(|v| v.is_finite() && v >= 0.0);
+                if sides.iter().all(valid) && valid(&sym) {
+                    if let [Some(l), Some(r)] = sides {
+                        if l != r {
+                            c.fail(pre, format!("nonlinearities[{i}] is asymmetric ({l}, {r}): Eq. 16's describing function needs delta_left = delta_right"));
+                        }
+                    }
+                    if sym.or(sides[0]) == Some(0.0) {
+                        c.fail(pre, format!("nonlinearities[{i}] has zero gap: the describing function needs delta > 0"));
+                    }
+                }
+            }
+        }
+    }
+    let (vmin, vmax, step) = v;
+    let a = c.num(
+        &p("v_min_m_s"),
+        vmin,
+        speed,
+        &format!("0 <= v_min <= {MAX_SPEED} m/s"),
+    );
+    let b = c.num(
+        &p("v_max_m_s"),
+        vmax,
+        speed,
+        &format!("0 <= v_max <= {MAX_SPEED} m/s"),
+    );
+    if a && b && vmax <= vmin {
+        c.fail(p("v_max_m_s"), format!("value {vmax} is out of range: allowed v_max > v_min = {vmin} (the speed range is empty)"));
+    }
+    let s = c.num(&p("speed_step_m_s"), step, positive, "step > 0 m/s");
+    if a && b && s && vmax > vmin {
+        if (vmax - vmin) / step > MAX_GRID as f64 {
+            c.fail(
+                p("speed_step_m_s"),
+                format!("value {step} gives too many speeds: allowed at most {MAX_GRID}"),
+            );
+        }
+        if iterative && step >= vmax - vmin {
+            c.fail(
+                p("speed_step_m_s"),
+                format!(
+                    "value {step} is out of range: allowed step < v_max - v_min = {}",
+                    vmax - vmin
+                ),
+            );
+        }
+    }
+    c.count(&p("p_count"), p_count, 1, 10_000);
+}
+
+fn elt(c: &mut Checker, pre: &str, e: &EltSpec, nl: &[Nonlinearity], n: usize) {
+    elt_common(
+        c,
+        pre,
+        nl,
+        e.dof,
+        n,
+        (e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s),
+        e.p_count,
+        false,
+    );
+}
+
+fn iterative(c: &mut Checker, pre: &str, e: &IterativeSpec, nl: &[Nonlinearity], n: usize) {
+    elt_common(
+        c,
+        pre,
+        nl,
+        e.dof,
+        n,
+        (e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s),
+        e.p_count,
+        true,
+    );
+    c.num(
+        &format!("{pre}.omega_tol_rad_s"),
+        e.omega_tol_rad_s,
+        positive,
+        "> 0 rad/s",
+    );
+    c.count(&format!("{pre}.max_iter"), e.max_iter, 1, 10_000);
+}
+
+/// Every problem of a parsed scenario (empty: valid).
+pub fn validate(s: &Scenario) -> Vec<Problem> {
+    let mut c = Checker::default();
+    if s.version != super::spec::VERSION {
+        c.fail(
+            "version",
+            format!(
+                "value {} is not supported: allowed {}",
+                s.version,
+                super::spec::VERSION
+            ),
+        );
+    }
+    airfoil(&mut c, &s.airfoil);
+    if let Some(d) = &s.structural_damping {
+        damping(&mut c, "structural_damping", d);
+        if let Airfoil::Table1(p) = &s.airfoil {
+            if p.damping != StructuralDamping::default() {
+                c.fail(
+                    "structural_damping",
+                    "given twice: also in airfoil.table1.damping; give one",
+                );
+            }
+        }
+    }
+    aero(&mut c, &s.aerodynamics);
+    // With an unknown preset, only DOFs no airfoil has (≥ 4) are flagged.
+    let n = n_dof(&s.airfoil).unwrap_or(4);
+    if let Some(d) = &s.structural_damping {
+        if n == 3 && d.d_gamma != 0.0 {
+            c.fail(
+                "structural_damping.d_gamma",
+                "given for a 3-DOF airfoil (no tab)",
+            );
+        }
+    }
+    nonlinearities(&mut c, &s.nonlinearities, n);
+    if s.analyses.is_empty() {
+        c.fail("analyses", "is empty: allowed at least one analysis");
+    }
+    let mut names: Vec<&str> = Vec::new();
+    for (i, a) in s.analyses.iter().enumerate() {
+        let pre = format!("analyses[{i}]");
+        let ok = !a.name.is_empty()
+            && a.name.len() <= 64
+            && a.name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_');
+        if !ok {
+            c.fail(format!("{pre}.name"), format!("value {:?}: allowed 1-64 characters of A-Z a-z 0-9 - _ (it names output files)", a.name));
+        } else if names.contains(&a.name.as_str()) {
+            c.fail(
+                format!("{pre}.name"),
+                format!(
+                    "value {:?} repeats an earlier analysis name: names must be unique",
+                    a.name
+                ),
+            );
+        }
+        names.push(&a.name);
+        match &a.spec {
+            AnalysisSpec::Flutter(f) => flutter(&mut c, &pre, f, n),
+            AnalysisSpec::Simulate(x) => simulate(&mut c, &pre, x, n),
+            AnalysisSpec::Bifurcation(b) => bifurcation(&mut c, &pre, b, &s.nonlinearities, n),
+            AnalysisSpec::Poincare(p) => poincare(&mut c, &pre, p, n),
+            AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => {
+                elt(&mut c, &pre, e, &s.nonlinearities, n)
+            }
+            AnalysisSpec::IterativeElt(e) => iterative(&mut c, &pre, e, &s.nonlinearities, n),
+        }
+    }
+    c.problems
+}

@@ -6,6 +6,7 @@
 //! completed and its results were written, but at least one analysis failed (see its
 //! `error` in the results).
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Mutex;
@@ -16,6 +17,38 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use aeromodel::Preset;
 use scenario::spec::{Airfoil, Analysis, AnalysisSpec, FlutterSpec, Scenario};
 use scenario::{self, output, Problem, Progress, RunOutput};
+
+/// `eprintln!` that never panics: a closed or full stderr loses the message, nothing more.
+macro_rules! note {
+    ($($arg:tt)*) => {{
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
+/// Writes `text` to stdout. A closed pipe (`freeplay presets | head -1`) is not an error: the
+/// reader has what it wanted, and the rest is dropped quietly. Any other write error (a full
+/// disk) is an I/O error: its message on stderr and exit code 1.
+fn emit(text: &str) -> Result<(), ExitCode> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => {
+            note!("error: writing to stdout: {e}");
+            Err(ExitCode::from(1))
+        }
+    }
+}
+
+/// [`emit`] of `text` and a newline, returning from the calling function with exit code 1 on
+/// an I/O error.
+macro_rules! say {
+    ($($arg:tt)*) => {
+        if let Err(code) = emit(&format!("{}\n", format!($($arg)*))) {
+            return code;
+        }
+    };
+}
 
 #[derive(Parser)]
 #[command(
@@ -129,20 +162,20 @@ impl Progress for Bars {
 }
 
 fn report_problems(path: &Path, problems: &[Problem]) -> ExitCode {
-    eprintln!(
+    note!(
         "error: {} has {} problem(s):",
         path.display(),
         problems.len()
     );
     for p in problems {
-        eprintln!("  {p}");
+        note!("  {p}");
     }
     ExitCode::from(2)
 }
 
 fn read(path: &Path) -> Result<String, ExitCode> {
     std::fs::read_to_string(path).map_err(|e| {
-        eprintln!("error: reading {}: {e}", path.display());
+        note!("error: reading {}: {e}", path.display());
         if e.kind() == std::io::ErrorKind::InvalidData {
             ExitCode::from(2)
         } else {
@@ -195,9 +228,9 @@ fn summary(out: &RunOutput) {
             },
             (None, None) => String::new(),
         };
-        eprintln!("{:>20} ({}): {line}", a.name, a.kind);
+        note!("{:>20} ({}): {line}", a.name, a.kind);
         for w in &a.warnings {
-            eprintln!("{:>20}   note: {w}", "");
+            note!("{:>20}   note: {w}", "");
         }
     }
 }
@@ -209,29 +242,41 @@ fn execute(
     json: bool,
     quiet: bool,
     label: &Path,
+    scenario_file: Option<&Path>,
 ) -> ExitCode {
     let built = match scenario::build::build(s) {
         Ok(b) => b,
         Err(p) => return report_problems(label, &[p]),
     };
+    let keep: Vec<&Path> = scenario_file.into_iter().collect();
+    // Refused before the analyses run, not after minutes of work (checked again, under the
+    // lock, when the directory is written).
+    if let Some(dir) = out_dir {
+        if let Err(e) = output::resolve_target(dir, &keep) {
+            note!("error: {e}");
+            return ExitCode::from(1);
+        }
+    }
     let bars = Bars {
         quiet,
         bar: Mutex::new(None),
     };
     let out = scenario::run::run(s, &built, &bars);
     if let Some(dir) = out_dir {
-        if let Err(e) = output::write(dir, &out) {
-            eprintln!("error: writing {}: {e}", dir.display());
+        if let Err(e) = output::write(dir, &out, &keep) {
+            note!("error: {e}");
             return ExitCode::from(1);
         }
     }
     if json {
-        print!("{}", output::results_json(&out));
+        if let Err(code) = emit(&output::results_json(&out)) {
+            return code;
+        }
     }
     if !quiet {
         summary(&out);
         if let Some(dir) = out_dir {
-            eprintln!("wrote {} files to {}", out.files.len() + 1, dir.display());
+            note!("wrote {} files to {}", out.files.len() + 1, dir.display());
         }
     }
     if out.results.any_failed() {
@@ -255,40 +300,52 @@ fn presets(json: bool) -> ExitCode {
         })
         .collect();
     if json {
-        println!(
+        say!(
             "{}",
             serde_json::to_string_pretty(&list).unwrap_or_default()
         );
         return ExitCode::SUCCESS;
     }
-    println!("Built-in airfoils (thesis Table 2; stiffnesses k = I(2 pi f)^2 from the frequencies, SPEC-NOTES):\n");
+    say!("Built-in airfoils (thesis Table 2; stiffnesses k = I(2 pi f)^2 from the frequencies, SPEC-NOTES):\n");
     for p in Preset::ALL {
         let q = p.params();
-        println!(
+        say!(
             "{} ({}-DOF), uncoupled frequencies {:?} Hz",
             p.name(),
             q.n_dof(),
             p.uncoupled_frequencies_hz()
         );
-        println!(
+        say!(
             "  span {} m, b {} m, a {}, c {}, m {} kg/m",
-            q.span, q.b, q.a, q.c, q.m
+            q.span,
+            q.b,
+            q.a,
+            q.c,
+            q.m
         );
-        println!(
+        say!(
             "  i_alpha {} kg m^2/m, i_beta {} kg m^2/m, s_alpha {} kg m/m, s_beta {} kg m/m",
-            q.i_alpha, q.i_beta, q.s_alpha, q.s_beta
+            q.i_alpha,
+            q.i_beta,
+            q.s_alpha,
+            q.s_beta
         );
-        println!(
+        say!(
             "  k_h {:.6} N/m/m, k_alpha {:.6} N m/rad/m, k_beta {:.6} N m/rad/m",
-            q.k_h, q.k_alpha, q.k_beta
+            q.k_h,
+            q.k_alpha,
+            q.k_beta
         );
         if let Some(t) = q.tab {
-            println!(
+            say!(
                 "  tab: d {}, i_gamma {} kg m^2/m, s_gamma {} kg m/m, k_gamma {:.6} N m/rad/m",
-                t.d, t.i_gamma, t.s_gamma, t.k_gamma
+                t.d,
+                t.i_gamma,
+                t.s_gamma,
+                t.k_gamma
             );
         }
-        println!();
+        say!("");
     }
     ExitCode::SUCCESS
 }
@@ -315,7 +372,7 @@ fn main() -> ExitCode {
                 .file_stem()
                 .map_or("scenario".into(), |s| s.to_string_lossy().into_owned());
             let dir = out.unwrap_or_else(|| PathBuf::from("freeplay-out").join(stem));
-            execute(&s, Some(&dir), json, quiet, &path)
+            execute(&s, Some(&dir), json, quiet, &path, Some(&path))
         }
         Command::Check {
             scenario: path,
@@ -328,12 +385,12 @@ fn main() -> ExitCode {
             match scenario::check(&text) {
                 Ok((s, b)) => {
                     if json {
-                        println!(
+                        say!(
                             "{}",
                             serde_json::json!({"ok": true, "problems": [], "n_dof": b.params.n_dof(), "analyses": s.analyses.len()})
                         );
                     } else {
-                        println!(
+                        say!(
                             "{}: ok ({}-DOF airfoil, {} nonlinearities, {} analyses)",
                             path.display(),
                             b.params.n_dof(),
@@ -345,7 +402,7 @@ fn main() -> ExitCode {
                 }
                 Err(p) => {
                     if json {
-                        println!("{}", serde_json::json!({"ok": false, "problems": p}));
+                        say!("{}", serde_json::json!({"ok": false, "problems": p}));
                     }
                     report_problems(&path, &p)
                 }
@@ -353,7 +410,7 @@ fn main() -> ExitCode {
         }
         Command::Presets { json } => presets(json),
         Command::Schema => {
-            println!(
+            say!(
                 "{}",
                 serde_json::to_string_pretty(&scenario::schema::schema()).unwrap_or_default()
             );
@@ -394,7 +451,7 @@ fn main() -> ExitCode {
             if !problems.is_empty() {
                 return report_problems(&label, &problems);
             }
-            execute(&s, out.as_deref(), json, quiet, &label)
+            execute(&s, out.as_deref(), json, quiet, &label, None)
         }
     }
 }

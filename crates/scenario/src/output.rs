@@ -1,106 +1,370 @@
-//! Writing a run's output directory all at once: every file goes into a fresh temporary
-//! directory next to the target, which replaces the target by rename only when everything is
-//! written. An interrupted or failed write leaves the previous results as they were.
+//! Writing a run's output directory all at once, and only where this program may write.
+//!
+//! Every file goes into a fresh temporary directory next to the target, which replaces the
+//! target by rename only when everything is written: an interrupted or failed write leaves the
+//! previous results as they were.
+//!
+//! **Ownership.** A directory this program writes holds a manifest, [`MANIFEST`], listing
+//! every file it wrote. An existing target is replaced only when it is empty, or when it holds
+//! such a manifest and nothing that the manifest does not list. Any other directory (a
+//! project folder, the scenario's own folder, a previous output to which the user added a
+//! file) is refused with [`OutputError::Foreign`] and left untouched. Paths are resolved
+//! before they are compared, so `--out "$PWD"` and `--out ../proj` are the same directory
+//! as `--out .`. A symbolic link as the target is followed: the directory it points to is
+//! replaced and the link stays a link.
+//!
+//! **Concurrency.** A run holds an exclusive lock on `.NAME.freeplay.lock` next to the target
+//! while it writes; a second run into the same target fails at once with
+//! [`OutputError::Busy`]. Under the lock, temporaries left by killed runs (`.NAME.tmp.*`,
+//! `.NAME.old.*`) are removed.
 
-use std::fs;
+use std::fs::{self, File};
 use std::io::{self, Write};
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::run::RunOutput;
 
+/// Name of the manifest file that marks a directory as written by this program.
+pub const MANIFEST: &str = ".freeplay-output.json";
+
 static COUNTER: AtomicU64 = AtomicU64::new(0);
 
-fn sibling(target: &Path, what: &str) -> io::Result<PathBuf> {
-    let name = target.file_name().ok_or_else(|| {
-        io::Error::new(
-            io::ErrorKind::InvalidInput,
-            format!("`{}` has no directory name", target.display()),
-        )
-    })?;
-    let parent = match target.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    Ok(parent.join(format!(
-        ".{}.{what}.{}.{}",
-        name.to_string_lossy(),
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    )))
+/// Why an output directory was not written.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// The target exists, is not empty and was not written by this program (or holds files it
+    /// did not write): it is never replaced.
+    #[error(
+        "`{dir}` exists and is not an output directory of freeplay ({why}); nothing was written. \
+         Choose a new or empty directory, or remove it yourself"
+    )]
+    Foreign {
+        /// The target, resolved.
+        dir: PathBuf,
+        /// What makes it foreign.
+        why: String,
+    },
+    /// The target is not a usable directory name (`/`, a path ending in `..`), contains the
+    /// working directory or the scenario file, or is a dangling link.
+    #[error("`{dir}` cannot be an output directory: {why}")]
+    Refused {
+        /// The target as given or resolved.
+        dir: PathBuf,
+        /// Why.
+        why: String,
+    },
+    /// Another run holds the lock of this target.
+    #[error("another run is writing `{dir}`; try again when it has finished")]
+    Busy {
+        /// The target.
+        dir: PathBuf,
+    },
+    /// An operating-system error, with the path it concerns.
+    #[error("{what} `{path}`: {source}")]
+    Io {
+        /// What was being done.
+        what: &'static str,
+        /// The path.
+        path: PathBuf,
+        /// The OS error.
+        source: io::Error,
+    },
 }
 
-/// Writes `files` (relative path → contents) as the directory `target`, replacing a previous
-/// one only once every file is on disk.
+fn io_err<'a>(what: &'static str, path: &'a Path) -> impl FnOnce(io::Error) -> OutputError + 'a {
+    move |source| OutputError::Io {
+        what,
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Absolute, lexically normalised `p` (no `.`/`..`), with every existing symbolic link on the
+/// way resolved.
+fn resolve(p: &Path) -> Result<PathBuf, OutputError> {
+    let cwd = std::env::current_dir().map_err(io_err("reading the working directory", p))?;
+    let abs = if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        cwd.join(p)
+    };
+    // The longest existing prefix is canonicalised (links resolved), the rest is appended
+    // lexically.
+    let mut norm = PathBuf::new();
+    for c in abs.components() {
+        match c {
+            Component::ParentDir => {
+                norm.pop();
+            }
+            Component::CurDir => {}
+            other => norm.push(other),
+        }
+        if let Ok(m) = fs::symlink_metadata(&norm) {
+            if m.file_type().is_symlink() {
+                match fs::canonicalize(&norm) {
+                    Ok(t) => norm = t,
+                    Err(_) => {
+                        return Err(OutputError::Refused {
+                            dir: p.to_path_buf(),
+                            why: format!("`{}` is a link to nothing", norm.display()),
+                        })
+                    }
+                }
+            }
+        }
+    }
+    Ok(norm)
+}
+
+/// The manifest of a directory this program wrote: the files it holds.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Manifest {
+    program: String,
+    version: String,
+    files: Vec<String>,
+}
+
+/// Every file under `dir` as a relative path with `/` separators (directories not listed).
+fn list_files(dir: &Path) -> io::Result<Vec<String>> {
+    let mut out = Vec::new();
+    let mut todo = vec![PathBuf::new()];
+    while let Some(rel) = todo.pop() {
+        for e in fs::read_dir(dir.join(&rel))? {
+            let e = e?;
+            let r = rel.join(e.file_name());
+            if e.file_type()?.is_dir() {
+                todo.push(r);
+            } else {
+                out.push(
+                    r.components()
+                        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                        .collect::<Vec<_>>()
+                        .join("/"),
+                );
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// Whether the existing directory `dir` may be replaced: empty, or written by this program and
+/// holding only what its manifest lists.
+fn check_owned(dir: &Path) -> Result<(), OutputError> {
+    let files = list_files(dir).map_err(io_err("reading", dir))?;
+    if files.is_empty() {
+        return Ok(());
+    }
+    let foreign = |why: String| OutputError::Foreign {
+        dir: dir.to_path_buf(),
+        why,
+    };
+    let text = match fs::read_to_string(dir.join(MANIFEST)) {
+        Ok(t) => t,
+        Err(_) => {
+            return Err(foreign(format!(
+                "it holds {} file(s), e.g. `{}`, and no {MANIFEST}",
+                files.len(),
+                files[0]
+            )))
+        }
+    };
+    let manifest: Manifest = serde_json::from_str(&text)
+        .map_err(|_| foreign(format!("its {MANIFEST} is not one this program wrote")))?;
+    if let Some(extra) = files
+        .iter()
+        .find(|f| f.as_str() != MANIFEST && !manifest.files.contains(f))
+    {
+        return Err(foreign(format!("`{extra}` was not written by freeplay")));
+    }
+    Ok(())
+}
+
+fn sibling(parent: &Path, name: &str, what: &str) -> PathBuf {
+    parent.join(format!(
+        ".{name}.{what}.{}.{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ))
+}
+
+/// Removes `.NAME.tmp.*` and `.NAME.old.*` left next to the target by killed runs (called
+/// under the lock, so no live run of this target owns them).
+fn remove_stale(parent: &Path, name: &str) {
+    let Ok(entries) = fs::read_dir(parent) else {
+        return;
+    };
+    let (tmp, old) = (format!(".{name}.tmp."), format!(".{name}.old."));
+    for e in entries.flatten() {
+        let n = e.file_name().to_string_lossy().into_owned();
+        if n.starts_with(&tmp) || n.starts_with(&old) {
+            let _ = fs::remove_dir_all(e.path());
+        }
+    }
+}
+
+/// Where a target resolves to, and whether it may be written: the checks of
+/// [`write_dir`] without writing anything (the program checks `--out` with it before running
+/// the analyses).
+///
+/// `keep` are files that must not be inside the target (the scenario file).
 ///
 /// # Errors
-/// Any I/O error; `target` existing as something other than a directory is refused
-/// (`AlreadyExists`) rather than deleted.
-pub fn write_dir(target: &Path, files: &[(String, Vec<u8>)]) -> io::Result<()> {
-    if target.exists() && !target.is_dir() {
-        return Err(io::Error::new(
-            io::ErrorKind::AlreadyExists,
-            format!("`{}` exists and is not a directory", target.display()),
-        ));
+/// [`OutputError::Refused`] or [`OutputError::Foreign`] as for [`write_dir`].
+pub fn resolve_target(target: &Path, keep: &[&Path]) -> Result<PathBuf, OutputError> {
+    let dir = resolve(target)?;
+    let refused = |why: &str| OutputError::Refused {
+        dir: target.to_path_buf(),
+        why: why.to_string(),
+    };
+    if dir.file_name().is_none() || dir.parent().is_none() {
+        return Err(refused("it has no directory name"));
     }
-    let tmp = sibling(target, "tmp")?;
-    if let Some(p) = tmp.parent() {
-        fs::create_dir_all(p)?;
-    }
-    let written = (|| {
-        fs::create_dir(&tmp)?;
-        for (rel, bytes) in files {
-            let rel = Path::new(rel);
-            // Names come from validated analysis names; refuse anything leaving the directory.
-            if rel.is_absolute()
-                || rel
-                    .components()
-                    .any(|c| !matches!(c, std::path::Component::Normal(_)))
-            {
-                return Err(io::Error::new(
-                    io::ErrorKind::InvalidInput,
-                    format!("bad output name {}", rel.display()),
-                ));
-            }
-            let p = tmp.join(rel);
-            if let Some(d) = p.parent() {
-                fs::create_dir_all(d)?;
-            }
-            let mut f = fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(&p)?;
-            f.write_all(bytes)?;
-            f.sync_all()?;
+    if let Ok(cwd) = std::env::current_dir().and_then(fs::canonicalize) {
+        if cwd.starts_with(&dir) {
+            return Err(refused(
+                "it is the working directory or contains it; name a new directory, e.g. --out results",
+            ));
         }
-        Ok(())
-    })();
+    }
+    for k in keep {
+        if let Ok(k) = resolve(k) {
+            if k.starts_with(&dir) {
+                return Err(refused(&format!(
+                    "it contains the scenario file `{}`, which would be deleted",
+                    k.display()
+                )));
+            }
+        }
+    }
+    match fs::metadata(&dir) {
+        Ok(m) if m.is_dir() => check_owned(&dir)?,
+        Ok(_) => return Err(refused("it exists and is not a directory")),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+        Err(e) => return Err(io_err("reading", &dir)(e)),
+    }
+    Ok(dir)
+}
+
+/// Writes `files` (relative path → contents) and the manifest as the directory `target`,
+/// replacing a previous output only once every file is on disk.
+///
+/// `keep` are files that must not be inside the target (the scenario file).
+///
+/// # Errors
+/// [`OutputError::Foreign`] for a non-empty directory this program did not write,
+/// [`OutputError::Refused`] for a target that is not a directory name, is or contains the
+/// working directory, contains a `keep` file, or is a dangling link, [`OutputError::Busy`]
+/// when another run is writing it, [`OutputError::Io`] otherwise. On every error the target
+/// is as it was.
+pub fn write_dir(
+    target: &Path,
+    files: &[(String, Vec<u8>)],
+    keep: &[&Path],
+) -> Result<(), OutputError> {
+    let dir = resolve_target(target, keep)?;
+    let (Some(parent), Some(name)) = (dir.parent(), dir.file_name()) else {
+        return Err(OutputError::Refused {
+            dir,
+            why: "it has no directory name".into(),
+        });
+    };
+    let name = name.to_string_lossy().into_owned();
+    fs::create_dir_all(parent).map_err(io_err("creating", parent))?;
+    let lock_path = parent.join(format!(".{name}.freeplay.lock"));
+    let lock = File::options()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock_path)
+        .map_err(io_err("creating the lock", &lock_path))?;
+    match lock.try_lock() {
+        Ok(()) => {}
+        Err(fs::TryLockError::WouldBlock) => return Err(OutputError::Busy { dir }),
+        Err(fs::TryLockError::Error(e)) => return Err(io_err("locking", &lock_path)(e)),
+    }
+    remove_stale(parent, &name);
+    // Checked again under the lock: another run may have written it meanwhile.
+    if dir.is_dir() {
+        check_owned(&dir)?;
+    }
+    let tmp = sibling(parent, &name, "tmp");
+    let written = write_tree(&tmp, files);
     if let Err(e) = written {
         let _ = fs::remove_dir_all(&tmp);
         return Err(e);
     }
-    let old = if target.exists() {
-        let old = sibling(target, "old")?;
-        if let Err(e) = fs::rename(target, &old) {
+    let old = if dir.exists() {
+        let old = sibling(parent, &name, "old");
+        if let Err(e) = fs::rename(&dir, &old) {
             let _ = fs::remove_dir_all(&tmp);
-            return Err(e);
+            return Err(io_err("moving aside", &dir)(e));
         }
         Some(old)
     } else {
         None
     };
-    if let Err(e) = fs::rename(&tmp, target) {
+    if let Err(e) = fs::rename(&tmp, &dir) {
         // Put the previous results back.
         if let Some(old) = &old {
-            let _ = fs::rename(old, target);
+            let _ = fs::rename(old, &dir);
         }
         let _ = fs::remove_dir_all(&tmp);
-        return Err(e);
+        return Err(io_err("renaming into", &dir)(e));
     }
     if let Some(old) = old {
         let _ = fs::remove_dir_all(old);
     }
+    drop(lock);
     Ok(())
+}
+
+/// Writes every file and the manifest under the fresh directory `tmp`.
+fn write_tree(tmp: &Path, files: &[(String, Vec<u8>)]) -> Result<(), OutputError> {
+    fs::create_dir(tmp).map_err(io_err("creating", tmp))?;
+    let mut names = Vec::with_capacity(files.len());
+    for (rel, bytes) in files {
+        let r = Path::new(rel);
+        // Names come from validated analysis names; refuse anything leaving the directory.
+        if r.is_absolute()
+            || rel == MANIFEST
+            || r.components().any(|c| !matches!(c, Component::Normal(_)))
+        {
+            return Err(OutputError::Refused {
+                dir: tmp.to_path_buf(),
+                why: format!("bad output file name {rel}"),
+            });
+        }
+        write_file(&tmp.join(r), bytes)?;
+        names.push(rel.clone());
+    }
+    names.sort();
+    let manifest = Manifest {
+        program: "freeplay".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        files: names,
+    };
+    let mut text = serde_json::to_string_pretty(&manifest).map_err(|e| OutputError::Io {
+        what: "serialising the manifest of",
+        path: tmp.to_path_buf(),
+        source: io::Error::other(e),
+    })?;
+    text.push('\n');
+    write_file(&tmp.join(MANIFEST), text.as_bytes())
+}
+
+fn write_file(p: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    if let Some(d) = p.parent() {
+        fs::create_dir_all(d).map_err(io_err("creating", d))?;
+    }
+    let mut f = File::options()
+        .write(true)
+        .create_new(true)
+        .open(p)
+        .map_err(io_err("creating", p))?;
+    f.write_all(bytes).map_err(io_err("writing", p))?;
+    f.sync_all().map_err(io_err("writing", p))
 }
 
 /// The files of a run: `results.json` (pretty-printed) and every analysis file.
@@ -120,10 +384,11 @@ pub fn results_json(out: &RunOutput) -> String {
     s
 }
 
-/// Writes a run under `target` ([`write_dir`]).
+/// Writes a run under `target` ([`write_dir`]); `keep` are files that must not be inside it
+/// (the scenario file).
 ///
 /// # Errors
-/// Any I/O error.
-pub fn write(target: &Path, out: &RunOutput) -> io::Result<()> {
-    write_dir(target, &files(out))
+/// As [`write_dir`].
+pub fn write(target: &Path, out: &RunOutput, keep: &[&Path]) -> Result<(), OutputError> {
+    write_dir(target, &files(out), keep)
 }

@@ -858,7 +858,7 @@ pub fn run<I: Integrator + ?Sized>(
 impl<I: Integrator + ?Sized> Run<'_, I> {
     fn sample(&mut self, force: bool) {
         let every = self.settings.sample_every;
-        if every > 0 && (force || self.stats.steps % every == 0) {
+        if every > 0 && (force || self.stats.steps.is_multiple_of(every)) {
             self.samples.push(Sample {
                 t: self.t,
                 x: self.x.clone(),

@@ -47,7 +47,7 @@ pub fn amplitude_spectrum(y: &[f64], dt: f64) -> Result<Vec<(f64, f64)>, Spectru
         .iter()
         .enumerate()
         .map(|(k, c)| {
-            let scale = if k == 0 || (n % 2 == 0 && k == n / 2) {
+            let scale = if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
                 1.0
             } else {
                 2.0

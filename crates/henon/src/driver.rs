@@ -48,6 +48,9 @@ pub struct Settings {
     location: EventLocation,
     sample_every: usize,
     record_events: bool,
+    record_switches: bool,
+    record_from: f64,
+    chatter_steps: usize,
     lco: Option<LcoSettings>,
 }
 
@@ -77,6 +80,9 @@ impl Settings {
             location: EventLocation::Henon,
             sample_every: 0,
             record_events: true,
+            record_switches: true,
+            record_from: f64::NEG_INFINITY,
+            chatter_steps: usize::MAX,
             lco: None,
         })
     }
@@ -137,6 +143,38 @@ impl Settings {
     pub fn with_event_recording(mut self, record: bool) -> Self {
         self.record_events = record;
         self
+    }
+
+    /// Whether switching events (region changes) are stored when events are recorded (default
+    /// `true`; observer events are stored either way). A long run that only needs its
+    /// extremes keeps memory bounded by them, not by the switching of its regions.
+    pub fn with_switch_recording(mut self, record: bool) -> Self {
+        self.record_switches = record;
+        self
+    }
+
+    /// Store samples and events only from time `t_from` on (default: from the start); the
+    /// final sample is always stored. A run whose result is read off its last part keeps
+    /// memory bounded by that part.
+    pub fn with_recording_from(mut self, t_from: f64) -> Self {
+        self.record_from = t_from;
+        self
+    }
+
+    /// Stop with [`StopReason::TooManyEvents`] once `steps` consecutive steps (`≥ 1`) each
+    /// switched region at least once: chattering at a surface spread over steps (slip-only
+    /// friction reversing at every step), which no per-step event limit catches (default:
+    /// off).
+    pub fn with_chatter_limit(mut self, steps: usize) -> Result<Self, HenonError> {
+        if steps == 0 {
+            return Err(HenonError::InvalidIndex {
+                field: "chatter_steps",
+                value: steps,
+                allowed: ">= 1".into(),
+            });
+        }
+        self.chatter_steps = steps;
+        Ok(self)
     }
 
     /// Stop early once the LCO detector of §3.3 fires.
@@ -284,11 +322,12 @@ pub enum StopReason {
         /// `max_i |x_i|` (NaN for a NaN state).
         norm: f64,
     },
-    /// More events than allowed inside one step (chattering at a surface).
+    /// More events than allowed inside one step, or region switches in more consecutive steps
+    /// than the chatter limit ([`Settings::with_chatter_limit`]): chattering at a surface.
     TooManyEvents {
         /// Time of the last located event.
         t: f64,
-        /// Number of events in the step.
+        /// Number of events in the step, or of consecutive switching steps.
         count: usize,
         /// Surface of the last event.
         surface: SurfaceId,
@@ -322,6 +361,8 @@ pub struct Stats {
     pub subdivisions: usize,
     /// Located events (switches and observer crossings, reported or not).
     pub events: usize,
+    /// Region switches.
+    pub switches: usize,
 }
 
 /// The result of a run.
@@ -707,6 +748,10 @@ struct Run<'a, I: Integrator + ?Sized> {
     handling: Vec<SurfaceHandling>,
     /// Whether each switching surface has switched in the current step.
     fired: Vec<bool>,
+    /// Consecutive steps that switched region at least once (the chatter limit).
+    switching_steps: usize,
+    /// The surface of the last switch.
+    last_switch: usize,
 }
 
 fn validate(
@@ -838,6 +883,8 @@ pub fn run<I: Integrator + ?Sized>(
         events: Vec::new(),
         samples: Vec::new(),
         stats: Stats::default(),
+        switching_steps: 0,
+        last_switch: 0,
         lco: settings.lco.clone().map(LcoDetector::new),
         handling: (0..n_sw).map(|j| integ_handling[j]).collect(),
         fired: vec![false; n_sw],
@@ -858,7 +905,10 @@ pub fn run<I: Integrator + ?Sized>(
 impl<I: Integrator + ?Sized> Run<'_, I> {
     fn sample(&mut self, force: bool) {
         let every = self.settings.sample_every;
-        if every > 0 && (force || self.stats.steps.is_multiple_of(every)) {
+        if every > 0
+            && (force || self.stats.steps.is_multiple_of(every))
+            && (self.t >= self.settings.record_from || (force && self.stats.steps > 0))
+        {
             self.samples.push(Sample {
                 t: self.t,
                 x: self.x.clone(),
@@ -902,10 +952,23 @@ impl<I: Integrator + ?Sized> Run<'_, I> {
             if t_target >= t_end - 1e-9 * dt {
                 t_target = t_end;
             }
+            let switches = self.stats.switches;
             if let Some(stop) = self.step(t_target)? {
                 return Ok(stop);
             }
             self.stats.steps += 1;
+            if self.stats.switches > switches {
+                self.switching_steps += 1;
+                if self.switching_steps >= self.settings.chatter_steps {
+                    return Ok(StopReason::TooManyEvents {
+                        t: self.t,
+                        count: self.switching_steps,
+                        surface: SurfaceId::Switching(self.last_switch),
+                    });
+                }
+            } else {
+                self.switching_steps = 0;
+            }
             let norm = self.x.iter().fold(0.0f64, |m, v| {
                 if v.is_nan() || m.is_nan() {
                     f64::NAN
@@ -1127,7 +1190,12 @@ impl<I: Integrator + ?Sized> Run<'_, I> {
                     }
                 }
                 self.region = to;
-                if self.settings.record_events {
+                self.stats.switches += 1;
+                self.last_switch = i;
+                if self.settings.record_events
+                    && self.settings.record_switches
+                    && self.t >= self.settings.record_from
+                {
                     self.events.push(Event {
                         t: self.t,
                         x: self.x.clone(),
@@ -1155,7 +1223,7 @@ impl<I: Integrator + ?Sized> Run<'_, I> {
         if !self.observers[j].direction.accepts(side) {
             return None;
         }
-        if self.settings.record_events {
+        if self.settings.record_events && self.t >= self.settings.record_from {
             self.events.push(Event {
                 t: self.t,
                 x: self.x.clone(),
@@ -1201,7 +1269,10 @@ impl<I: Integrator + ?Sized> Run<'_, I> {
                     self.obs_sides[j] = side;
                     // The LCO detector is not fed in this baseline mode's early stop on purpose:
                     // it only sees step-end states, so an LCO report would mislead.
-                    if self.observers[j].direction.accepts(side) && self.settings.record_events {
+                    if self.observers[j].direction.accepts(side)
+                        && self.settings.record_events
+                        && self.t >= self.settings.record_from
+                    {
                         self.events.push(Event {
                             t: self.t,
                             x: self.x.clone(),

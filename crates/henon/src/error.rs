@@ -93,6 +93,14 @@ pub enum HenonError {
         /// Number of regions of the system.
         n_regions: usize,
     },
+    /// An eigenvalue computation of a region matrix failed.
+    #[error("eigenvalues of region {region}'s matrix: {why}")]
+    Eigen {
+        /// The region.
+        region: usize,
+        /// faer's error.
+        why: String,
+    },
     /// The matrix exponential overflowed.
     #[error("the matrix exponential is not finite (1-norm of the argument {norm:e})")]
     ExpmNotFinite {

@@ -22,6 +22,7 @@ mod exact;
 mod expm;
 mod lco;
 mod rk;
+pub mod stability;
 mod surface;
 mod system;
 mod tableau;
@@ -39,6 +40,7 @@ pub use lco::{
     DEFAULT_LCO_TOL, DEFAULT_MIN_PEAK_TO_PEAK, DEFAULT_PACKAGE_LEN,
 };
 pub use rk::{RkHenon, HENON_MAX_RATE_CHANGE};
+pub use stability::{explicit_step_limit, mode_step_limit, stability_polynomial, StepLimit};
 pub use surface::{Direction, Side, Surface};
 pub use system::{
     intervals, sign_table, AffineSystem, Classifier, PiecewiseAffine, PiecewiseRhs,

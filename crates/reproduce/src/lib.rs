@@ -126,6 +126,8 @@ pub(crate) fn sweep_settings() -> studies::sweep::RunSettings {
         sample_dt: 2e-3,
         t_max: 70.0,
         divergence_bound: 1e3,
+        // The thesis' sweeps bound the state absolutely.
+        relative_divergence: false,
         ..Default::default()
     }
 }

@@ -425,6 +425,15 @@ fn integration(c: &mut Checker, prefix: &str, s: &Integration, t_end: f64) {
         positive,
         "dt > 0 s",
     );
+    if dt_ok && t_end.is_finite() && t_end > 0.0 && s.dt_s > t_end {
+        c.fail(
+            format!("{prefix}.integration.dt_s"),
+            format!(
+                "value {} s is out of range: allowed dt_s <= the run length {t_end} s",
+                s.dt_s
+            ),
+        );
+    }
     if dt_ok && t_end.is_finite() && t_end > 0.0 && t_end / s.dt_s > MAX_STEPS {
         c.fail(
             format!("{prefix}.integration.dt_s"),

@@ -29,6 +29,25 @@ pub enum SweepError {
     /// Spectral analysis failed.
     #[error(transparent)]
     Spectrum(#[from] SpectrumError),
+    /// The explicit method's step is beyond its stability limit on this system: its solution
+    /// would grow however bounded the true motion is. Never reported as physical divergence.
+    #[error(
+        "dt_s = {dt} s exceeds the stability limit {limit:.4e} s of {method} on this system \
+         (its fastest decaying mode, lambda = {re:.4e} {im:+.4e}i 1/s, is amplified by the \
+         method above it): use dt_s <= {limit:.4e} s or the exact method"
+    )]
+    UnstableStep {
+        /// The method.
+        method: &'static str,
+        /// The step.
+        dt: f64,
+        /// The largest stable step.
+        limit: f64,
+        /// Real part of the limiting eigenvalue.
+        re: f64,
+        /// Imaginary part of the limiting eigenvalue.
+        im: f64,
+    },
     /// Bad sweep setting.
     #[error("{field} = {value} is out of range: allowed {allowed}")]
     OutOfRange {
@@ -108,6 +127,159 @@ pub enum Classification {
     QuasiPeriodicOrChaotic,
     /// Growth past the divergence bound (flutter).
     Divergent,
+    /// Oscillating with an envelope that grows through the whole steady window without
+    /// reaching the divergence bound within the run ([`growing`]): flutter slower than the
+    /// run, or an LCO still building up. Not bounded: not quasi-periodic.
+    Growing,
+    /// A drift: the mean of the first observed DOF moves monotonically through the steady window
+    /// by more than the oscillation riding on it ([`drifting`]), or the DOF moves without a
+    /// single oscillation (fewer than three inversion points in a window at least two periods
+    /// of the slowest structural mode long), e.g. a plunge freeplay sliding through its gap.
+    Drift,
+    /// The run is too short to judge: fewer than [`MIN_WINDOW_SAMPLES`] samples in its steady
+    /// window, or too few inversion points in a window shorter than two periods of the
+    /// slowest structural mode.
+    Undetermined,
+}
+
+/// Fraction of a run, from its end, over which [`growing`] reads the envelope.
+pub const GROWTH_SPAN: f64 = 0.6;
+
+/// Consecutive steps that each switch region after which a run stops as chattering
+/// ([`henon::Settings::with_chatter_limit`], reported as too many events): a freeplay LCO
+/// switches four times a period, so it would need fewer than four steps per period to switch
+/// in every step for a thousand steps; slip-only friction chattering about a zero rate does
+/// so at every step.
+pub const CHATTER_STEPS: usize = 1000;
+
+/// State size (rad, rad/s, m, m/s) from which the divergence bound scales with the state's own
+/// size ([`divergence_scale`]).
+pub const DIVERGENCE_SCALE_FROM: f64 = 100.0;
+
+/// Fewest samples of a steady window from which a run is classified (and a spectrum taken).
+pub const MIN_WINDOW_SAMPLES: usize = 16;
+
+/// Growth that makes a bounded run [`Classification::Growing`] ([`growing`]).
+pub const GROWTH_RATIO: f64 = 1.2;
+
+/// Whether the envelope of `w` (the first observed DOF over the last [`GROWTH_SPAN`] of a run)
+/// grows like an instability: split into eight segments, the half
+/// peak-to-peak of every segment exceeds the one before, and the last four (the steady
+/// window) grow by [`GROWTH_RATIO`] or more. A quasi-periodic motion's beats rise and fall
+/// within such a span, and an LCO converging from below grows by far less over its last 30 %;
+/// flutter just above V_F (A1 at 47.2 m/s) grows by 1.17 per segment.
+pub fn growing(w: &[f64]) -> bool {
+    let tail = w;
+    if tail.len() < 16 {
+        return false;
+    }
+    let q = tail.len() / 8;
+    let amp: Vec<f64> = (0..8)
+        .map(|i| {
+            let (lo, hi) = min_max(&tail[i * q..(i + 1) * q]);
+            0.5 * (hi - lo)
+        })
+        .collect();
+    amp.windows(2).all(|p| p[1] > p[0]) && amp[7] >= GROWTH_RATIO * amp[4]
+}
+
+/// Samples per period of the highest reported harmonic below which a spectrum is resampled:
+/// `U_n` at `n·f₁` needs `f_s > 2 n f₁` (Nyquist); 2.5 keeps it at 80 % of the Nyquist
+/// frequency, where the Hann-windowed DTFT still separates it from its alias.
+pub const SAMPLES_PER_TOP_HARMONIC: f64 = 2.5;
+
+/// The sampling interval that resolves `n_harmonics` harmonics of `f_hz`, when `sample_dt` does
+/// not (`None` when it does).
+pub fn resolving_dt(sample_dt: f64, f_hz: f64, n_harmonics: usize) -> Option<f64> {
+    let need = 1.0 / (SAMPLES_PER_TOP_HARMONIC * n_harmonics.max(1) as f64 * f_hz);
+    (f_hz > 0.0 && sample_dt > need).then_some(need)
+}
+
+/// Whether `w` drifts: the means of its four quarters move monotonically, from the first to the
+/// last by more than twice the largest half peak-to-peak of a quarter about its own mean (the
+/// drift dominates whatever oscillation rides on it; an LCO or a quasi-periodic motion with an
+/// offset keeps its mean).
+pub fn drifting(w: &[f64]) -> bool {
+    if w.len() < 8 {
+        return false;
+    }
+    let q = w.len() / 4;
+    let (mut means, mut amps) = (Vec::with_capacity(4), Vec::with_capacity(4));
+    for i in 0..4 {
+        let part = &w[i * q..(i + 1) * q];
+        let mean = part.iter().sum::<f64>() / part.len() as f64;
+        let amp = part.iter().map(|v| (v - mean).abs()).fold(0.0, f64::max);
+        means.push(mean);
+        amps.push(amp);
+    }
+    let up = means.windows(2).all(|p| p[1] > p[0]);
+    let down = means.windows(2).all(|p| p[1] < p[0]);
+    let amp = amps.iter().copied().fold(0.0, f64::max);
+    (up || down) && (means[3] - means[0]).abs() > 2.0 * amp
+}
+
+/// Growth rate (1/s) above which a region's mode counts as growing ([`has_unstable_region`]): a
+/// growth by e in 100 s is slower than anything a run of this library can tell from a beat.
+pub const UNSTABLE_RATE: f64 = 1e-2;
+
+/// Whether some region of `sys` has a growing mode (`Re λ > 0`): without one, a piecewise-affine
+/// system with a continuous vector field (freeplay) cannot grow without bound, and an envelope
+/// that rises through a run is a slow beat or a transient, not an instability.
+pub fn has_unstable_region<S: henon::PiecewiseAffine + ?Sized>(
+    sys: &S,
+) -> Result<bool, SweepError> {
+    for r in 0..sys.n_regions() {
+        let a = sys.matrix(r);
+        let m = faer::Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)]);
+        let ev = m
+            .eigenvalues()
+            .map_err(|e| SweepError::Integration(format!("eigenvalues of region {r}: {e:?}")))?;
+        // A zero-stiffness region (inside a freeplay) has a rigid-body mode at λ ≈ 0 whose real
+        // part is rounding; a growing mode is one whose rate is not.
+        if ev.iter().any(|l| l.re > UNSTABLE_RATE) {
+            return Ok(true);
+        }
+    }
+    Ok(false)
+}
+
+/// Scale of the divergence test of a run from `x0`: `max(1, max_i |x_i| / DIVERGENCE_SCALE_FROM)`
+/// over `x0` and the state after one step.
+///
+/// The divergence bound applies to the whole state, rates included. A very stiff section (a
+/// hinge stiffness of 1e12) reaches rates of 1e5 rad/s from a 1° start within its first step:
+/// that is its normal motion, not growth, so the bound grows with the size the state takes at
+/// once. States up to [`DIVERGENCE_SCALE_FROM`] (rad/s) are the normal size of the thesis'
+/// sections (a 26 Hz tab LCO of 1° has rates of 0.3 rad/s; continuation sweeps start points
+/// from LCO states of a few rad/s), for which the bound stays absolute, as the thesis' sweeps
+/// used it.
+pub fn divergence_scale<S>(sys: &S, method: Method, x0: &[f64], dt: f64) -> Result<f64, SweepError>
+where
+    S: henon::PiecewiseAffine + henon::PiecewiseRhs + ?Sized,
+{
+    let one = Settings::new(dt, dt)
+        .map_err(integ_err)?
+        .with_event_recording(false);
+    let out = integrate(sys, method, x0, &one, &[])?;
+    let m = out.x.iter().chain(x0).fold(
+        1.0f64,
+        |m, v| if v.is_finite() { m.max(v.abs()) } else { m },
+    );
+    Ok(m)
+}
+
+/// Period of the slowest oscillatory mode of `A(speed)` of `model` \[s\] (`None` without one).
+fn slowest_period(model: &AeroelasticModel, speed: f64) -> Option<f64> {
+    let a = model.dynamic_matrix(speed).ok()?;
+    let modes = dynsys::oscillatory_modes(&a, speed, 1e-8).ok()?;
+    modes
+        .iter()
+        .map(|m| m.lambda.im)
+        .filter(|w| *w > 0.0)
+        .fold(None, |acc: Option<f64>, w| {
+            Some(acc.map_or(w, |a| a.min(w)))
+        })
+        .map(|w| 2.0 * std::f64::consts::PI / w)
 }
 
 /// Settings of every run of a sweep.
@@ -142,6 +314,10 @@ pub struct RunSettings {
     /// A non-LCO run whose steady peak-to-peak of the first observed DOF is below this is a
     /// decay [rad or m].
     pub decay_tol: f64,
+    /// Whether the divergence bound scales with the state's own size at the start of the run
+    /// ([`divergence_scale`]; default `true`). The thesis reproductions use the absolute bound
+    /// of the thesis' sweeps (`false`).
+    pub relative_divergence: bool,
 }
 
 impl Default for RunSettings {
@@ -159,6 +335,7 @@ impl Default for RunSettings {
             n_harmonics: 6,
             divergence_bound: 1e3,
             decay_tol: 1e-7,
+            relative_divergence: true,
         }
     }
 }
@@ -201,6 +378,11 @@ pub struct Point {
     /// LCO still converging when the run ended, e.g. the thesis' 70 s limit; order 0.1–1:
     /// quasi-periodic or chaotic). `None` for the other classes (an LCO passed Eq. 15).
     pub periodicity: Option<Periodicity>,
+    /// Sampling interval of the spectrum window \[s\]: the run's `sample_dt`, or finer when
+    /// that cannot resolve the reported harmonics ([`resolving_dt`]).
+    pub spectrum_dt: f64,
+    /// The run stopped because it chattered (too many events; [`CHATTER_STEPS`]).
+    pub chattered: bool,
     /// Final state (the next point's initial condition).
     #[serde(skip)]
     pub x_end: Vec<f64>,
@@ -261,6 +443,14 @@ pub fn integrate<S>(
 where
     S: henon::PiecewiseAffine + henon::PiecewiseRhs + ?Sized,
 {
+    let tableau = match method {
+        Method::Exact => None,
+        Method::Rk4Henon => Some(("rk4-henon", ButcherTableau::rk4())),
+        Method::Rk5Henon => Some(("rk5-henon", ButcherTableau::rk5())),
+    };
+    if let Some((name, t)) = &tableau {
+        check_stable_step(sys, name, t, settings.dt())?;
+    }
     match method {
         Method::Exact => ExactAffine::new(sys)
             .map_err(integ_err)?
@@ -273,6 +463,46 @@ where
         }
     }
     .map_err(integ_err)
+}
+
+/// Refuses a step beyond the explicit method's stability limit on `sys`
+/// ([`henon::explicit_step_limit`] over every region matrix).
+fn check_stable_step<S>(
+    sys: &S,
+    name: &'static str,
+    t: &ButcherTableau,
+    dt: f64,
+) -> Result<(), SweepError>
+where
+    S: henon::PiecewiseAffine + ?Sized,
+{
+    match henon::explicit_step_limit(sys, t).map_err(integ_err)? {
+        Some(l) if dt > l.dt => Err(SweepError::UnstableStep {
+            method: name,
+            dt,
+            limit: l.dt,
+            re: l.lambda.re,
+            im: l.lambda.im,
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// The largest stable step of `method` on `case` at its airspeed (`None` for the exact
+/// propagator, which has no limit, or when no mode limits it).
+///
+/// # Errors
+/// The model rejects the case; an eigenvalue computation fails.
+pub fn stable_step(case: &Case, method: Method) -> Result<Option<f64>, SweepError> {
+    let t = match method {
+        Method::Exact => return Ok(None),
+        Method::Rk4Henon => ButcherTableau::rk4(),
+        Method::Rk5Henon => ButcherTableau::rk5(),
+    };
+    let sys = AeroPiecewise::new(&case.model, case.speed, &case.nonlinearities)?;
+    Ok(henon::explicit_step_limit(&sys, &t)
+        .map_err(integ_err)?
+        .map(|l| l.dt))
 }
 
 /// Runs one point from `x0`.
@@ -288,6 +518,9 @@ pub fn run_point(
             s.dt,
             "dt > 0, t_max > 0, sample_dt >= dt",
         ));
+    }
+    if s.dt > s.t_max {
+        return Err(bad("dt", s.dt, &format!("dt <= t_max = {}", s.t_max)));
     }
     if case.observe.is_empty() {
         return Err(bad("observe", 0.0, "at least one observed DOF"));
@@ -313,10 +546,21 @@ pub fn run_point(
         .and_then(|l| l.with_tolerance(s.lco_tol))
         .and_then(|l| l.with_identical_packages(s.lco_packages))
         .map_err(integ_err)?;
+    let scale = if s.relative_divergence {
+        divergence_scale(&sys, s.method, x0, s.dt)?
+    } else {
+        1.0
+    };
+    // Memory is bounded by what the result reads: samples and extremes of the last
+    // GROWTH_SPAN of the run (the envelope test; the steady window is within it), no switching
+    // events; chattering spread over steps stops the run (CHATTER_STEPS).
     let settings = Settings::new(s.dt, s.t_max)
-        .and_then(|st| st.with_divergence_bound(s.divergence_bound))
+        .and_then(|st| st.with_divergence_bound(s.divergence_bound * scale))
+        .and_then(|st| st.with_chatter_limit(CHATTER_STEPS))
         .map_err(integ_err)?
         .with_sampling(stride)
+        .with_switch_recording(false)
+        .with_recording_from(s.t_max * (1.0 - GROWTH_SPAN.max(s.steady_fraction)))
         .with_lco(lco);
     let out = integrate(&sys, s.method, x0, &settings, &obs)?;
     let extremes_between = |events: &[henon::Event], t_from: f64, t_to: f64| -> Vec<Vec<f64>> {
@@ -343,13 +587,26 @@ pub fn run_point(
         StopReason::Lco(r) => Some(r.frequency),
         _ => None,
     };
+    // The sampling interval of the spectrum window (the user's, unless it cannot resolve the
+    // harmonics: then the window is integrated again, sampled finely).
+    let mut spectrum_dt = s.sample_dt;
     let (class, extremes, window, t_stop, x_end) = match &out.stop {
         StopReason::Lco(r) => {
-            // A clean steady window: continue for whole periods from the detected state.
+            // A clean steady window: continue for whole periods from the detected state,
+            // sampled finely enough for the harmonics whatever the user's step (the exact
+            // propagator is exact at any step; an explicit method is then only more accurate).
             let t_more = r.period * s.spectrum_periods as f64;
-            let more = Settings::new(s.dt, t_more)
+            let (dt_c, stride_c) = match resolving_dt(s.sample_dt, r.frequency, s.n_harmonics) {
+                Some(need) => {
+                    let dt_c = s.dt.min(need);
+                    spectrum_dt = dt_c;
+                    (dt_c, 1)
+                }
+                None => (s.dt, stride),
+            };
+            let more = Settings::new(dt_c, t_more)
                 .map_err(integ_err)?
-                .with_sampling(stride);
+                .with_sampling(stride_c);
             let cont = integrate(&sys, s.method, &out.x, &more, &obs)?;
             // Exactly one period, half-open, ending one tenth of a period before the end so
             // that an extreme at the window edge is neither counted twice nor lost.
@@ -373,22 +630,61 @@ pub fn run_point(
         StopReason::EndTime | StopReason::TooManyEvents { .. } => {
             let t_from = out.t * (1.0 - s.steady_fraction);
             let w = sampled(&out.samples, t_from);
+            let ex = extremes_in(&out.events, t_from);
             let (lo, hi) = min_max(&w);
-            let class = if hi - lo < s.decay_tol {
+            let class = if w.len() < MIN_WINDOW_SAMPLES {
+                Classification::Undetermined
+            } else if hi - lo < s.decay_tol {
                 Classification::Decay
+            } else if drifting(&w) {
+                Classification::Drift
+            } else if ex.first().map_or(0, Vec::len) < 3 {
+                // No oscillation seen: a drift if the window spans two slowest periods.
+                let span = out.t - t_from;
+                match slowest_period(m, case.speed) {
+                    Some(t) if span >= 2.0 * t => Classification::Drift,
+                    None if span > 0.0 => Classification::Drift,
+                    _ => Classification::Undetermined,
+                }
+            } else if growing(&sampled(&out.samples, out.t * (1.0 - GROWTH_SPAN)))
+                && has_unstable_region(&sys)?
+            {
+                Classification::Growing
             } else {
                 Classification::QuasiPeriodicOrChaotic
             };
-            (
-                class,
-                extremes_in(&out.events, t_from),
-                w,
-                out.t,
-                out.x.clone(),
-            )
+            // The frequency of the motion from its located maxima (exact events, never
+            // aliased): when the sampling cannot resolve its harmonics, the window is run
+            // again from its first sample's state, sampled finely.
+            let span = out.t - t_from;
+            let n_max = ex.first().map_or(0, Vec::len) / 2;
+            let f_est = if span > 0.0 { n_max as f64 / span } else { 0.0 };
+            let w = match (class, resolving_dt(s.sample_dt, f_est, s.n_harmonics)) {
+                (Classification::QuasiPeriodicOrChaotic | Classification::Growing, Some(need)) => {
+                    match out.samples.iter().find(|q| q.t >= t_from) {
+                        Some(first) => {
+                            let dt_c = s.dt.min(need);
+                            let again = Settings::new(dt_c, out.t - first.t)
+                                .map_err(integ_err)?
+                                .with_sampling(1)
+                                .with_event_recording(false);
+                            let re = integrate(&sys, s.method, &first.x, &again, &[])?;
+                            spectrum_dt = dt_c;
+                            re.samples.iter().map(|q| q.x[idx[0].0]).collect()
+                        }
+                        None => w,
+                    }
+                }
+                _ => w,
+            };
+            (class, ex, w, out.t, out.x.clone())
         }
     };
-    let (f1, amps, mean) = if class == Classification::Divergent || window.len() < 16 {
+    let (f1, amps, mean) = if matches!(
+        class,
+        Classification::Divergent | Classification::Undetermined | Classification::Drift
+    ) || window.len() < MIN_WINDOW_SAMPLES
+    {
         (0.0, vec![0.0; s.n_harmonics], 0.0)
     } else if class == Classification::Decay {
         (
@@ -397,7 +693,7 @@ pub fn run_point(
             window.iter().sum::<f64>() / window.len() as f64,
         )
     } else {
-        let h = harmonics(&window, s.sample_dt, s.n_harmonics)?;
+        let h = harmonics(&window, spectrum_dt, s.n_harmonics)?;
         (h.f1_hz, h.amplitudes, h.mean)
     };
     let periodicity = if class == Classification::QuasiPeriodicOrChaotic {
@@ -407,6 +703,8 @@ pub fn run_point(
     };
     Ok(Point {
         value,
+        spectrum_dt,
+        chattered: matches!(out.stop, StopReason::TooManyEvents { .. }),
         periodicity,
         class,
         extremes,
@@ -679,6 +977,113 @@ mod tests {
         )
         .unwrap();
         assert_eq!(p.class, Classification::Divergent);
+    }
+
+    /// The envelope tests on known signals: a growing sine, a converging one (amplitude
+    /// approaching its limit from below, as an LCO building up at the end of a 70 s run), a
+    /// steady sine with an offset, a ramp with a small ripple.
+    #[test]
+    fn growth_and_drift_are_told_from_steady_motion() {
+        let sine = |a: &dyn Fn(f64) -> f64, m: &dyn Fn(f64) -> f64| -> Vec<f64> {
+            (0..4000)
+                .map(|i| {
+                    let t = i as f64 * 1e-2;
+                    m(t) + a(t) * (2.0 * std::f64::consts::PI * 2.0 * t).sin()
+                })
+                .collect()
+        };
+        let grow = sine(&|t| (0.05 * t).exp(), &|_| 0.0);
+        assert!(growing(&grow) && !drifting(&grow));
+        // Beats of two close frequencies: the envelope rises and falls within the span.
+        let beats: Vec<f64> = (0..4000)
+            .map(|i| {
+                let t = i as f64 * 1e-2;
+                (2.0 * std::f64::consts::PI * 2.0 * t).sin()
+                    + 0.8 * (2.0 * std::f64::consts::PI * 2.07 * t).sin()
+            })
+            .collect();
+        assert!(!growing(&beats));
+        let converging = sine(&|t| 1.0 - 0.5 * (-0.05 * (t + 50.0)).exp(), &|_| 0.0);
+        assert!(!growing(&converging) && !drifting(&converging));
+        let steady = sine(&|_| 1.0, &|_| 3.0);
+        assert!(!growing(&steady) && !drifting(&steady));
+        let ramp = sine(&|_| 1e-3, &|t| -0.01 * t);
+        assert!(drifting(&ramp) && !growing(&ramp));
+        assert!(!growing(&[1.0; 4]) && !drifting(&[1.0; 4]));
+    }
+
+    /// The report's cases (issue 11, items 4 and 5) with the library: linear A1 just above
+    /// flutter grows without reaching the bound in 60 s (was "quasi-periodic"); a plunge
+    /// freeplay drifting through its gap is a drift (was "quasi-periodic" with f₁ 0.1 Hz); a
+    /// run of 1.5 ms is undetermined (was "decay"); dt > t_max is refused; a section with a
+    /// hinge stiffness of 1e12 is not divergent after its first step.
+    #[test]
+    fn growth_drift_short_runs_and_stiff_sections_are_classified() {
+        let s = RunSettings {
+            t_max: 60.0,
+            ..Default::default()
+        };
+        let lin = a1_case(false);
+        let p = run_point(
+            &lin.with(Parameter::Airspeed, 47.2).unwrap(),
+            47.2,
+            &x0(&lin),
+            &s,
+        )
+        .unwrap();
+        assert_eq!(p.class, Classification::Growing);
+        assert_eq!(p.periodicity, None);
+
+        let mut drift = a1_case(false);
+        drift.nonlinearities.freeplays = vec![Freeplay::symmetric(0, 0.002)];
+        drift.observe = vec![0];
+        let mut xh = vec![0.0; drift.model.n_states()];
+        xh[drift.model.displacement_index(0).unwrap()] = 0.004;
+        let p = run_point(&drift, 30.0, &xh, &s).unwrap();
+        assert_eq!(p.class, Classification::Drift);
+        assert_eq!(p.f1_hz, 0.0);
+
+        let fp = a1_case(true);
+        let short = RunSettings {
+            t_max: 0.0015,
+            ..Default::default()
+        };
+        let p = run_point(&fp, 30.0, &x0(&fp), &short).unwrap();
+        assert_eq!(p.class, Classification::Undetermined);
+        let coarse = RunSettings {
+            dt: 5.0,
+            t_max: 1.0,
+            sample_dt: 5.0,
+            ..Default::default()
+        };
+        assert!(run_point(&fp, 30.0, &x0(&fp), &coarse).is_err());
+
+        let mut params = Preset::A1.params();
+        params.k_beta = 1e12;
+        let stiff = Case {
+            model: AeroelasticModel::from_section(
+                &TypicalSection::new(params).unwrap(),
+                &AeroConfig::default(),
+            )
+            .unwrap(),
+            ..a1_case(false)
+        };
+        let p = run_point(
+            &stiff,
+            20.0,
+            &x0(&stiff),
+            &RunSettings {
+                t_max: 5.0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_ne!(
+            p.class,
+            Classification::Divergent,
+            "stopped at {}",
+            p.t_stop
+        );
     }
 
     /// Known answer from the thesis (§5.3): with tab freeplay only (A3, δ^γ = 0.4°), between

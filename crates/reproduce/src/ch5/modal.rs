@@ -335,6 +335,8 @@ mod tests {
             lco_frequency_hz: None,
             t_stop: 0.0,
             periodicity: None,
+            spectrum_dt: 1e-3,
+            chattered: false,
             x_end: vec![],
         }
     }

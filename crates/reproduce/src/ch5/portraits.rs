@@ -455,6 +455,8 @@ mod tests {
             lco_frequency_hz: Some(10.0),
             t_stop: 1.0,
             periodicity: None,
+            spectrum_dt: 1e-3,
+            chattered: false,
             x_end: vec![],
         }
     }

@@ -7,8 +7,8 @@ use std::fmt::Write as _;
 use serde_json::{json, Value};
 
 use super::{
-    c, class_name, err, j, point_json, run_settings, svg_file, to_internal, to_user, Ctx, Produced,
-    Res,
+    c, class_name, err, j, point_json, point_notes, run_settings, svg_file, to_internal, to_user,
+    Ctx, Produced, Res,
 };
 use crate::spec::{Analysis, BifurcationSpec, Nonlinearity, ParameterSpec, SweepDirection};
 use crate::validate::unit;
@@ -91,6 +91,9 @@ pub(super) fn sweep_values(b: &BifurcationSpec) -> Vec<f64> {
 
 /// §3.3 bifurcation diagrams by continuation (`x⁰ᵢ₊₁ = xᵉⁿᵈᵢ`), up, down or both in
 /// parallel, plus §5.3.2's independent runs from modal initial conditions.
+/// Notes on single points listed in a sweep's warnings before they are counted instead.
+const MAX_POINT_NOTES: usize = 20;
+
 pub(super) fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<Produced> {
     let observe = ctx.observe(&b.observe);
     let (param, conv, param_unit) = parameter(ctx, b)?;
@@ -163,6 +166,7 @@ pub(super) fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<P
     let mut inv = String::from("branch,mode,value,dof,extreme\n");
     let mut out_branches = Vec::new();
     let mut scatter: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    let (mut notes, mut more_notes) = (Vec::<String>::new(), 0usize);
     let mut add = |label: &str,
                    mode: Option<(usize, f64)>,
                    v: f64,
@@ -190,6 +194,14 @@ pub(super) fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<P
         if let Some(e) = p.extremes.first() {
             sc.extend(e.iter().map(|&x| (v, to_user(l0, x))));
         }
+        for n in point_notes(p, rs.sample_dt) {
+            let note = format!("{label} {}: {n}", c(v));
+            if notes.len() < MAX_POINT_NOTES {
+                notes.push(note);
+            } else {
+                more_notes += 1;
+            }
+        }
         let mut pj = point_json(ctx, &observe, p, v);
         if let (Some((m, f)), Value::Object(o)) = (mode, &mut pj) {
             o.insert("mode".into(), json!(m));
@@ -215,7 +227,12 @@ pub(super) fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<P
         out_branches.push(json!({"branch": "modal", "points": pj}));
         scatter.push(("modal initial conditions".into(), sc));
     }
-    let mut warnings = Vec::new();
+    let mut warnings = notes;
+    if more_notes > 0 {
+        warnings.push(format!(
+            "… and {more_notes} more notes on points like these"
+        ));
+    }
     let mut files = vec![
         (format!("{}.points.csv", a.name), csv.into_bytes()),
         (format!("{}.extremes.csv", a.name), inv.into_bytes()),

@@ -301,6 +301,9 @@ fn class_name(c: Classification) -> &'static str {
         Classification::Lco => "lco",
         Classification::QuasiPeriodicOrChaotic => "quasi-periodic-or-chaotic",
         Classification::Divergent => "divergent",
+        Classification::Growing => "growing",
+        Classification::Drift => "drift",
+        Classification::Undetermined => "undetermined",
     }
 }
 
@@ -370,8 +373,61 @@ fn point_json(ctx: &Ctx, observe: &[usize], p: &Point, value: f64) -> Value {
     );
     m.insert(format!("mean_{u}"), j(to_user(l0, p.mean)));
     m.insert("t_stop_s".into(), j(p.t_stop));
+    m.insert("spectrum_dt_s".into(), j(p.spectrum_dt));
     m.insert("dofs".into(), Value::Array(dof_summaries(ctx, observe, p)));
     Value::Object(m)
+}
+
+/// What a reader of a point's numbers must know: an undetermined, growing or drifting motion,
+/// a spectrum sampled more finely than asked, an f₁ that is not the detector's frequency.
+fn point_notes(p: &Point, sample_dt: f64) -> Vec<String> {
+    let mut v = Vec::new();
+    if p.chattered {
+        v.push(format!(
+            "the run stopped at t = {:.4} s: its regions switched in every step for {} steps \
+             (chattering; friction_model stick models the stuck hinge without it)",
+            p.t_stop,
+            studies::sweep::CHATTER_STEPS
+        ));
+    }
+    match p.class {
+        Classification::Undetermined if p.chattered => {}
+        Classification::Undetermined => v.push(
+            "the run is too short to classify its motion (fewer than 16 samples in its steady \
+             window, or too few inversion points in less than two periods of the slowest mode): \
+             lengthen t_end_s"
+                .into(),
+        ),
+        Classification::Growing => v.push(
+            "the motion grows through the run without reaching the divergence bound \
+             (an instability slower than the run): its extremes and harmonics are not steady"
+                .into(),
+        ),
+        Classification::Drift => v.push(
+            "the motion drifts (its mean moves more than it oscillates): no f1 or harmonics".into(),
+        ),
+        _ => {}
+    }
+    if p.spectrum_dt < sample_dt {
+        v.push(format!(
+            "sample_dt_s = {sample_dt} s cannot resolve the harmonics up to U_{} of this motion: \
+             its spectrum was sampled every {:.3e} s instead",
+            p.harmonics.len(),
+            p.spectrum_dt
+        ));
+    }
+    if let Some(f) = p.lco_frequency_hz {
+        if p.f1_hz > 0.0 && (p.f1_hz - f).abs() > 1e-3 * f {
+            v.push(format!(
+                "f1 = {:.6} Hz (the strongest line of the spectrum) differs from the LCO \
+                 detector's frequency {f:.6} Hz (one over its period): the period holds {:.2} \
+                 cycles of the strongest line",
+                p.f1_hz,
+                p.f1_hz / f
+            ));
+        }
+    }
+    v
 }
 
 /// §3.1–3.3: one run with the LCO detector of Eq. 15 (inversion points, f₁, `U₁…U_n` of

@@ -4,8 +4,8 @@
 use serde_json::{json, Value};
 
 use super::{
-    err, j, method, point_json, run_settings, state_csv, state_indices, svg_file, to_user, Ctx,
-    Produced, Res, FIGURE_POINTS,
+    err, j, method, point_json, point_notes, run_settings, state_csv, state_indices, svg_file,
+    to_user, Ctx, Produced, Res, FIGURE_POINTS,
 };
 use crate::spec::{Analysis, SimulateSpec};
 use crate::validate::unit;
@@ -23,18 +23,48 @@ pub(super) fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produce
     // The time history: the same system and method, sampled, without the LCO stop.
     let sys = dynsys::AeroPiecewise::new(ctx.model(), s.speed_m_s, &ctx.built.nonlinearities)
         .map_err(err)?;
-    let stride = (s.history_dt() / s.integration.dt_s).round().max(1.0) as usize;
-    let settings = henon::Settings::new(s.integration.dt_s, s.t_end_s)
-        .and_then(|st| st.with_divergence_bound(s.integration.divergence_bound))
+    // The history is sampled at least 20 times per period of the motion, whatever the step:
+    // the exact propagator is exact at any step, so it is integrated at the finer step (an
+    // aliased history shows beats that are not there); an explicit method's trajectory
+    // depends on its step, so it keeps the user's and the result says so.
+    let mut warnings = Vec::new();
+    let f_motion = summary.lco_frequency_hz.unwrap_or(summary.f1_hz);
+    let want = if f_motion > 0.0 {
+        1.0 / (20.0 * f_motion)
+    } else {
+        f64::INFINITY
+    };
+    let exact = matches!(s.integration.method, crate::spec::MethodSpec::Exact);
+    let (h_dt, h_stride) = if s.history_dt() > want && exact {
+        (s.integration.dt_s.min(want), 1)
+    } else {
+        if s.history_dt() > want {
+            warnings.push(format!(
+                "the time history is sampled every {} s, fewer than 20 samples per period of \
+                 its {f_motion:.4} Hz motion: its figures can show aliasing (a smaller dt_s or \
+                 sample_dt_s, or method exact)",
+                s.history_dt()
+            ));
+        }
+        (
+            s.integration.dt_s,
+            (s.history_dt() / s.integration.dt_s).round().max(1.0) as usize,
+        )
+    };
+    let scale = studies::sweep::divergence_scale(&sys, method(s.integration.method), &x0, h_dt)
+        .map_err(err)?;
+    let settings = henon::Settings::new(h_dt, s.t_end_s)
+        .and_then(|st| st.with_divergence_bound(s.integration.divergence_bound * scale))
+        .and_then(|st| st.with_chatter_limit(studies::sweep::CHATTER_STEPS))
         .map_err(err)?
-        .with_sampling(stride)
+        .with_sampling(h_stride)
         .with_event_recording(false);
     let out = studies::sweep::integrate(&sys, method(s.integration.method), &x0, &settings, &[])
         .map_err(err)?;
     ctx.progress.inc(1);
     let idx = state_indices(ctx)?;
     let csv = state_csv(ctx, &idx, out.samples.iter().map(|q| (q.t, q.x.as_slice())));
-    let mut warnings = Vec::new();
+    warnings.extend(point_notes(&summary, rs.sample_dt));
     let mut files = vec![(format!("{}.history.csv", a.name), csv.into_bytes())];
     // The figures show the steady end of the run: the last 8 periods of f₁ (a 15 Hz LCO over
     // 60 s is a solid band otherwise), thinned to at most FIGURE_POINTS samples; the CSV has
@@ -112,7 +142,7 @@ pub(super) fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produce
         _ => "end-time",
     };
     if history_end == "too-many-events" {
-        warnings.push("the time history stopped early: too many switching events in one step (chattering; try friction_model stick or a smaller dt_s)".into());
+        warnings.push("the time history stopped early: too many switching events (chattering; try friction_model stick)".into());
     }
     let mut result = point_json(ctx, &observe, &summary, s.speed_m_s);
     if let Value::Object(m) = &mut result {

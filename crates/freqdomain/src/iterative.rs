@@ -12,7 +12,9 @@
 //! continues above the converged crossing with `ω = ω⁰`. The iteration count is bounded and a
 //! crossing that did not converge is reported as such ([`IterativePoint::converged`]).
 //!
-//! Reported per converged point: `(V, f, d̂, ξ_eq)` with `ξ_eq = d̂/(4π I f)` (Fig. 34).
+//! Reported per converged point: `(V, f, d̂, ξ_eq)` with `ξ_eq = d̂/(4π I f)` (Fig. 34), and
+//! whether the hinge is stuck there ([`is_stuck`]: `ξ_eq ≥ 1`, an overdamped hinge, where the
+//! harmonic motion Eq. 20 assumes cannot exist and the point is no LCO).
 //!
 //! **Cost.** Everything is eigen-decompositions (profiled: > 85 % in faer's Schur/QR). Three
 //! choices keep the count down without changing the crossings found: (1) the friction-free
@@ -39,6 +41,32 @@ const CHUNK_STEPS: usize = 8;
 /// Grid steps of the first chunk after a restart at `V_i − 2ΔV`: the previous crossing lies in
 /// `(V_i − ΔV, V_i]`, so the new one is usually in these two steps.
 const RESTART_STEPS: usize = 2;
+
+/// Equivalent damping ratio `ξ_eq` from which a point of the iterative ELT is a stuck hinge,
+/// not an LCO ([`is_stuck`]): critical damping of the hinge mode.
+pub const STUCK_XI_EQ: f64 = 1.0;
+
+/// Whether the friction holds the hinge stuck at a point of the iterative ELT, so that the
+/// describing-function linearisation does not apply there: `ξ_eq ≥` [`STUCK_XI_EQ`] `= 1`
+/// (also for a non-finite `ξ_eq`).
+///
+/// Why this criterion. Eq. 20 (§4.2.2) is the first harmonic of the friction torque of Eq. 2
+/// under the *assumed* motion `û_l = U₁ sin θ`, `dû_l/dt = ω U₁ cos θ`: the hinge slips through
+/// every cycle. With `d̂ = 2 ξ_eq I ω` (the ratio of §4.3, Fig. 34: `ξ_eq = d̂/(4π I f)`),
+/// Eq. 20 gives `ξ_eq = (2/π)·C (1 − δ/U₁) / (I ω² U₁)`. So `ξ_eq ≥ 1` means
+/// - the hinge mode `(I, d̂)` is critically or over-damped: it cannot oscillate at all, which
+///   contradicts the harmonic motion from which `d̂` was computed; and equivalently
+/// - the mean friction torque over the slipping part of the cycle, `(2/π)·C (1 − δ/U₁)`, is at
+///   least the peak inertia torque `I ω² U₁` the assumed motion can supply: the motion cannot
+///   overcome the friction, and the hinge sticks (a time-domain run with the stick phase of
+///   shared/SPEC-NOTES.md finds no LCO there).
+///
+/// A crossing found with such a `d̂` is a crossing of the section with its hinge practically
+/// clamped by the damper, not a limit cycle of the freeplay-friction hinge. The thesis' own
+/// points (Fig. 34, C ≤ 3.75e-3 N m/m) have `ξ_eq` of a few per cent at most.
+pub fn is_stuck(xi_eq: f64) -> bool {
+    !(xi_eq < STUCK_XI_EQ)
+}
 
 /// Settings of the iterative ELT.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -177,6 +205,16 @@ pub struct IterativePoint {
     pub iterations: usize,
     /// Whether `|2πf − ω| < ε` was reached within the iteration limit.
     pub converged: bool,
+    /// Whether the friction holds the hinge stuck ([`is_stuck`] of `xi_eq`): no LCO there,
+    /// whatever the crossing says.
+    pub stuck: bool,
+}
+
+impl IterativePoint {
+    /// Whether the point is a candidate LCO: converged and not stuck.
+    pub fn is_lco(&self) -> bool {
+        self.converged && !self.stuck
+    }
 }
 
 /// Result of an iterative ELT run.
@@ -197,6 +235,11 @@ impl IterativeElt {
     /// Number of crossings whose iteration did not converge.
     pub fn n_unconverged(&self) -> usize {
         self.points().filter(|q| !q.converged).count()
+    }
+
+    /// Number of converged crossings at which the hinge is stuck ([`is_stuck`]).
+    pub fn n_stuck(&self) -> usize {
+        self.points().filter(|q| q.converged && q.stuck).count()
     }
 }
 
@@ -361,6 +404,7 @@ fn analyse_p(
             let w = 2.0 * PI * c.freq_hz;
             let converged = (w - omega).abs() < s.omega_tol; // step 9
             if converged || iterations >= s.max_iter {
+                let xi_eq = damping_ratio(d_hat, inertia, c.freq_hz);
                 break Some(IterativePoint {
                     p,
                     u1,
@@ -368,9 +412,10 @@ fn analyse_p(
                     freq_hz: c.freq_hz,
                     direction: c.direction,
                     d_hat,
-                    xi_eq: damping_ratio(d_hat, inertia, c.freq_hz),
+                    xi_eq,
                     iterations,
                     converged,
+                    stuck: is_stuck(xi_eq),
                 });
             }
             omega = w;

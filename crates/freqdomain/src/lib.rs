@@ -30,5 +30,6 @@ pub use elt::{
 pub use error::FreqError;
 pub use hb3::{universal_curves, Hb3Point, NewtonSettings, NewtonStop};
 pub use iterative::{
-    iterative_elt, iterative_elt_torques, IterativeElt, IterativePoint, IterativeSettings,
+    is_stuck, iterative_elt, iterative_elt_torques, IterativeElt, IterativePoint,
+    IterativeSettings, STUCK_XI_EQ,
 };

@@ -224,3 +224,48 @@ fn iterative_elt_torques_equal_separate_runs() {
     }
     assert!(freqdomain::iterative_elt_torques(&m, &s, &[-1e-3]).is_err());
 }
+
+/// Issue 11 ("no wrong number without a warning"): with a friction torque far beyond the
+/// thesis' (C = 1 N m/m on A1's β, δ = 0.5°) the iteration converges to crossings with
+/// ξ_eq ≫ 1, where the friction holds the hinge stuck; they are flagged `stuck` (ξ_eq ≥ 1, an
+/// overdamped hinge), and no point of the thesis' torques is. The flag is the identity of
+/// freqdomain::is_stuck: ξ_eq = d̂/(2Iω) = (2/π)·C(1 − δ/U₁)/(I ω² U₁) from Eq. 20.
+#[test]
+fn iterative_elt_flags_stuck_hinges() {
+    let m = a1();
+    let delta = 0.5f64.to_radians();
+    let i_beta = Preset::A1.params().i_beta;
+    let run = |c: f64| {
+        let mut s = IterativeSettings::new(2, delta, c, 0.5, 55.0, 1.5);
+        s.p_values = freqdomain::elt::uniform_p(30);
+        iterative_elt(&m, &s).unwrap()
+    };
+    let big = run(1.0);
+    let mut stuck = 0;
+    for q in big.points().filter(|q| q.converged) {
+        let w = 2.0 * std::f64::consts::PI * q.freq_hz;
+        let xi = q.d_hat / (2.0 * i_beta * w); // d̂ = 2 ξ_eq I ω
+        assert!((q.xi_eq - xi).abs() <= 1e-14 * xi, "{q:?}");
+        // d̂ is Eq. 20 at the last iterate ω, |ω − 2πf| < ε = 1e-6 rad/s (step 9): the identity
+        // holds to the relative ε/ω.
+        let ratio = 2.0 / std::f64::consts::PI * (1.0 - delta / q.u1) / (i_beta * w * w * q.u1);
+        assert!(
+            (ratio - q.xi_eq).abs() <= 1e-6 / w * ratio,
+            "{q:?}: {ratio}"
+        );
+        assert_eq!(q.stuck, q.xi_eq >= 1.0, "{q:?}");
+        assert_eq!(q.is_lco(), !q.stuck, "{q:?}");
+        stuck += usize::from(q.stuck);
+    }
+    assert!(stuck > 0, "no stuck point with C = 1 N m/m");
+    assert_eq!(big.n_stuck(), stuck);
+    // The reported case: crossings near 47.6 m/s with ξ_eq between 13 and 39 are all stuck.
+    assert!(big
+        .points()
+        .any(|q| q.stuck && q.xi_eq > 10.0 && (q.speed - 47.6).abs() < 1.0));
+    for c in [1.25e-3, 3.75e-3] {
+        let r = run(c);
+        assert!(r.points().count() > 10);
+        assert_eq!(r.n_stuck(), 0, "C = {c}");
+    }
+}

@@ -65,7 +65,7 @@ pub const STUCK_XI_EQ: f64 = 1.0;
 /// clamped by the damper, not a limit cycle of the freeplay-friction hinge. The thesis' own
 /// points (Fig. 34, C ≤ 3.75e-3 N m/m) have `ξ_eq` of a few per cent at most.
 pub fn is_stuck(xi_eq: f64) -> bool {
-    !(xi_eq < STUCK_XI_EQ)
+    xi_eq.is_nan() || xi_eq >= STUCK_XI_EQ
 }
 
 /// Settings of the iterative ELT.

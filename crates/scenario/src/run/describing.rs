@@ -14,8 +14,13 @@ use crate::spec::{Analysis, EltSpec};
 use crate::validate::{elt_freeplay, unit};
 use studies::plot::scatter_svg;
 
-/// The freeplay (DOF, symmetric δ in the library unit) an ELT acts on, and warnings about the
-/// nonlinearities it does not model.
+/// The freeplay (DOF, symmetric δ in the library unit) an ELT acts on, the friction torque on
+/// its DOF, and warnings about the nonlinearities it does not model.
+///
+/// "Not modelled" lists only the nonlinearities that act: a freeplay with a gap
+/// (`δ_L + δ_R > 0`, Eq. 1) and a friction with `C > 0` (Eq. 2) on another DOF. The friction on
+/// the freeplay's own DOF is modelled by `iterative-elt` (`with_friction`, whatever its torque)
+/// and gets its own warning otherwise (only when `C > 0`: a zero torque is no nonlinearity).
 pub(super) fn elt_target(
     ctx: &Ctx,
     dof: Option<usize>,
@@ -23,18 +28,38 @@ pub(super) fn elt_target(
 ) -> Res<(usize, f64, f64, Vec<String>)> {
     let nl = &ctx.scenario.nonlinearities;
     let i = elt_freeplay(nl, dof).ok_or("no freeplay on the requested DOF")?;
-    let (_, k) = ctx.built.index[i];
-    let fp = ctx.built.nonlinearities.freeplays[k];
-    let torque = ctx
-        .built
-        .nonlinearities
+    let built = &ctx.built.nonlinearities;
+    let fp = built.freeplays[ctx.built.index[i].1];
+    let torque = built
         .frictions
         .iter()
         .find(|f| f.dof == fp.dof)
         .map_or(0.0, |f| f.torque);
+    let ignored: Vec<String> = ctx
+        .built
+        .index
+        .iter()
+        .enumerate()
+        .filter(|&(j, _)| j != i)
+        .filter_map(|(j, &(is_freeplay, k))| {
+            if is_freeplay {
+                let f = built.freeplays[k];
+                (f.delta_left + f.delta_right > 0.0)
+                    .then(|| format!("nonlinearities[{j}] (freeplay on DOF {})", f.dof))
+            } else {
+                let f = built.frictions[k];
+                (f.dof != fp.dof && f.torque > 0.0)
+                    .then(|| format!("nonlinearities[{j}] (friction on DOF {})", f.dof))
+            }
+        })
+        .collect();
     let mut w = Vec::new();
-    if nl.len() > 1 + usize::from(with_friction && torque > 0.0) {
-        w.push(format!("only the freeplay on DOF {} is linearised; the other nonlinearities are not modelled (their DOFs keep the nominal stiffness)", fp.dof));
+    if !ignored.is_empty() {
+        w.push(format!(
+            "only the freeplay on DOF {} is linearised; not modelled: {} (their DOFs keep the nominal stiffness, no friction)",
+            fp.dof,
+            ignored.join(", ")
+        ));
     }
     if !with_friction && torque > 0.0 {
         w.push("the friction on this DOF is ignored by this method (use iterative-elt)".into());
@@ -42,7 +67,7 @@ pub(super) fn elt_target(
     Ok((fp.dof, fp.delta_right, torque, w))
 }
 
-pub(super) fn elt_sweep(v_min: f64, v_max: f64, step: f64) -> SweepSettings {
+pub(crate) fn elt_sweep(v_min: f64, v_max: f64, step: f64) -> SweepSettings {
     let n = ((v_max - v_min) / step).round() as usize + 1;
     SweepSettings::new(v_min, v_max, n.max(2))
 }

@@ -89,6 +89,40 @@ pub(super) fn iterative(ctx: &Ctx, a: &Analysis, e: &IterativeSpec) -> Res<Produ
             "{unconverged} crossings did not converge in frequency (left out of the branches)"
         ));
     }
+    // Converged crossings with ξ_eq ≥ 1 (freqdomain::is_stuck, Eq. 20): the friction holds the
+    // hinge, there is no LCO; listed apart, never in a branch nor called stable.
+    let stuck: Vec<&freqdomain::IterativePoint> =
+        r.points().filter(|q| q.converged && q.stuck).collect();
+    if let Some(max) = stuck.iter().map(|q| q.xi_eq).max_by(f64::total_cmp) {
+        let (lo, hi) = stuck
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+                (a.min(q.speed), b.max(q.speed))
+            });
+        warnings.push(format!(
+            "{} crossings in {lo:.2}–{hi:.2} m/s have an equivalent damping ratio xi_eq >= {} (up to {max:.3}): the friction holds the hinge stuck there (overdamped hinge mode), the describing function does not apply and they are not LCOs; left out of the branches, listed in stuck_points",
+            stuck.len(),
+            freqdomain::STUCK_XI_EQ,
+        ));
+    }
+    let stuck_points: Vec<Value> = stuck
+        .iter()
+        .map(|q| {
+            lco_point(
+                dof,
+                q.speed,
+                q.u1,
+                q.freq_hz,
+                vec![
+                    ("p", j(q.p)),
+                    ("direction", json!(direction_name(q.direction))),
+                    ("d_hat_nm_s_per_rad_per_m", j(q.d_hat)),
+                    ("xi_eq", j(q.xi_eq)),
+                    ("iterations", json!(q.iterations)),
+                ],
+            )
+        })
+        .collect();
     let files = lco_files(
         &a.name,
         &format!(
@@ -107,14 +141,17 @@ pub(super) fn iterative(ctx: &Ctx, a: &Analysis, e: &IterativeSpec) -> Res<Produ
             "method": "iterative-elt",
             "n_branches": branches.len(),
             "n_unconverged": unconverged,
+            "n_stuck": stuck_points.len(),
             "branches": branches,
+            "stuck_points": stuck_points,
         }),
         warnings,
         files,
     })
 }
 
-/// Links the converged crossings of consecutive `p` into branches: same direction, frequency
+/// Links the LCO candidates (converged, not stuck: [`freqdomain::IterativePoint::is_lco`]) of
+/// consecutive `p` into branches: same direction, frequency
 /// within 5 % (the reproduction's same-mode rule), nearest in speed; returns
 /// `(p index, point index)` chains in increasing `p`.
 pub(super) fn link(per_p: &[Vec<freqdomain::IterativePoint>]) -> Vec<Vec<(usize, usize)>> {
@@ -131,7 +168,7 @@ pub(super) fn link(per_p: &[Vec<freqdomain::IterativePoint>]) -> Vec<Vec<(usize,
                 .enumerate()
                 .filter(|(i, q)| {
                     !taken[*i]
-                        && q.converged
+                        && q.is_lco()
                         && q.direction == last.direction
                         && (q.freq_hz - last.freq_hz).abs() < 0.05 * last.freq_hz.abs()
                 })
@@ -147,7 +184,7 @@ pub(super) fn link(per_p: &[Vec<freqdomain::IterativePoint>]) -> Vec<Vec<(usize,
             }
         }
         for (i, q) in pts.iter().enumerate() {
-            if !taken[i] && q.converged {
+            if !taken[i] && q.is_lco() {
                 chains.push(vec![(jp, i)]);
                 next_open.push(chains.len() - 1);
             }

@@ -119,10 +119,13 @@ enum Command {
     },
 }
 
-/// Progress bars on stderr (indicatif hides them when stderr is not a terminal).
+/// Progress bars on stderr (indicatif hides them when stderr is not a terminal), with the
+/// elapsed time, indicatif's ETA from the steps done, and the estimate of `scenario::cost`.
 struct Bars {
     quiet: bool,
     bar: Mutex<Option<ProgressBar>>,
+    /// `(analysis name, estimated seconds)` from `scenario::cost::estimate`.
+    estimates: Vec<(String, f64)>,
 }
 
 impl Progress for Bars {
@@ -132,11 +135,17 @@ impl Progress for Bars {
         } else {
             let b = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
             if let Ok(style) = ProgressStyle::with_template(
-                "{prefix:>16} [{bar:30}] {pos}/{len} {elapsed_precise}",
+                "{prefix:>16} [{bar:30}] {pos}/{len} {elapsed_precise} eta {eta} {msg}",
             ) {
                 b.set_style(style.progress_chars("=> "));
             }
             b.set_prefix(name.to_string());
+            if let Some((_, secs)) = self.estimates.iter().find(|(n, _)| n == name) {
+                b.set_message(format!(
+                    "(estimated {})",
+                    scenario::cost::human_seconds(*secs)
+                ));
+            }
             b
         };
         if let Ok(mut g) = self.bar.lock() {
@@ -257,9 +266,22 @@ fn execute(
             return ExitCode::from(1);
         }
     }
+    let estimates = scenario::cost::estimate(s, &built);
+    if !quiet {
+        for w in estimates
+            .iter()
+            .filter_map(scenario::cost::Estimate::warning)
+        {
+            note!("warning: {w}");
+        }
+    }
     let bars = Bars {
         quiet,
         bar: Mutex::new(None),
+        estimates: estimates
+            .iter()
+            .map(|e| (e.name.clone(), e.seconds))
+            .collect(),
     };
     let out = scenario::run::run(s, &built, &bars);
     if let Some(dir) = out_dir {
@@ -384,10 +406,15 @@ fn main() -> ExitCode {
             };
             match scenario::check(&text) {
                 Ok((s, b)) => {
+                    let estimates = scenario::cost::estimate(&s, &b);
+                    let warnings: Vec<String> = estimates
+                        .iter()
+                        .filter_map(scenario::cost::Estimate::warning)
+                        .collect();
                     if json {
                         say!(
                             "{}",
-                            serde_json::json!({"ok": true, "problems": [], "n_dof": b.params.n_dof(), "analyses": s.analyses.len()})
+                            serde_json::json!({"ok": true, "problems": [], "n_dof": b.params.n_dof(), "analyses": s.analyses.len(), "estimates": estimates, "warnings": warnings})
                         );
                     } else {
                         say!(
@@ -397,6 +424,25 @@ fn main() -> ExitCode {
                             s.nonlinearities.len(),
                             s.analyses.len()
                         );
+                        for e in &estimates {
+                            say!(
+                                "  {} ({}): {} = {:.3e} {} of the {}-state system, estimated {}",
+                                e.name,
+                                e.kind,
+                                e.what,
+                                e.count,
+                                match e.operation {
+                                    scenario::cost::Operation::EigenDecomposition =>
+                                        "eigen-decompositions",
+                                    scenario::cost::Operation::TimeStep => "time steps",
+                                },
+                                e.state_size,
+                                scenario::cost::human_seconds(e.seconds)
+                            );
+                        }
+                    }
+                    for w in &warnings {
+                        note!("warning: {w}");
                     }
                     ExitCode::SUCCESS
                 }

@@ -7,9 +7,10 @@
 //! problem at once) → [`build`] (the library objects; the lower crates' typed errors mapped
 //! onto JSON paths) → [`run`] (results as JSON values and files, failures recorded per
 //! analysis) → [`output`] (the whole directory replaced atomically). [`load`] and [`check`]
-//! chain the first stages. docs/scenario-reference.md documents the format and the results.
+//! chain the first stages; [`cost`] estimates each analysis' work before it runs. docs/scenario-reference.md documents the format and the results.
 
 pub mod build;
+pub mod cost;
 pub mod output;
 pub mod parse;
 pub mod run;

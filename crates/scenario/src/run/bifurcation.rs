@@ -75,7 +75,7 @@ pub(super) fn parameter(
 }
 
 /// The grid of a sweep, ascending.
-pub(super) fn sweep_values(b: &BifurcationSpec) -> Vec<f64> {
+pub(crate) fn sweep_values(b: &BifurcationSpec) -> Vec<f64> {
     let mut v = match (&b.values, b.from, b.to, b.n_points) {
         (Some(v), ..) => v.clone(),
         (None, Some(f), Some(t), Some(n)) if n > 1 => (0..n)

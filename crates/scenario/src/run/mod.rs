@@ -19,6 +19,8 @@ mod iterative;
 mod poincare;
 mod simulate;
 
+pub(crate) use bifurcation::sweep_values;
+pub(crate) use describing::elt_sweep;
 pub use flutter::flutter_sweep;
 
 use std::fmt::Write as _;

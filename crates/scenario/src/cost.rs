@@ -1,0 +1,248 @@
+//! An estimate of the work of each analysis of a scenario, before it runs, so that a front end
+//! can say "this takes about half an hour" (and warn) instead of starting a run that does not
+//! end in any reasonable time.
+//!
+//! The work of an analysis is counted in its dominant operation:
+//! - **frequency-domain kinds** (`flutter`, `describing-function`, `hb3`, `iterative-elt`):
+//!   eigen-decompositions of the `n × n` dynamic matrix `A(V)` (Eq. 22–24) — one per speed of
+//!   the V-g-f grid (§4.1.2), times the number of `p = k̂/k` values for the ELT kinds (one
+//!   linear system per `p`, §4.1.2 Fig. 19), times the friction-free plus the friction scans of
+//!   the iterative ELT (§4.2.2 steps 3 and 6–8). Each costs `~n³` operations;
+//! - **time-domain kinds** (`simulate`, `bifurcation`, `poincare`): time steps of the
+//!   integrator (§3.1, App. B), over every run — one step costs `~n²` (a matrix–vector product
+//!   with the region's propagator or the right-hand side).
+//!
+//! `work = count × n³` (resp. `× n²`), and [`Estimate::seconds`] turns it into a wall time with
+//! constants measured on the reference machine (2 cores, shared, release build; see
+//! [`SECONDS_PER_EIG_N3`] and [`SECONDS_PER_STEP_N2`]). The counts are exact for the grids; what they do not know in
+//! advance (crossing refinements, iterations of the iterative ELT beyond the first, a
+//! bifurcation point's run stopped early by the LCO detector) makes the estimate a typical,
+//! not a guaranteed, time. An analysis whose estimate exceeds [`WARN_SECONDS`] gets a warning.
+
+use serde::Serialize;
+
+use crate::build::Built;
+use crate::run::{elt_sweep, flutter_sweep, sweep_values};
+use crate::spec::{Analysis, AnalysisSpec, MethodSpec, Scenario, SweepDirection};
+
+/// Seconds per eigen-decomposition of an `n × n` dynamic matrix, per `n³`, MAC tracking and
+/// crossing refinement included: measured with `freeplay run` (release) on the reference
+/// machine — 2 cores, shared (load average 5–6 at the time) — A1 (n = 27), a
+/// `describing-function` of 200 p values × 200 speeds (4·10⁴ decompositions) in 47.9 s wall,
+/// i.e. 1.2e-3 s per decomposition. An idle machine is faster: the estimate is an upper end.
+pub const SECONDS_PER_EIG_N3: f64 = 6.1e-8;
+
+/// Seconds per time step of the exact integrator, per `n²` of the state size, measured as
+/// [`SECONDS_PER_EIG_N3`]: A1, `simulate` at 30 m/s with δ = 0.5°, `t_end_s` 600, `dt_s` 1e-3
+/// (at most 1.2·10⁶ steps: the LCO search and the history) in 1.62 s wall, i.e. 1.4e-6 s per
+/// step. The Runge–Kutta methods with Hénon's step are charged [`RK_STEP_FACTOR`] times this.
+pub const SECONDS_PER_STEP_N2: f64 = 2.0e-9;
+
+/// Cost of a Runge–Kutta–Hénon step relative to an exact-integrator step: the same `simulate`
+/// with `rk4-henon` took 5.29 s against 1.62 s.
+pub const RK_STEP_FACTOR: f64 = 3.0;
+
+/// Estimated wall time above which an analysis gets a warning [s]: 5 minutes on the reference
+/// machine. In work units `WARN_SECONDS / SECONDS_PER_EIG_N3 ≈ 4.9e9 n³` — about 2.5·10⁵
+/// decompositions of A1's 27-state matrix, e.g. 250 p values × 1000 speeds — or
+/// `WARN_SECONDS / SECONDS_PER_STEP_N2 = 1.5e11 n²`, about 2·10⁸ exact steps of A1. The
+/// examples of `examples/` are all below 5 s; 2000 speeds × 10⁴ p values is 2·10⁷
+/// decompositions, estimated at about 6.7 h on this (shared) machine.
+pub const WARN_SECONDS: f64 = 300.0;
+
+/// The dominant operation of an analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Operation {
+    /// An eigen-decomposition of the dynamic matrix (`~n³`).
+    EigenDecomposition,
+    /// A time step of the integrator (`~n²`).
+    TimeStep,
+}
+
+/// The estimated work of one analysis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Estimate {
+    /// The analysis name.
+    pub name: String,
+    /// Its kind.
+    pub kind: &'static str,
+    /// The operation counted.
+    pub operation: Operation,
+    /// Linear systems (`p` values, sweeps) or time-domain runs.
+    pub runs: u64,
+    /// Speeds per linear system, or time steps per run.
+    pub points_per_run: u64,
+    /// Operations in all: `runs × points_per_run` (× the scans per `p` of the iterative ELT,
+    /// × 2 for the LCO search and the history of `simulate`).
+    pub count: f64,
+    /// State size `n` of the dynamic matrix (Eq. 22).
+    pub state_size: usize,
+    /// `count × n³` for decompositions, `count × n²` (× [`RK_STEP_FACTOR`] for Runge–Kutta) for
+    /// time steps.
+    pub work: f64,
+    /// Estimated wall time on the reference machine [s].
+    pub seconds: f64,
+    /// What was counted, in words (`"40 p values × 100 speeds"`).
+    pub what: String,
+    /// Whether [`Self::seconds`] exceeds [`WARN_SECONDS`].
+    pub over_threshold: bool,
+}
+
+impl Estimate {
+    /// The warning of an estimate over the threshold, if it is.
+    pub fn warning(&self) -> Option<String> {
+        self.over_threshold.then(|| {
+            format!(
+                "{} ({}): estimated {} ({} = {:.2e} {}s of the {}-state system), above the {} warning threshold; reduce the grid or the run length",
+                self.name,
+                self.kind,
+                human_seconds(self.seconds),
+                self.what,
+                self.count,
+                match self.operation {
+                    Operation::EigenDecomposition => "eigen-decomposition",
+                    Operation::TimeStep => "time step",
+                },
+                self.state_size,
+                human_seconds(WARN_SECONDS),
+            )
+        })
+    }
+}
+
+/// `12 s`, `4.5 min`, `2.1 h`.
+pub fn human_seconds(s: f64) -> String {
+    if s < 1.0 {
+        "< 1 s".into()
+    } else if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.1} min", s / 60.0)
+    } else {
+        format!("{:.1} h", s / 3600.0)
+    }
+}
+
+/// Steps of a run of `t` seconds with step `dt` (at least one).
+fn steps(t: f64, dt: f64) -> u64 {
+    (t / dt).ceil().max(1.0) as u64
+}
+
+/// The estimate of one analysis of a model with `n` states and `n_modes` structural modes
+/// (the oscillatory modes from which §5.3.2's modal initial conditions start).
+pub fn estimate_analysis(a: &Analysis, n: usize, n_modes: usize) -> Estimate {
+    use Operation::{EigenDecomposition as Eig, TimeStep as Step};
+    let (op, runs, per_run, count, what, rk) = match &a.spec {
+        AnalysisSpec::Flutter(f) => {
+            let s = flutter_sweep(f).n_points as u64;
+            (Eig, 1, s, s as f64, format!("{s} speeds"), false)
+        }
+        AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => {
+            let s = elt_sweep(e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s).n_points as u64;
+            let p = e.p_count as u64;
+            (
+                Eig,
+                p,
+                s,
+                (p * s) as f64,
+                format!("{p} p values × {s} speeds"),
+                false,
+            )
+        }
+        AnalysisSpec::IterativeElt(e) => {
+            // The ΔV lattice of §4.2.2 (a last, shorter step ends at v_max), scanned once
+            // without friction (step 3) and about once more with the iterated d̂ (steps 6–8).
+            let s = ((e.v_max_m_s - e.v_min_m_s) / e.speed_step_m_s).ceil() as u64 + 1;
+            let p = e.p_count as u64;
+            (
+                Eig,
+                p,
+                s,
+                (2 * p * s) as f64,
+                format!("{p} p values × {s} speeds × 2 scans"),
+                false,
+            )
+        }
+        AnalysisSpec::Simulate(s) => {
+            let k = steps(s.t_end_s, s.integration.dt_s);
+            (
+                Step,
+                2,
+                k,
+                (2 * k) as f64,
+                format!("2 runs (LCO search, history) × {k} steps"),
+                s.integration.method != MethodSpec::Exact,
+            )
+        }
+        AnalysisSpec::Bifurcation(b) => {
+            let v = sweep_values(b).len() as u64;
+            let dirs = if b.direction == SweepDirection::Both {
+                2
+            } else {
+                1
+            };
+            let modal = if b.modal_initial_conditions {
+                v * n_modes as u64
+            } else {
+                0
+            };
+            let r = v * dirs + modal;
+            let k = steps(b.t_max_s, b.integration.dt_s);
+            (
+                Step,
+                r,
+                k,
+                (r * k) as f64,
+                format!("{r} runs × at most {k} steps"),
+                b.integration.method != MethodSpec::Exact,
+            )
+        }
+        AnalysisSpec::Poincare(p) => {
+            let k = steps(p.t_end_s, p.integration.dt_s);
+            (
+                Step,
+                1,
+                k,
+                k as f64,
+                format!("1 run × {k} steps"),
+                p.integration.method != MethodSpec::Exact,
+            )
+        }
+    };
+    let nf = n as f64;
+    let (work, seconds) = match op {
+        Eig => {
+            let w = count * nf.powi(3);
+            (w, w * SECONDS_PER_EIG_N3)
+        }
+        Step => {
+            let w = count * nf * nf * if rk { RK_STEP_FACTOR } else { 1.0 };
+            (w, w * SECONDS_PER_STEP_N2)
+        }
+    };
+    Estimate {
+        name: a.name.clone(),
+        kind: a.spec.kind(),
+        operation: op,
+        runs,
+        points_per_run: per_run,
+        count,
+        state_size: n,
+        work,
+        seconds,
+        what,
+        over_threshold: seconds > WARN_SECONDS,
+    }
+}
+
+/// The estimate of every analysis of a built scenario, in order.
+pub fn estimate(scenario: &Scenario, built: &Built) -> Vec<Estimate> {
+    let n = built.model.n_states();
+    let modes = built.model.n_phys();
+    scenario
+        .analyses
+        .iter()
+        .map(|a| estimate_analysis(a, n, modes))
+        .collect()
+}

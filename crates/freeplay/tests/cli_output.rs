@@ -2,7 +2,7 @@
 //! replaces a directory this program did not write (however the path is spelled), never
 //! deletes the scenario file, follows a symbolic link instead of replacing it; a closed pipe
 //! or a full disk on stdout never panics; concurrent runs into one directory are told apart,
-//! and temporaries of killed runs are removed.
+//! and temporaries of killed runs are removed. `check` estimates each analysis' work.
 
 mod common;
 
@@ -10,7 +10,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use common::{examples_dir, tmp};
+use common::{examples_dir, freeplay, scenario_file, tmp};
 
 fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_freeplay")
@@ -323,4 +323,58 @@ fn stale_temporaries_are_removed() {
     assert!(!proj.join(".res.tmp.4242.0").exists());
     assert!(!proj.join(".res.old.4242.3").exists());
     assert!(proj.join(".other.tmp.1.0").exists());
+}
+
+/// Issue 11: `check` prints each analysis' work estimate (`--json`: `estimates`), and warns,
+/// with exit code 0, for a describing function of 2000 speeds × 10⁴ p values.
+#[test]
+fn check_prints_the_work_estimate_and_warns_about_huge_analyses() {
+    let dir = tmp("cost");
+    let huge = scenario_file(
+        &dir,
+        "huge.json",
+        r#"{"version": 1, "airfoil": {"preset": "A1"},
+            "nonlinearities": [{"kind": "freeplay", "dof": 2, "delta_deg": 0.5}],
+            "analyses": [{"kind": "describing-function", "v_min_m_s": 0.5, "v_max_m_s": 1000.0,
+                          "speed_step_m_s": 0.5, "p_count": 10000},
+                         {"kind": "flutter"}]}"#,
+    );
+    let path = huge.to_str().unwrap();
+    let o = freeplay(&["check", path]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(
+        o.stdout.contains(
+            "10000 p values × 2000 speeds = 2.000e7 eigen-decompositions of the 27-state system"
+        ),
+        "{}",
+        o.stdout
+    );
+    assert!(
+        o.stdout.contains("flutter (flutter): 800 speeds"),
+        "{}",
+        o.stdout
+    );
+    let warn: Vec<&str> = o
+        .stderr
+        .lines()
+        .filter(|l| l.starts_with("warning:"))
+        .collect();
+    assert_eq!(warn.len(), 1, "{}", o.stderr);
+    assert!(
+        warn[0].contains("describing-function")
+            && warn[0].contains("above the 5.0 min warning threshold"),
+        "{}",
+        warn[0]
+    );
+    let o = freeplay(&["check", "--json", path]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+    let e = v["estimates"].as_array().unwrap();
+    assert_eq!(e.len(), 2);
+    assert_eq!(e[0]["count"].as_f64(), Some(2e7));
+    assert_eq!(e[0]["operation"], "eigen-decomposition");
+    assert_eq!(e[0]["over_threshold"], true);
+    assert_eq!(e[1]["over_threshold"], false);
+    assert!(e[0]["seconds"].as_f64().unwrap() > 100.0 * e[1]["seconds"].as_f64().unwrap());
+    assert_eq!(v["warnings"].as_array().unwrap().len(), 1);
 }

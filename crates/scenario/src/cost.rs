@@ -42,7 +42,7 @@ pub const SECONDS_PER_STEP_N2: f64 = 2.0e-9;
 /// with `rk4-henon` took 5.29 s against 1.62 s.
 pub const RK_STEP_FACTOR: f64 = 3.0;
 
-/// Estimated wall time above which an analysis gets a warning [s]: 5 minutes on the reference
+/// Estimated wall time above which an analysis gets a warning \[s\]: 5 minutes on the reference
 /// machine. In work units `WARN_SECONDS / SECONDS_PER_EIG_N3 ≈ 4.9e9 n³` — about 2.5·10⁵
 /// decompositions of A1's 27-state matrix, e.g. 250 p values × 1000 speeds — or
 /// `WARN_SECONDS / SECONDS_PER_STEP_N2 = 1.5e11 n²`, about 2·10⁸ exact steps of A1. The
@@ -81,7 +81,7 @@ pub struct Estimate {
     /// `count × n³` for decompositions, `count × n²` (× [`RK_STEP_FACTOR`] for Runge–Kutta) for
     /// time steps.
     pub work: f64,
-    /// Estimated wall time on the reference machine [s].
+    /// Estimated wall time on the reference machine \[s\].
     pub seconds: f64,
     /// What was counted, in words (`"40 p values × 100 speeds"`).
     pub what: String,

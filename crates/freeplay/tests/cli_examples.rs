@@ -461,7 +461,8 @@ fn output_directory_is_replaced_whole_and_kept_on_failure() {
         "--quiet",
     ]);
     assert_eq!(o.code, 0, "{}", o.stderr);
-    std::fs::write(out.join("stale.txt"), "from an older run").unwrap();
+    // (A file added by hand would make the directory foreign and the run refused — see
+    // cli_output.rs; the older run's own files are the stale ones here.)
     let before = snapshot(&out);
     // Bad input: exit 2, the previous results untouched.
     let bad = scenario_file(
@@ -472,8 +473,8 @@ fn output_directory_is_replaced_whole_and_kept_on_failure() {
     let o = freeplay(&["run", bad.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert_eq!(o.code, 2);
     assert_eq!(snapshot(&out), before);
-    // A run replaces the directory as a whole: the stale file is gone, nothing half-written
-    // is left next to it.
+    // A run replaces the directory as a whole: the older run's flutter files are gone, nothing
+    // half-written is left next to it.
     let sim = examples_dir().join("a1-simulate.json");
     let o = freeplay(&[
         "run",
@@ -484,14 +485,14 @@ fn output_directory_is_replaced_whole_and_kept_on_failure() {
     ]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     let after = snapshot(&out);
-    assert!(after
-        .iter()
-        .all(|(n, _)| n != "stale.txt" && !n.starts_with("flutter")));
+    assert!(after.iter().all(|(n, _)| !n.starts_with("flutter")));
+    assert!(before.iter().any(|(n, _)| n.starts_with("flutter")));
     assert!(after.iter().any(|(n, _)| n == "simulate.history.csv"));
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with('.'))
+        // The lock file stays next to the directory by design (docs/scenario-reference.md).
+        .filter(|n| n.starts_with('.') && !n.ends_with(".freeplay.lock"))
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
     // An I/O failure (the target is a file) exits 1 and leaves the file alone.

@@ -38,6 +38,21 @@ fn unstable(re: f64) -> bool {
     re > 0.0
 }
 
+/// Whether `Re λ` changes sign between the consecutive points `p`, `q` of one tracked branch:
+/// a `g = 0` crossing to refine.
+///
+/// A point at `V = 0` whose damping is zero to round-off (`|Re λ| ≤ 1e-9 |λ|`) carries no
+/// sign: at rest there is no aerodynamic damping, so an undamped structural mode has `g = 0`
+/// exactly and the sign of the computed `Re λ` is noise — not a crossing. Points at `V > 0`
+/// are never affected, so sweeps that start above 0 find exactly the crossings they did.
+pub fn changes_sign(p: &BranchPoint, q: &BranchPoint) -> bool {
+    unstable(p.lambda.re) != unstable(q.lambda.re) && !neutral_at_rest(p) && !neutral_at_rest(q)
+}
+
+fn neutral_at_rest(x: &BranchPoint) -> bool {
+    x.speed <= 0.0 && x.lambda.re.abs() <= 1e-9 * x.lambda.norm()
+}
+
 /// Every `g = 0` crossing of every branch of `sweep`, sorted by speed, each refined by a
 /// safeguarded secant/bisection on `Re λ(V)` until the bracket is narrower than `tol` m/s.
 ///
@@ -54,7 +69,7 @@ where
     for b in &sweep.branches {
         for w in b.points.windows(2) {
             let (p, q) = (&w[0], &w[1]);
-            if unstable(p.lambda.re) == unstable(q.lambda.re) {
+            if !changes_sign(p, q) {
                 continue;
             }
             let direction = if unstable(q.lambda.re) {

@@ -26,7 +26,7 @@ pub mod tracking;
 pub use eigen::{damping_g, eigenpairs, mac, oscillatory_modes, Mode};
 pub use error::DynError;
 pub use exact::{exact_flutter_points, ExactFlutterPoint};
-pub use flutter::{find_crossings, flutter_onset, Crossing, Direction};
+pub use flutter::{changes_sign, find_crossings, flutter_onset, Crossing, Direction};
 pub use mgcs::Mgcs;
 pub use model::AeroelasticModel;
 pub use nonlinear::{Freeplay, Friction, Zone};

@@ -5,6 +5,7 @@
 mod common;
 
 use common::{freeplay, scenario_file, tmp};
+use serde_json::json;
 
 /// A valid base scenario with every analysis kind and both nonlinearities, as a JSON value
 /// to break field by field.
@@ -487,5 +488,65 @@ fn a_parse_error_in_one_analysis_does_not_hide_the_problems_elsewhere() {
             "analyses[1].speed_m_s",
             "analyses[2].speed_m_s",
         ],
+    );
+}
+
+#[test]
+fn trailing_text_and_bad_versions_are_named_with_their_value() {
+    let m = rejected("trailing", &format!("{} xyz", base()), &["$"]);
+    assert!(m[0].contains("after the end of the JSON document"), "{m:?}");
+    for (v, shown) in [(json!(1.5), "1.5"), (json!(-1), "-1"), (json!(1e3), "1000")] {
+        let m = rejected("version", &with(|s| s["version"] = v.clone()), &["version"]);
+        assert!(m[0].contains(&format!("value {shown} ")), "{m:?}");
+    }
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted_by_check_and_run() {
+    let dir = tmp("bom");
+    let s = json!({"version": 1, "airfoil": {"preset": "A1"},
+        "analyses": [{"kind": "flutter", "v_max_m_s": 5.0, "v_min_m_s": null}]});
+    let f = scenario_file(&dir, "s.json", &format!("\u{feff}{s}"));
+    let o = freeplay(&["check", f.to_str().unwrap()]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let out = dir.join("out");
+    let o = freeplay(&[
+        "run",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+}
+
+#[test]
+fn check_fails_where_run_would_on_the_freeplay_stiffness_and_tab_damping() {
+    let table1 = |k_beta: f64, d_gamma: f64| {
+        let mut p =
+            serde_json::to_value(aeromodel::Preset::from_name("A1").unwrap().params()).unwrap();
+        p["k_beta"] = json!(k_beta);
+        p["damping"]["d_gamma"] = json!(d_gamma);
+        p
+    };
+    let m = rejected(
+        "k-beta-zero",
+        &with(|s| s["airfoil"] = json!({"table1": table1(0.0, 0.0)})),
+        &["airfoil.table1.k_beta"],
+    );
+    assert!(m[0].contains("analyses[2] (describing-function)"), "{m:?}");
+    let m = rejected(
+        "k-beta-huge",
+        &with(|s| s["airfoil"] = json!({"table1": table1(1e308, 0.0)})),
+        &["airfoil.table1.k_beta"],
+    );
+    assert!(
+        m[0].contains("1e308") && !m[0].contains("0000000000"),
+        "{m:?}"
+    );
+    rejected(
+        "d-gamma-3dof",
+        &with(|s| s["airfoil"] = json!({"table1": table1(100.0, 0.5)})),
+        &["airfoil.table1.damping.d_gamma"],
     );
 }

@@ -291,6 +291,17 @@ fn conforms(v: &Value, s: &Value, path: &str, errs: &mut Vec<String>) {
         }
         return;
     }
+    if let Some(alts) = s.get("anyOf").and_then(Value::as_array) {
+        let any = alts.iter().any(|a| {
+            let mut e = Vec::new();
+            conforms(v, a, path, &mut e);
+            e.is_empty()
+        });
+        if !any {
+            errs.push(format!("{path}: matches none of the anyOf alternatives"));
+        }
+        return;
+    }
     if let Some(c) = s.get("const") {
         if v != c {
             errs.push(format!("{path}: {v} != const {c}"));
@@ -309,6 +320,7 @@ fn conforms(v: &Value, s: &Value, path: &str, errs: &mut Vec<String>) {
         Some("integer") => v.is_u64() || v.is_i64(),
         Some("string") => v.is_string(),
         Some("boolean") => v.is_boolean(),
+        Some("null") => v.is_null(),
         _ => true,
     };
     if !ok {

@@ -237,7 +237,7 @@ fn all_crossings(
         let sweep = vgf_sweep(system, &SweepSettings::new(a, b, n))?;
         for br in &sweep.branches {
             for w in br.points.windows(2) {
-                if (w[0].lambda.re > 0.0) != (w[1].lambda.re > 0.0) {
+                if dynsys::changes_sign(&w[0], &w[1]) {
                     let c = crate::refine::refine(
                         &system,
                         sweep.settings.real_tol,
@@ -291,7 +291,7 @@ fn first_crossing(
         let mut brackets: Vec<(f64, f64, usize, usize)> = Vec::new();
         for (bi, br) in sweep.branches.iter().enumerate() {
             for (i, w) in br.points.windows(2).enumerate() {
-                if (w[0].lambda.re > 0.0) != (w[1].lambda.re > 0.0) {
+                if dynsys::changes_sign(&w[0], &w[1]) {
                     brackets.push((w[0].speed, w[1].speed, bi, i));
                 }
             }
@@ -502,7 +502,7 @@ mod tests {
         let mut ours = Vec::new();
         for br in &sweep.branches {
             for w in br.points.windows(2) {
-                if (w[0].lambda.re > 0.0) != (w[1].lambda.re > 0.0) {
+                if dynsys::changes_sign(&w[0], &w[1]) {
                     let c =
                         crate::refine::refine(&system, sweep.settings.real_tol, &w[0], &w[1], 1e-6)
                             .unwrap();

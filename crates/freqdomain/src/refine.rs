@@ -104,7 +104,7 @@ where
     let mut out = Vec::new();
     for br in &sweep.branches {
         for w in br.points.windows(2) {
-            if (w[0].lambda.re > 0.0) != (w[1].lambda.re > 0.0) {
+            if dynsys::changes_sign(&w[0], &w[1]) {
                 let c = refine(system, sweep.settings.real_tol, &w[0], &w[1], tol)?;
                 out.push(Crossing { branch: br.id, ..c });
             }

@@ -11,7 +11,7 @@ use aeromodel::{
 };
 use dynsys::{AeroelasticModel, DynError, Freeplay, Friction, FrictionModel, Nonlinearities};
 
-use super::spec::{Airfoil, FrictionModelSpec, Nonlinearity, Scenario};
+use super::spec::{Airfoil, AnalysisSpec, FrictionModelSpec, Nonlinearity, Scenario};
 use super::Problem;
 
 /// The library objects of a scenario.
@@ -193,6 +193,88 @@ pub fn nonlinearities(s: &Scenario) -> (Nonlinearities, Vec<(bool, usize)>) {
     (nl, index)
 }
 
+/// The state matrix `A(V)` of Eq. 22 must be finite over the whole speed range: a stiffness or
+/// damping so large that `M⁻¹K` overflows (`k_beta = 1e308`) builds a model no analysis can
+/// use. The largest such parameter is named.
+fn finite_state_matrix(
+    s: &Scenario,
+    params: &SectionParams,
+    model: &AeroelasticModel,
+) -> Result<(), Problem> {
+    let finite = |v: f64| {
+        model
+            .dynamic_matrix(v)
+            .map(|a| (0..a.nrows()).all(|i| (0..a.ncols()).all(|j| a[(i, j)].is_finite())))
+            .unwrap_or(false)
+    };
+    if finite(0.0) && finite(crate::validate::MAX_SPEED) {
+        return Ok(());
+    }
+    let d = &params.damping;
+    let mut fields = vec![
+        ("k_h", params.k_h),
+        ("k_alpha", params.k_alpha),
+        ("k_beta", params.k_beta),
+        ("damping.d_h", d.d_h),
+        ("damping.d_alpha", d.d_alpha),
+        ("damping.d_beta", d.d_beta),
+    ];
+    if let Some(t) = params.tab {
+        fields.push(("tab.k_gamma", t.k_gamma));
+        fields.push(("damping.d_gamma", d.d_gamma));
+    }
+    let (field, value) = fields
+        .into_iter()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        .unwrap_or(("k_h", params.k_h));
+    Err(Problem::new(
+        param_path(&s.airfoil, s.structural_damping.is_some(), field),
+        format!(
+            "value {} is too large: the state matrix A(V) of Eq. 22 (M^-1 K, M^-1 D) overflows a 64-bit float; allowed values whose ratios to the inertias stay finite",
+            crate::fmt_num(value)
+        ),
+    ))
+}
+
+/// The describing-function methods replace the freeplay DOF's hinge stiffness `k` by `p·k`:
+/// they need `k > 0` there (what `run` would otherwise fail on, caught by `check`).
+fn elt_stiffness(
+    s: &Scenario,
+    model: &AeroelasticModel,
+    nl: &Nonlinearities,
+    index: &[(bool, usize)],
+) -> Result<(), Problem> {
+    for (i, a) in s.analyses.iter().enumerate() {
+        let dof = match &a.spec {
+            AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => e.dof,
+            AnalysisSpec::IterativeElt(e) => e.dof,
+            _ => continue,
+        };
+        // Validation made sure the freeplay exists; nothing to check otherwise.
+        let Some(j) = crate::validate::elt_freeplay(&s.nonlinearities, dof) else {
+            continue;
+        };
+        let fp_dof = nl.freeplays[index[j].1].dof;
+        let Some(&k) = model.hinge_stiffness().get(fp_dof) else {
+            continue;
+        };
+        if !(k.is_finite() && k > 0.0) {
+            let field = ["k_h", "k_alpha", "k_beta", "tab.k_gamma"][fp_dof.min(3)];
+            let top = s.structural_damping.is_some();
+            return Err(Problem::new(
+                param_path(&s.airfoil, top, field),
+                format!(
+                    "value {} is out of range: allowed {} > 0 for analyses[{i}] ({}), which scales the stiffness of the freeplay DOF {fp_dof} by p",
+                    crate::fmt_num(k),
+                    field.trim_start_matches("tab."),
+                    a.spec.kind()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Builds everything `check` needs to call the scenario runnable: the validated section, the
 /// Roger fit and the state space (so `M_a` singular, a rank-deficient fit, … are caught), and
 /// the piecewise system at one speed (so the nonlinearities fit the model).
@@ -211,9 +293,11 @@ pub fn build(s: &Scenario) -> Result<Built, Problem> {
         ),
         other => Problem::new("airfoil", other.to_string()),
     })?;
+    finite_state_matrix(s, &params, &model)?;
     let (nonlinearities, index) = nonlinearities(s);
     dynsys::AeroPiecewise::new(&model, 1.0, &nonlinearities)
         .map_err(|e| Problem::new("nonlinearities", e.to_string()))?;
+    elt_stiffness(s, &model, &nonlinearities, &index)?;
     Ok(Built {
         params,
         aero,

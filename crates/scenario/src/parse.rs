@@ -171,15 +171,170 @@ fn serde_problem(prefix: &str, e: serde_path_to_error::Error<serde_json::Error>)
     } else {
         ""
     };
+    // `{"method": {"exact": 1}}`: serde names the variant as a path segment; the field is
+    // the useful path.
+    if message.ends_with("expected unit") {
+        if let Some(i) = path.rfind('.') {
+            if allowed_forms(&path[..i]).is_some() {
+                path.truncate(i);
+            }
+        }
+    }
+    let message = plain(&message, &path);
     Problem::new(
         if path.is_empty() { "$" } else { &path },
         format!("{message}{hint}"),
     )
 }
 
-/// Deserializes `v` as `T`, naming problems below `prefix`.
-fn section<T: DeserializeOwned>(prefix: &str, v: Value) -> Result<T, Problem> {
-    serde_path_to_error::deserialize(v).map_err(|e| serde_problem(prefix, e))
+/// The allowed forms of the fields whose values are names (serde calls them enum variants).
+fn allowed_forms(path: &str) -> Option<&'static str> {
+    let field = path.rsplit('.').next().unwrap_or(path);
+    Some(match field {
+        "airfoil" => "an object with one of `preset`, `table1`, `parts`",
+        "friction_model" => "\"stick\" or \"slip-only\"",
+        "method" => "\"exact\", \"rk4-henon\" or \"rk5-henon\"",
+        "parameter" => "\"airspeed\", \"freeplay-size\", \"asymmetry-ratio\", \"friction-torque\" or \"freeplay-ratio\"",
+        "direction" if path.contains(".section.") => "\"increasing\", \"decreasing\" or \"both\"",
+        "direction" => "\"up\", \"down\" or \"both\"",
+        "quantity" => "\"displacement\" or \"velocity\"",
+        _ => return None,
+    })
+}
+
+/// serde's Rust vocabulary (`f64`, `usize`, `unit variant`, `struct X`) in plain words.
+fn plain(message: &str, path: &str) -> String {
+    let mut m = message.to_string();
+    // "invalid type: floating point `1.5`, expected usize" → "… number 1.5, …"
+    for (from, to) in [
+        ("floating point `", "number "),
+        ("integer `", "number "),
+        ("boolean `", "boolean "),
+    ] {
+        while let Some(i) = m.find(from) {
+            let rest = &m[i + from.len()..];
+            let Some(end) = rest.find('`') else { break };
+            m = format!("{}{to}{}{}", &m[..i], &rest[..end], &rest[end + 1..]);
+        }
+    }
+    for (from, to) in [
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected usize", "expected a whole number ≥ 0"),
+        ("expected u64", "expected a whole number ≥ 0"),
+        ("expected u32", "expected a whole number ≥ 0"),
+        ("expected u16", "expected a whole number ≥ 0"),
+        ("expected u8", "expected a whole number ≥ 0"),
+        ("expected a sequence", "expected an array"),
+        ("expected a map", "expected an object"),
+        ("invalid type: map,", "invalid type: object,"),
+        ("invalid type: sequence,", "invalid type: array,"),
+        ("invalid type: unit value,", "invalid type: null,"),
+        (
+            "expected a tuple of size 2",
+            "expected an array of 2 numbers",
+        ),
+    ] {
+        m = m.replace(from, to);
+    }
+    // "expected struct FlutterSpec" / "expected enum Airfoil" / "expected unit variant …" /
+    // "expected string or map": say which forms are allowed.
+    if let Some(i) = m.find("expected struct ") {
+        m = format!("{}expected an object", &m[..i]);
+    }
+    if m.ends_with("expected unit") {
+        m.push_str(" variant");
+    }
+    for marker in [
+        "expected enum ",
+        "expected unit variant",
+        "expected string or map",
+    ] {
+        if let Some(i) = m.find(marker) {
+            let forms = allowed_forms(path).unwrap_or("one of the names listed in the reference");
+            m = format!("{}expected {forms}", &m[..i]);
+        }
+    }
+    if m.starts_with("invalid type: string") && m.contains("unit variant") {
+        if let Some(forms) = allowed_forms(path) {
+            m = format!("expected {forms}");
+        }
+    }
+    m
+}
+
+/// Deserializes `v` as `T`, naming problems below `prefix`. Object members that are `null`
+/// are left out first (the reference: null counts as left out), and whole numbers written
+/// as floats (`1.0`) are read as integers, as JSON Schema's `integer` reads them.
+fn section<T: DeserializeOwned>(prefix: &str, mut v: Value) -> Result<T, Problem> {
+    let mut nulls = Vec::new();
+    normalise(&mut v, prefix, &mut nulls);
+    serde_path_to_error::deserialize(v).map_err(|e| {
+        let mut p = serde_problem(prefix, e);
+        if p.message.starts_with("missing field") && nulls.contains(&p.path) {
+            p.message = "value null: this field is required (null counts as left out)".into();
+        }
+        p
+    })
+}
+
+/// Removes the `null` members of every object in `v` (recording their paths in `nulls`) and
+/// turns whole-number floats into integers. Array items are kept: `[1, null]` stays an
+/// error.
+fn normalise(v: &mut Value, path: &str, nulls: &mut Vec<String>) {
+    match v {
+        Value::Object(m) => {
+            m.retain(|k, x| {
+                let null = x.is_null();
+                if null {
+                    nulls.push(if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    });
+                }
+                !null
+            });
+            for (k, x) in m.iter_mut() {
+                let sub = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                normalise(x, &sub, nulls);
+            }
+        }
+        Value::Array(a) => {
+            for (i, x) in a.iter_mut().enumerate() {
+                normalise(x, &format!("{path}[{i}]"), nulls);
+            }
+        }
+        Value::Number(n) => {
+            if let Some(i) = whole(n) {
+                *v = i;
+            }
+        }
+        _ => {}
+    }
+}
+
+/// A float holding a whole number that fits a 64-bit integer, as that integer.
+fn whole(n: &serde_json::Number) -> Option<Value> {
+    if n.is_i64() || n.is_u64() {
+        return None;
+    }
+    let f = n.as_f64()?;
+    if f.fract() != 0.0 {
+        return None;
+    }
+    // Exactly representable bounds: -2^63 and 2^64.
+    if (0.0..18_446_744_073_709_551_616.0).contains(&f) {
+        Some(Value::from(f as u64))
+    } else if (-9_223_372_036_854_775_808.0..0.0).contains(&f) {
+        Some(Value::from(f as i64))
+    } else {
+        None
+    }
 }
 
 /// Takes the `kind` (and optionally `name`) out of a list item.
@@ -304,6 +459,8 @@ pub struct Partial {
 /// when everything else did: then the rest can still be validated, so a type error in one
 /// analysis does not hide the range problems of the others.
 pub fn parse_partial(text: &str) -> (Option<Partial>, Vec<Problem>) {
+    // A UTF-8 byte order mark (which some editors write) is not part of the document.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     // serde would read a top-level array positionally, with confusing paths.
     if text.trim_start().starts_with('[') {
         return (
@@ -315,15 +472,44 @@ pub fn parse_partial(text: &str) -> (Option<Partial>, Vec<Problem>) {
         );
     }
     let de = &mut serde_json::Deserializer::from_str(text);
-    let raw: Raw = match serde_path_to_error::deserialize(de) {
+    let raw: Raw = match serde_path_to_error::deserialize(&mut *de) {
         Ok(r) => r,
         Err(e) => return (None, vec![serde_problem("", e)]),
     };
+    // serde_json reads one value; anything but whitespace after it is an error.
+    if let Err(e) = de.end() {
+        return (
+            None,
+            vec![Problem::new(
+                "$",
+                format!(
+                    "text after the end of the JSON document at line {} column {}: a scenario file holds one JSON object",
+                    e.line(),
+                    e.column()
+                ),
+            )],
+        );
+    }
     let mut problems = Vec::new();
     // A wrong version number is a validation problem (reported with the others); a version
-    // that is not a number at all is a parse problem.
+    // that is not a number at all is a parse problem. A number that is no `u32` (1.5, -1) is
+    // reported here with its value, after the other parse problems.
+    let mut version_problem = None;
     let version = match &raw.version.0 {
-        Value::Number(n) => Some(n.as_u64().and_then(|v| u32::try_from(v).ok()).unwrap_or(0)),
+        Value::Number(n) => Some(match n.as_u64().and_then(|v| u32::try_from(v).ok()) {
+            Some(v) => v,
+            None => match n.as_f64() {
+                Some(f) if f == f64::from(VERSION) => VERSION,
+                _ => {
+                    let shown = n.as_f64().map_or_else(|| n.to_string(), crate::fmt_num);
+                    version_problem = Some(Problem::new(
+                        "version",
+                        format!("value {shown} is not supported: allowed {VERSION}"),
+                    ));
+                    VERSION
+                }
+            },
+        }),
         other => {
             problems.push(Problem::new(
                 "version",
@@ -371,6 +557,9 @@ pub fn parse_partial(text: &str) -> (Option<Partial>, Vec<Problem>) {
     let analyses_missing = problems.len() > before_analyses;
     // Everything but the analyses must have parsed for the rest to be validated meaningfully
     // (DOF counts, nonlinearity indices).
+    if let Some(v) = version_problem {
+        problems.insert(0, v);
+    }
     if before_analyses > 0 {
         return (None, problems);
     }

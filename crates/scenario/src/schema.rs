@@ -44,8 +44,28 @@ fn strs(values: &[&str], desc: &str, default: Option<&str>) -> Value {
 fn arr(items: Value, desc: &str) -> Value {
     json!({"type": "array", "items": items, "description": desc})
 }
-fn obj(props: Value, required: &[&str], desc: &str) -> Value {
+/// An object with `props`; every property not in `required` may also be `null`, which the
+/// program reads as left out (the echoed scenario of `results.json` writes unset optional
+/// fields as `null`).
+fn obj(mut props: Value, required: &[&str], desc: &str) -> Value {
+    if let Value::Object(m) = &mut props {
+        for (k, v) in m.iter_mut() {
+            if !required.contains(&k.as_str()) {
+                *v = nullable(v.take());
+            }
+        }
+    }
     json!({"type": "object", "properties": props, "required": required, "additionalProperties": false, "description": desc})
+}
+
+/// `schema` or `null`.
+fn nullable(schema: Value) -> Value {
+    let description = schema.get("description").cloned();
+    let mut v = json!({"anyOf": [schema, {"type": "null"}]});
+    if let Some(d) = description {
+        v["description"] = d;
+    }
+    v
 }
 
 fn table1() -> Value {
@@ -310,10 +330,11 @@ pub fn schema() -> Value {
             "version": {"const": 1, "description": "scenario format version"},
             "name": {"type": "string"},
             "description": {"type": "string"},
+            // The other two forms may be present as null (left out).
             "airfoil": {"oneOf": [
-                obj(json!({"preset": {"type": "string", "pattern": "^[Aa][123]$", "description": "Table 2 airfoil: A1, A2 or A3 (case-insensitive)"}}), &["preset"], "built-in airfoil"),
-                obj(json!({"table1": table1()}), &["table1"], "Table 1 parameters"),
-                obj(json!({"parts": parts()}), &["parts"], "part masses"),
+                obj(json!({"preset": {"type": "string", "pattern": "^[Aa][123]$", "description": "Table 2 airfoil: A1, A2 or A3 (case-insensitive)"}, "table1": {"type": "null"}, "parts": {"type": "null"}}), &["preset"], "built-in airfoil"),
+                obj(json!({"table1": table1(), "preset": {"type": "null"}, "parts": {"type": "null"}}), &["table1"], "Table 1 parameters"),
+                obj(json!({"parts": parts(), "preset": {"type": "null"}, "table1": {"type": "null"}}), &["parts"], "part masses"),
             ]},
             "structural_damping": damping(),
             "aerodynamics": obj(json!({

@@ -155,6 +155,15 @@ fn airfoil(c: &mut Checker, a: &Airfoil) {
                 );
             }
             damping(c, "airfoil.table1.damping", &p.damping);
+            if p.tab.is_none() && p.damping.d_gamma != 0.0 {
+                c.fail(
+                    "airfoil.table1.damping.d_gamma",
+                    format!(
+                        "value {} given for a 3-DOF airfoil (no tab): allowed 0 or left out",
+                        p.damping.d_gamma
+                    ),
+                );
+            }
         }
         Airfoil::Parts(p) => {
             let f = |s: &str| format!("airfoil.parts.{s}");
@@ -972,7 +981,10 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
         if n == 3 && d.d_gamma != 0.0 {
             c.fail(
                 "structural_damping.d_gamma",
-                "given for a 3-DOF airfoil (no tab)",
+                format!(
+                    "value {} given for a 3-DOF airfoil (no tab): allowed 0 or left out",
+                    d.d_gamma
+                ),
             );
         }
     }

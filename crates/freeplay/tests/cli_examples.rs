@@ -538,7 +538,7 @@ fn default_output_directory_is_named_after_the_scenario() {
 }
 
 #[test]
-fn runtime_failures_are_reported_in_the_results_not_as_a_crash() {
+fn a_freeplay_dof_without_stiffness_is_rejected_before_the_run() {
     let dir = tmp("runtime");
     // k_beta = 0: the describing function of Eq. 16 cannot be formed on β (it scales k_beta),
     // which only the frequency-domain layer finds out; 70 m/s is far above A1's flutter speed.
@@ -564,18 +564,13 @@ fn runtime_failures_are_reported_in_the_results_not_as_a_crash() {
         "--json",
         "--quiet",
     ]);
-    assert_eq!(o.code, 3, "{}", o.stderr);
-    let r: Value = serde_json::from_str(&o.stdout).unwrap();
-    assert_eq!(r["analyses"][0]["status"], "failed");
-    assert!(r["analyses"][0]["error"]
-        .as_str()
-        .unwrap()
-        .contains("stiffness"));
-    assert!(r["analyses"][0].get("result").is_none());
-    assert_eq!(r["analyses"][1]["status"], "ok");
-    assert_eq!(result(&r, 1)["classification"], "divergent");
-    let text = std::fs::read_to_string(out.join("results.json")).unwrap();
-    assert!(!text.contains("NaN") && !text.contains("inf"));
-    let history = std::fs::read_to_string(out.join("simulate.history.csv")).unwrap();
-    assert!(!history.contains("NaN") && !history.contains("inf"));
+    // The build stage now finds it (issue 11: `check` catches what `run` fails): exit 2,
+    // the stiffness named, nothing written.
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(
+        o.stderr.contains("airfoil.table1.k_beta: value 0"),
+        "{}",
+        o.stderr
+    );
+    assert!(!out.exists());
 }

@@ -261,8 +261,14 @@ fn elt_stiffness(
         if !(k.is_finite() && k > 0.0) {
             let field = ["k_h", "k_alpha", "k_beta", "tab.k_gamma"][fp_dof.min(3)];
             let top = s.structural_damping.is_some();
+            let path = match &s.airfoil {
+                Airfoil::Parts(parts) if parts.frequencies_hz.is_some() => {
+                    format!("airfoil.parts.frequencies_hz[{fp_dof}]")
+                }
+                _ => param_path(&s.airfoil, top, field),
+            };
             return Err(Problem::new(
-                param_path(&s.airfoil, top, field),
+                path,
                 format!(
                     "value {} is out of range: allowed {} > 0 for analyses[{i}] ({}), which scales the stiffness of the freeplay DOF {fp_dof} by p",
                     crate::fmt_num(k),

@@ -193,7 +193,9 @@ fn read(path: &Path) -> Result<String, ExitCode> {
     })
 }
 
-fn summary(out: &RunOutput) {
+/// One line per analysis (and its notes): what it found.
+fn summary(out: &RunOutput) -> Vec<String> {
+    let mut lines = Vec::new();
     for a in &out.results.analyses {
         let line = match (&a.error, &a.result) {
             (Some(e), _) => format!("FAILED: {e}"),
@@ -237,11 +239,12 @@ fn summary(out: &RunOutput) {
             },
             (None, None) => String::new(),
         };
-        note!("{:>20} ({}): {line}", a.name, a.kind);
+        lines.push(format!("{:>20} ({}): {line}", a.name, a.kind));
         for w in &a.warnings {
-            note!("{:>20}   note: {w}", "");
+            lines.push(format!("{:>20}   note: {w}", ""));
         }
     }
+    lines
 }
 
 /// Runs a loaded scenario and writes/prints its results.
@@ -252,6 +255,7 @@ fn execute(
     quiet: bool,
     label: &Path,
     scenario_file: Option<&Path>,
+    summary_on_stdout: bool,
 ) -> ExitCode {
     let built = match scenario::build::build(s) {
         Ok(b) => b,
@@ -295,8 +299,17 @@ fn execute(
             return code;
         }
     }
+    if summary_on_stdout && !json {
+        // `freeplay flutter`: the summary is the result.
+        for l in summary(&out) {
+            say!("{}", l.trim_start());
+        }
+    } else if !quiet {
+        for l in summary(&out) {
+            note!("{l}");
+        }
+    }
     if !quiet {
-        summary(&out);
         if let Some(dir) = out_dir {
             note!("wrote {} files to {}", out.files.len() + 1, dir.display());
         }
@@ -388,13 +401,19 @@ fn main() -> ExitCode {
             };
             let s = match scenario::load(&text) {
                 Ok(s) => s,
-                Err(p) => return report_problems(&path, &p),
+                Err(p) => {
+                    // The same problems object as `check --json`, for scripts reading stdout.
+                    if json {
+                        say!("{}", serde_json::json!({"ok": false, "problems": p}));
+                    }
+                    return report_problems(&path, &p);
+                }
             };
             let stem = path
                 .file_stem()
                 .map_or("scenario".into(), |s| s.to_string_lossy().into_owned());
             let dir = out.unwrap_or_else(|| PathBuf::from("freeplay-out").join(stem));
-            execute(&s, Some(&dir), json, quiet, &path, Some(&path))
+            execute(&s, Some(&dir), json, quiet, &path, Some(&path), false)
         }
         Command::Check {
             scenario: path,
@@ -497,7 +516,7 @@ fn main() -> ExitCode {
             if !problems.is_empty() {
                 return report_problems(&label, &problems);
             }
-            execute(&s, out.as_deref(), json, quiet, &label, None)
+            execute(&s, out.as_deref(), json, quiet, &label, None, true)
         }
     }
 }

@@ -684,8 +684,12 @@ fn bifurcation(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlineari
         None => c.fail(
             p(field),
             format!(
-                "missing: the index in nonlinearities of the {} this parameter acts on",
-                if want_fp { "freeplay" } else { "friction" }
+                "missing: the index in nonlinearities of the {}",
+                match (field, want_fp) {
+                    ("reference", _) => "freeplay whose gap is the reference of the ratio R",
+                    (_, true) => "freeplay this parameter acts on",
+                    (_, false) => "friction this parameter acts on",
+                }
             ),
         ),
         Some(i) if (want_fp && !is_fp(i)) || (!want_fp && !is_fr(i)) => c.fail(
@@ -881,7 +885,10 @@ fn elt_common(
                             c.fail(pre, format!("nonlinearities[{i}] is asymmetric ({l}, {r}): Eq. 16's describing function needs delta_left = delta_right"));
                         }
                     }
-                    if sym.or(sides[0]) == Some(0.0) {
+                    // Zero gap: every given size is zero (δ_L = 0 with δ_R > 0 is an
+                    // asymmetric gap, reported above, not a zero one).
+                    let given: Vec<f64> = [sym, sides[0], sides[1]].into_iter().flatten().collect();
+                    if !given.is_empty() && given.iter().all(|&v| v == 0.0) {
                         c.fail(pre, format!("nonlinearities[{i}] has zero gap: the describing function needs delta > 0"));
                     }
                 }

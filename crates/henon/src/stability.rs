@@ -9,7 +9,7 @@
 //! "diverged" where the exact solution is a 1.93° LCO; the fastest modes are the aerodynamic
 //! lag roots).
 
-use faer::{c64, Mat, MatRef};
+use faer::{c64, Mat};
 
 use crate::system::PiecewiseAffine;
 use crate::tableau::ButcherTableau;
@@ -102,11 +102,18 @@ pub struct StepLimit {
     pub lambda: c64,
 }
 
-/// The eigenvalues of region `region`'s matrix.
-fn eigenvalues(a: MatRef<'_, f64>, region: usize) -> Result<Vec<c64>, HenonError> {
+/// The eigenvalues of region `r`'s matrix `A_r` of `sys`, in no particular order.
+///
+/// # Errors
+/// A failing eigenvalue computation ([`HenonError::Eigen`]).
+pub fn region_eigenvalues<S: PiecewiseAffine + ?Sized>(
+    sys: &S,
+    r: usize,
+) -> Result<Vec<c64>, HenonError> {
+    let a = sys.matrix(r);
     let m = Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)]);
     m.eigenvalues().map_err(|e| HenonError::Eigen {
-        region,
+        region: r,
         why: format!("{e:?}"),
     })
 }
@@ -124,7 +131,7 @@ pub fn explicit_step_limit<S: PiecewiseAffine + ?Sized>(
     let coef = stability_polynomial(tableau);
     let mut best: Option<StepLimit> = None;
     for r in 0..sys.n_regions() {
-        for lambda in eigenvalues(sys.matrix(r), r)? {
+        for lambda in region_eigenvalues(sys, r)? {
             let dt = mode_step_limit(&coef, lambda);
             if dt.is_finite() && best.is_none_or(|b| dt < b.dt) {
                 best = Some(StepLimit {

@@ -229,13 +229,9 @@ pub fn has_unstable_region<S: henon::PiecewiseAffine + ?Sized>(
     sys: &S,
 ) -> Result<bool, SweepError> {
     for r in 0..sys.n_regions() {
-        let a = sys.matrix(r);
-        let m = faer::Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)]);
-        let ev = m
-            .eigenvalues()
-            .map_err(|e| SweepError::Integration(format!("eigenvalues of region {r}: {e:?}")))?;
         // A zero-stiffness region (inside a freeplay) has a rigid-body mode at λ ≈ 0 whose real
         // part is rounding; a growing mode is one whose rate is not.
+        let ev = henon::stability::region_eigenvalues(sys, r).map_err(integ_err)?;
         if ev.iter().any(|l| l.re > UNSTABLE_RATE) {
             return Ok(true);
         }
@@ -260,7 +256,8 @@ where
     let one = Settings::new(dt, dt)
         .map_err(integ_err)?
         .with_event_recording(false);
-    let out = integrate(sys, method, x0, &one, &[])?;
+    // One step only sizes the bound: no stability check (the run itself is checked).
+    let out = propagate(sys, method, x0, &one, &[])?;
     let m = out.x.iter().chain(x0).fold(
         1.0f64,
         |m, v| if v.is_finite() { m.max(v.abs()) } else { m },
@@ -432,7 +429,18 @@ impl Case {
     }
 }
 
-/// Integrates `sys` from `x0` at `t = 0` with `method` (the one entry point of sweeps, [`crate::poincare`] and the scenario runner's `simulate`).
+/// The explicit method's name and tableau (`None` for the exact propagator).
+fn tableau(method: Method) -> Option<(&'static str, ButcherTableau)> {
+    match method {
+        Method::Exact => None,
+        Method::Rk4Henon => Some(("rk4-henon", ButcherTableau::rk4())),
+        Method::Rk5Henon => Some(("rk5-henon", ButcherTableau::rk5())),
+    }
+}
+
+/// Integrates `sys` from `x0` at `t = 0` with `method` (the one entry point of sweeps,
+/// [`crate::poincare`] and the scenario runner's `simulate`), refusing an explicit method's
+/// step beyond its stability limit.
 pub fn integrate<S>(
     sys: &S,
     method: Method,
@@ -443,40 +451,41 @@ pub fn integrate<S>(
 where
     S: henon::PiecewiseAffine + henon::PiecewiseRhs + ?Sized,
 {
-    let tableau = match method {
-        Method::Exact => None,
-        Method::Rk4Henon => Some(("rk4-henon", ButcherTableau::rk4())),
-        Method::Rk5Henon => Some(("rk5-henon", ButcherTableau::rk5())),
-    };
-    if let Some((name, t)) = &tableau {
-        check_stable_step(sys, name, t, settings.dt())?;
-    }
-    match method {
-        Method::Exact => ExactAffine::new(sys)
+    check_stable_step(sys, method, settings.dt())?;
+    propagate(sys, method, x0, settings, obs)
+}
+
+/// [`integrate`] without the stability check, for runs whose step was checked already (or is
+/// smaller than a checked one: the limit is the first amplified step along every mode's ray).
+fn propagate<S>(
+    sys: &S,
+    method: Method,
+    x0: &[f64],
+    settings: &Settings,
+    obs: &[Observer],
+) -> Result<henon::Outcome, SweepError>
+where
+    S: henon::PiecewiseAffine + henon::PiecewiseRhs + ?Sized,
+{
+    match tableau(method) {
+        None => ExactAffine::new(sys)
             .map_err(integ_err)?
             .integrate(0.0, x0, settings, obs),
-        Method::Rk4Henon => {
-            RkHenon::new(sys, ButcherTableau::rk4()).integrate(0.0, x0, settings, obs)
-        }
-        Method::Rk5Henon => {
-            RkHenon::new(sys, ButcherTableau::rk5()).integrate(0.0, x0, settings, obs)
-        }
+        Some((_, t)) => RkHenon::new(sys, t).integrate(0.0, x0, settings, obs),
     }
     .map_err(integ_err)
 }
 
-/// Refuses a step beyond the explicit method's stability limit on `sys`
-/// ([`henon::explicit_step_limit`] over every region matrix).
-fn check_stable_step<S>(
-    sys: &S,
-    name: &'static str,
-    t: &ButcherTableau,
-    dt: f64,
-) -> Result<(), SweepError>
+/// Refuses a step of `method` beyond its stability limit on `sys`
+/// ([`henon::explicit_step_limit`] over every region matrix; the exact propagator has none).
+fn check_stable_step<S>(sys: &S, method: Method, dt: f64) -> Result<(), SweepError>
 where
     S: henon::PiecewiseAffine + ?Sized,
 {
-    match henon::explicit_step_limit(sys, t).map_err(integ_err)? {
+    let Some((name, t)) = tableau(method) else {
+        return Ok(());
+    };
+    match henon::explicit_step_limit(sys, &t).map_err(integ_err)? {
         Some(l) if dt > l.dt => Err(SweepError::UnstableStep {
             method: name,
             dt,
@@ -486,23 +495,6 @@ where
         }),
         _ => Ok(()),
     }
-}
-
-/// The largest stable step of `method` on `case` at its airspeed (`None` for the exact
-/// propagator, which has no limit, or when no mode limits it).
-///
-/// # Errors
-/// The model rejects the case; an eigenvalue computation fails.
-pub fn stable_step(case: &Case, method: Method) -> Result<Option<f64>, SweepError> {
-    let t = match method {
-        Method::Exact => return Ok(None),
-        Method::Rk4Henon => ButcherTableau::rk4(),
-        Method::Rk5Henon => ButcherTableau::rk5(),
-    };
-    let sys = AeroPiecewise::new(&case.model, case.speed, &case.nonlinearities)?;
-    Ok(henon::explicit_step_limit(&sys, &t)
-        .map_err(integ_err)?
-        .map(|l| l.dt))
 }
 
 /// Runs one point from `x0`.
@@ -546,6 +538,8 @@ pub fn run_point(
         .and_then(|l| l.with_tolerance(s.lco_tol))
         .and_then(|l| l.with_identical_packages(s.lco_packages))
         .map_err(integ_err)?;
+    // One stability check for every integration of this point (all at steps <= s.dt).
+    check_stable_step(&sys, s.method, s.dt)?;
     let scale = if s.relative_divergence {
         divergence_scale(&sys, s.method, x0, s.dt)?
     } else {
@@ -562,7 +556,7 @@ pub fn run_point(
         .with_switch_recording(false)
         .with_recording_from(s.t_max * (1.0 - GROWTH_SPAN.max(s.steady_fraction)))
         .with_lco(lco);
-    let out = integrate(&sys, s.method, x0, &settings, &obs)?;
+    let out = propagate(&sys, s.method, x0, &settings, &obs)?;
     let extremes_between = |events: &[henon::Event], t_from: f64, t_to: f64| -> Vec<Vec<f64>> {
         (0..idx.len())
             .map(|j| {
@@ -607,7 +601,7 @@ pub fn run_point(
             let more = Settings::new(dt_c, t_more)
                 .map_err(integ_err)?
                 .with_sampling(stride_c);
-            let cont = integrate(&sys, s.method, &out.x, &more, &obs)?;
+            let cont = propagate(&sys, s.method, &out.x, &more, &obs)?;
             // Exactly one period, half-open, ending one tenth of a period before the end so
             // that an extreme at the window edge is neither counted twice nor lost.
             let t_to = t_more - 0.1 * r.period;
@@ -668,7 +662,7 @@ pub fn run_point(
                                 .map_err(integ_err)?
                                 .with_sampling(1)
                                 .with_event_recording(false);
-                            let re = integrate(&sys, s.method, &first.x, &again, &[])?;
+                            let re = propagate(&sys, s.method, &first.x, &again, &[])?;
                             spectrum_dt = dt_c;
                             re.samples.iter().map(|q| q.x[idx[0].0]).collect()
                         }

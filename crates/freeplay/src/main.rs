@@ -67,7 +67,7 @@ enum Command {
     Run {
         /// The scenario file (JSON).
         scenario: PathBuf,
-        /// Output directory (default freeplay-out/STEM, STEM the scenario file name without its extension); replaced as a whole.
+        /// Output directory (default freeplay-out/STEM, STEM the scenario file name without its extension); written when new or empty, replaced as a whole only when it is an earlier freeplay output.
         #[arg(long)]
         out: Option<PathBuf>,
         /// Print the results JSON on stdout (and nothing else there).

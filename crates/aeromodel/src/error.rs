@@ -53,6 +53,22 @@ pub enum ParamError {
         /// Repeated value.
         value: f64,
     },
+    /// A value that makes a least-squares fit numerically rank deficient (e.g. a Roger lag far
+    /// outside the fitted reduced frequencies, Eq. 7).
+    #[error(
+        "{field} = {value} makes Roger's least-squares basis (Eq. 7) nearly rank deficient \
+         (condition number {condition:.1e}): allowed {allowed}"
+    )]
+    IllConditioned {
+        /// Field name.
+        field: String,
+        /// The offending value.
+        value: f64,
+        /// The basis' condition number.
+        condition: f64,
+        /// What is required.
+        allowed: String,
+    },
     /// An unknown preset name.
     #[error("unknown airfoil preset {name:?}: allowed {allowed}")]
     UnknownPreset {

@@ -80,7 +80,7 @@ impl RfaSettings {
                     allowed: format!("at least n_lag + 3 = {unknowns} reduced frequencies"),
                 });
             }
-            return Ok(());
+            return self.check_conditioning();
         }
         check("k_max", self.k_max, |v| v > 0.0, "k_max > 0")?;
         if self.n_k < unknowns {
@@ -90,7 +90,37 @@ impl RfaSettings {
                 allowed: format!("n_k >= n_lag + 3 = {unknowns} reduced frequencies"),
             });
         }
-        Ok(())
+        self.check_conditioning()
+    }
+
+    /// Refuses lags whose basis is numerically rank deficient on the grid
+    /// ([`MAX_BASIS_CONDITION`]), naming the lag whose removal helps most.
+    fn check_conditioning(&self) -> Result<(), ParamError> {
+        let ks = self.grid();
+        let cond = basis_condition(&ks, &self.lags);
+        if cond <= MAX_BASIS_CONDITION {
+            return Ok(());
+        }
+        let (j, _) = (0..self.lags.len())
+            .map(|j| {
+                let mut rest = self.lags.clone();
+                rest.remove(j);
+                (j, basis_condition(&ks, &rest))
+            })
+            .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+        let (lo, hi) = ks
+            .iter()
+            .filter(|&&k| k > 0.0)
+            .fold((f64::INFINITY, 0.0f64), |(l, h), &k| (l.min(k), h.max(k)));
+        Err(ParamError::IllConditioned {
+            field: format!("lags[{j}]"),
+            value: self.lags[j],
+            condition: cond,
+            allowed: format!(
+                "lags within the fitted reduced frequencies (k = {lo:.3e} … {hi:.3e}) and not \
+                 nearly equal to another lag, so that the condition number is <= {MAX_BASIS_CONDITION:e}"
+            ),
+        })
     }
 
     /// The reduced-frequency grid `k_u` (the explicit `k_values`, or `n_k` uniform points).
@@ -155,6 +185,43 @@ fn basis_rows(k: f64, lags: &[f64]) -> (Vec<f64>, Vec<f64>) {
         bi.push(r * k / den);
     }
     (br, bi)
+}
+
+/// Largest condition number of Roger's least-squares basis (Eq. 7, columns scaled to unit
+/// norm) that [`RfaSettings::validate`] accepts. Beyond it the coefficients `A_j` are
+/// determined by rounding: a lag far above the fitted reduced frequencies makes its column
+/// `ik/(ik + γ) ≈ ik/γ` a copy of the `A₁` column, one far below them a copy of `A₀`, and two
+/// nearly equal lags copies of each other.
+pub const MAX_BASIS_CONDITION: f64 = 1e10;
+
+/// 2-norm condition number of Roger's basis (Eq. 7) on `ks` with `lags`, its columns scaled
+/// to unit norm (so that the scale of `k` itself does not count); infinite when rank deficient.
+pub fn basis_condition(ks: &[f64], lags: &[f64]) -> f64 {
+    let nu = lags.len() + 3;
+    let mut b = Mat::<f64>::zeros(2 * ks.len(), nu);
+    for (u, &k) in ks.iter().enumerate() {
+        let (br, bi) = basis_rows(k, lags);
+        for c in 0..nu {
+            b[(2 * u, c)] = br[c];
+            b[(2 * u + 1, c)] = bi[c];
+        }
+    }
+    for c in 0..nu {
+        let norm = (0..b.nrows())
+            .map(|r| b[(r, c)].powi(2))
+            .sum::<f64>()
+            .sqrt();
+        if !(norm > 0.0 && norm.is_finite()) {
+            return f64::INFINITY;
+        }
+        for r in 0..b.nrows() {
+            b[(r, c)] /= norm;
+        }
+    }
+    match b.singular_values() {
+        Ok(s) if s.last().is_some_and(|&m| m > 0.0) => s[0] / s[s.len() - 1],
+        _ => f64::INFINITY,
+    }
 }
 
 impl RogerRfa {

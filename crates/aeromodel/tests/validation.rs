@@ -9,7 +9,8 @@ fn field_of(e: &ParamError) -> String {
         ParamError::NotFinite { field, .. }
         | ParamError::OutOfRange { field, .. }
         | ParamError::BadLength { field, .. }
-        | ParamError::Duplicate { field, .. } => field.clone(),
+        | ParamError::Duplicate { field, .. }
+        | ParamError::IllConditioned { field, .. } => field.clone(),
         ParamError::MassNotPositiveDefinite { .. } => "mass_matrix".into(),
         ParamError::UnknownPreset { .. } => "preset".into(),
     }

@@ -132,8 +132,9 @@ fn a1_bifurcation_has_both_branches_with_the_requested_points() {
     assert_eq!(b[2]["branch"], "modal");
     let modal = b[2]["points"].as_array().unwrap();
     assert_eq!(modal.len(), 7 * 3, "{modal:?}");
+    // Modes count from 1, as everywhere in the results.
     for p in modal {
-        assert!(p["mode"].as_u64().unwrap() < 3);
+        assert!((1..=3).contains(&p["mode"].as_u64().unwrap()));
         assert!(p["mode_frequency_hz"].as_f64().unwrap() > 0.0);
     }
     let up: Vec<f64> = b[0]["points"]

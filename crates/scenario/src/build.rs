@@ -62,7 +62,8 @@ fn param_problem(airfoil: &Airfoil, damping_top: bool, e: ParamError) -> Problem
         ParamError::NotFinite { field, .. }
         | ParamError::OutOfRange { field, .. }
         | ParamError::BadLength { field, .. }
-        | ParamError::Duplicate { field, .. } => Some(field.clone()),
+        | ParamError::Duplicate { field, .. }
+        | ParamError::IllConditioned { field, .. } => Some(field.clone()),
         ParamError::MassNotPositiveDefinite { .. } | ParamError::UnknownPreset { .. } => None,
     };
     let path = match field {
@@ -81,7 +82,8 @@ fn aero_problem(e: ParamError) -> Problem {
         ParamError::NotFinite { field, .. }
         | ParamError::OutOfRange { field, .. }
         | ParamError::BadLength { field, .. }
-        | ParamError::Duplicate { field, .. } => {
+        | ParamError::Duplicate { field, .. }
+        | ParamError::IllConditioned { field, .. } => {
             if field == "rho" {
                 "aerodynamics.rho_kg_m3".to_string()
             } else {

@@ -141,9 +141,14 @@ fn original_path(path: &str, original_index: &[usize]) -> String {
 
 /// [`load`], then builds the model and the piecewise system (what `freeplay check` does):
 /// physically impossible sections (mass matrix not positive definite, `M_a` singular) are
-/// caught here without running an analysis.
+/// caught here without running an analysis, and so is an explicit method's step beyond its
+/// stability limit ([`run::step_problems`]).
 pub fn check(text: &str) -> Result<(Scenario, Built), Vec<Problem>> {
     let s = load(text)?;
     let b = build::build(&s).map_err(|p| vec![p])?;
+    let unstable = run::step_problems(&s, &b);
+    if !unstable.is_empty() {
+        return Err(unstable);
+    }
     Ok((s, b))
 }

@@ -174,7 +174,9 @@ fn lco() -> Value {
     obj(
         json!({
             "package": int_d("extremes per package (Eq. 15)", 2, 50),
-            "tolerance": pos_d("epsilon_LCO of Eq. 15", 1e-10),
+            "tolerance_deg": pos("epsilon_LCO of Eq. 15 [deg] (first observed DOF a rotation)"),
+            "tolerance_m": pos("epsilon_LCO of Eq. 15 [m] (first observed DOF the plunge)"),
+            "tolerance": pos("epsilon_LCO of Eq. 15 in rad (m on the plunge); older form of tolerance_deg/tolerance_m (default 1e-10)"),
             "identical_packages": int_d("identical consecutive packages", 1, 4),
             "n_harmonics": int_d("harmonics U1..Un reported", 1, 6),
             "sample_dt_s": pos("spectrum sampling interval [s] (default: integration.dt_s)"),
@@ -228,7 +230,8 @@ fn analyses() -> Value {
             "parameter": strs(&["airspeed", "freeplay-size", "asymmetry-ratio", "friction-torque", "freeplay-ratio"], "swept quantity", None),
             "nonlinearity": int("index in nonlinearities the parameter acts on", 0),
             "reference": int("reference freeplay index (freeplay-ratio)", 0),
-            "total_deg": pos("total gap delta_L + delta_R [deg] (asymmetry-ratio)"),
+            "total_deg": pos("total gap delta_L + delta_R [deg] (asymmetry-ratio on a rotation)"),
+            "total_m": pos("total gap delta_L + delta_R [m] (asymmetry-ratio on the plunge)"),
             "values": arr(num("value"), "explicit values"),
             "from": num("first value"),
             "to": num("last value"),

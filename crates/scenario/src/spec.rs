@@ -354,9 +354,16 @@ pub struct LcoDetection {
     /// Extremes per package.
     #[serde(default = "default_package")]
     pub package: usize,
-    /// ε_LCO of Eq. 15.
-    #[serde(default = "default_lco_tol")]
-    pub tolerance: f64,
+    /// ε_LCO of Eq. 15 on a rotation \[deg\] (the first observed DOF is a rotation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance_deg: Option<f64>,
+    /// ε_LCO of Eq. 15 on the plunge \[m\] (the first observed DOF is the plunge).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance_m: Option<f64>,
+    /// ε_LCO of Eq. 15 in the observed coordinate's internal unit (rad, or m on the
+    /// plunge): the form of files written before `tolerance_deg`/`tolerance_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
     /// Identical consecutive packages required.
     #[serde(default = "default_packages")]
     pub identical_packages: usize,
@@ -371,9 +378,8 @@ pub struct LcoDetection {
 fn default_package() -> usize {
     50
 }
-fn default_lco_tol() -> f64 {
-    1e-10
-}
+/// Default ε_LCO in the observed coordinate's internal unit (rad, or m).
+pub const DEFAULT_LCO_TOLERANCE: f64 = 1e-10;
 fn default_packages() -> usize {
     4
 }
@@ -385,7 +391,9 @@ impl Default for LcoDetection {
     fn default() -> Self {
         Self {
             package: default_package(),
-            tolerance: default_lco_tol(),
+            tolerance_deg: None,
+            tolerance_m: None,
+            tolerance: None,
             identical_packages: default_packages(),
             n_harmonics: default_harmonics(),
             sample_dt_s: None,
@@ -427,6 +435,16 @@ impl LcoDetection {
     /// The spectrum sampling interval: as given, or the time step `dt`.
     pub fn sample_dt(&self, dt: f64) -> f64 {
         self.sample_dt_s.unwrap_or(dt)
+    }
+
+    /// ε_LCO in the observed coordinate's internal unit (rad, or m on the plunge): the one
+    /// given (degrees converted), or [`DEFAULT_LCO_TOLERANCE`].
+    pub fn tolerance_internal(&self) -> f64 {
+        self.tolerance_deg
+            .map(f64::to_radians)
+            .or(self.tolerance_m)
+            .or(self.tolerance)
+            .unwrap_or(DEFAULT_LCO_TOLERANCE)
     }
 }
 
@@ -479,9 +497,12 @@ pub struct BifurcationSpec {
     /// Index of the reference freeplay of `freeplay-ratio`.
     #[serde(default)]
     pub reference: Option<usize>,
-    /// Total gap `δ_L + δ_R` of `asymmetry-ratio` \[deg\].
+    /// Total gap `δ_L + δ_R` of `asymmetry-ratio` on a rotation \[deg\].
     #[serde(default)]
     pub total_deg: Option<f64>,
+    /// Total gap `δ_L + δ_R` of `asymmetry-ratio` on the plunge \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub total_m: Option<f64>,
     /// Explicit values (instead of `from`/`to`/`n_points`).
     #[serde(default)]
     pub values: Option<Vec<f64>>,

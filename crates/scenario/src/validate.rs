@@ -467,14 +467,52 @@ pub const MAX_SAMPLES: f64 = 1e6;
 /// (the thesis' longest runs are 300 s).
 pub const MAX_TIME: f64 = 1e4;
 
-fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64) {
+/// The DOF the LCO detector watches: the first observed one (default: the first nonlinear
+/// DOF, else the plunge, DOF 0, as the run resolves it).
+fn first_observed(observe: &[usize], nl: &[Nonlinearity]) -> usize {
+    observe.first().copied().unwrap_or_else(|| {
+        nl.first().map_or(0, |n| match n {
+            Nonlinearity::Freeplay(f) => f.dof,
+            Nonlinearity::Friction(f) => f.dof,
+        })
+    })
+}
+
+/// `first` is the DOF the detector watches (0 is the plunge): it sets the tolerance's unit.
+fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64, first: usize) {
     c.count(&format!("{prefix}.lco.package"), l.package, 2, 100_000);
-    c.num(
-        &format!("{prefix}.lco.tolerance"),
-        l.tolerance,
-        positive,
-        "> 0",
-    );
+    let given: Vec<(&str, f64)> = [
+        ("tolerance_deg", l.tolerance_deg),
+        ("tolerance_m", l.tolerance_m),
+        ("tolerance", l.tolerance),
+    ]
+    .into_iter()
+    .filter_map(|(k, v)| v.map(|v| (k, v)))
+    .collect();
+    if given.len() > 1 {
+        c.fail(
+            format!("{prefix}.lco.{}", given[1].0),
+            format!(
+                "given together with lco.{}: allowed one of tolerance_deg (rotation), tolerance_m (plunge) or tolerance (rad or m)",
+                given[0].0
+            ),
+        );
+    }
+    for (k, v) in given {
+        let path = format!("{prefix}.lco.{k}");
+        c.num(&path, v, positive, "> 0");
+        if k == "tolerance_deg" && first == 0 {
+            c.fail(
+                path,
+                "the detector watches the plunge (DOF 0, the first observed DOF), in metres: give lco.tolerance_m",
+            );
+        } else if k == "tolerance_m" && first != 0 {
+            c.fail(
+                path,
+                format!("the detector watches rotation DOF {first} (the first observed DOF), in degrees: give lco.tolerance_deg"),
+            );
+        }
+    }
     c.count(
         &format!("{prefix}.lco.identical_packages"),
         l.identical_packages,
@@ -636,7 +674,7 @@ fn flutter(c: &mut Checker, pre: &str, f: &FlutterSpec, n: usize) {
     );
 }
 
-fn simulate(c: &mut Checker, pre: &str, s: &SimulateSpec, n: usize) {
+fn simulate(c: &mut Checker, pre: &str, s: &SimulateSpec, nl: &[Nonlinearity], n: usize) {
     c.num(
         &format!("{pre}.speed_m_s"),
         s.speed_m_s,
@@ -645,7 +683,14 @@ fn simulate(c: &mut Checker, pre: &str, s: &SimulateSpec, n: usize) {
     );
     time(c, &format!("{pre}.t_end_s"), s.t_end_s);
     integration(c, pre, &s.integration, s.t_end_s);
-    lco(c, pre, &s.lco, s.integration.dt_s, s.t_end_s);
+    lco(
+        c,
+        pre,
+        &s.lco,
+        s.integration.dt_s,
+        s.t_end_s,
+        first_observed(&s.observe, nl),
+    );
     let ok = c.num(
         &format!("{pre}.sample_dt_s"),
         s.history_dt(),
@@ -710,19 +755,48 @@ fn bifurcation(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlineari
         }
         ParameterSpec::AsymmetryRatio => {
             need(c, "nonlinearity", b.nonlinearity, true);
-            match b.total_deg {
+            // The total gap is in the freeplay DOF's unit: degrees, or metres on the plunge.
+            let plunge = b.nonlinearity.and_then(|k| nl.get(k)).map(|n| match n {
+                Nonlinearity::Freeplay(f) => f.dof == 0,
+                Nonlinearity::Friction(f) => f.dof == 0,
+            });
+            let (want, other, unit) = if plunge == Some(true) {
+                ("total_m", "total_deg", "m")
+            } else {
+                ("total_deg", "total_m", "deg")
+            };
+            let (given, wrong) = if plunge == Some(true) {
+                (b.total_m, b.total_deg)
+            } else {
+                (b.total_deg, b.total_m)
+            };
+            if wrong.is_some() && plunge.is_some() {
+                c.fail(
+                    p(other),
+                    format!(
+                        "the freeplay is on {}: its total gap is {want} [{unit}]",
+                        if plunge == Some(true) {
+                            "the plunge (DOF 0), in metres"
+                        } else {
+                            "a rotation, in degrees"
+                        }
+                    ),
+                );
+            }
+            match given {
                 Some(t) => {
                     c.num(
-                        &p("total_deg"),
+                        &p(want),
                         t,
                         |v| v > 0.0 && v <= 1e4,
-                        "0 < total <= 1e4 deg",
+                        &format!("0 < total <= 1e4 {unit}"),
                     );
                 }
-                None => c.fail(
-                    p("total_deg"),
+                None if wrong.is_none() || plunge.is_none() => c.fail(
+                    p(want),
                     "missing: asymmetry-ratio needs the total gap delta_L + delta_R",
                 ),
+                None => {}
             }
             (0.0, 1.0, "(p_R)")
         }
@@ -742,11 +816,10 @@ fn bifurcation(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlineari
             (0.0, 1e4, "(R)")
         }
     };
-    if b.parameter != ParameterSpec::AsymmetryRatio && b.total_deg.is_some() {
-        c.fail(
-            p("total_deg"),
-            "only allowed with parameter asymmetry-ratio",
-        );
+    for (k, v) in [("total_deg", b.total_deg), ("total_m", b.total_m)] {
+        if b.parameter != ParameterSpec::AsymmetryRatio && v.is_some() {
+            c.fail(p(k), "only allowed with parameter asymmetry-ratio");
+        }
     }
     if b.parameter != ParameterSpec::FreeplayRatio && b.reference.is_some() {
         c.fail(p("reference"), "only allowed with parameter freeplay-ratio");
@@ -803,7 +876,14 @@ fn bifurcation(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlineari
     }
     time(c, &p("t_max_s"), b.t_max_s);
     integration(c, pre, &b.integration, b.t_max_s);
-    lco(c, pre, &b.lco, b.integration.dt_s, b.t_max_s);
+    lco(
+        c,
+        pre,
+        &b.lco,
+        b.integration.dt_s,
+        b.t_max_s,
+        first_observed(&b.observe, nl),
+    );
     c.num(
         &p("modal_amplitude"),
         b.modal_amplitude,
@@ -1030,7 +1110,7 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
         names.push(&a.name);
         match &a.spec {
             AnalysisSpec::Flutter(f) => flutter(&mut c, &pre, f, n),
-            AnalysisSpec::Simulate(x) => simulate(&mut c, &pre, x, n),
+            AnalysisSpec::Simulate(x) => simulate(&mut c, &pre, x, &s.nonlinearities, n),
             AnalysisSpec::Bifurcation(b) => bifurcation(&mut c, &pre, b, &s.nonlinearities, n),
             AnalysisSpec::Poincare(p) => poincare(&mut c, &pre, p, n),
             AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => {

@@ -111,15 +111,29 @@ fn too_short_runs_are_undetermined_and_dt_beyond_the_run_is_refused() {
 /// 2.7853/|λ| of the fastest (aerodynamic lag) root; a step just below it runs.
 #[test]
 fn an_explicit_step_past_its_stability_limit_is_refused() {
-    let at = |dt: f64| {
-        run(a1_freeplay(json!({
+    let scenario = |dt: f64| {
+        a1_freeplay(json!({
             "kind": "simulate", "speed_m_s": 30.0, "t_end_s": 5.0,
             "integration": {"method": "rk4-henon", "dt_s": dt}
-        })))
+        }))
     };
-    let r = at(0.008);
-    let e = r["analyses"][0]["error"].as_str().unwrap().to_string();
-    assert!(e.contains("stability limit"), "{e}");
+    // `check` refuses it before anything runs ...
+    let p = scenario::check(&scenario(0.008).to_string()).unwrap_err();
+    assert_eq!(p[0].path, "analyses[0].integration.dt_s");
+    let e = p[0].message.clone();
+    assert!(
+        e.contains("stability limit") && e.contains("V = 30 m/s"),
+        "{e}"
+    );
+    // ... and a library caller that skips the check gets the analysis failed with the same
+    // limit, never a "divergent" run.
+    let unchecked = scenario::load(&scenario(0.008).to_string()).unwrap();
+    let built = scenario::build::build(&unchecked).unwrap();
+    let out = scenario::run::run(&unchecked, &built, &NoProgress);
+    let r: Value = serde_json::from_str(&output::results_json(&out)).unwrap();
+    let run_e = r["analyses"][0]["error"].as_str().unwrap();
+    assert!(e.starts_with(run_e), "{run_e}\n{e}");
+    let at = |dt: f64| run(scenario(dt));
     // The limit printed, against RK4's known real-axis limit over the fastest lag root
     // (the Roger lag of the default fit, beta_max V / b).
     let limit: f64 = e

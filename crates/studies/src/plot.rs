@@ -79,9 +79,9 @@ impl VgfFigure {
             .branches
             .iter()
             .filter(|b| b.points.len() > 1)
-            .enumerate()
-            .map(|(i, b)| VgfSeries {
-                label: format!("mode {}", i + 1),
+            .map(|b| VgfSeries {
+                // The branch's own number, counted from 1 as in the results and CSVs.
+                label: format!("mode {}", b.id + 1),
                 points: b
                     .points
                     .iter()

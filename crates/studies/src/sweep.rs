@@ -476,6 +476,21 @@ where
     .map_err(integ_err)
 }
 
+/// The stability limit of `method` on the system of `case` (every region matrix at
+/// `case.speed`; [`henon::explicit_step_limit`]): `None` for the exact propagator, or when no
+/// mode limits the step. What [`run_point`] refuses a step beyond, available before a run (the
+/// scenario checker reports it for every speed a sweep visits).
+///
+/// # Errors
+/// A system the model layer rejects; a failing eigenvalue computation.
+pub fn step_limit(case: &Case, method: Method) -> Result<Option<henon::StepLimit>, SweepError> {
+    let Some((_, t)) = tableau(method) else {
+        return Ok(None);
+    };
+    let sys = AeroPiecewise::new(&case.model, case.speed, &case.nonlinearities)?;
+    henon::explicit_step_limit(&sys, &t).map_err(integ_err)
+}
+
 /// Refuses a step of `method` beyond its stability limit on `sys`
 /// ([`henon::explicit_step_limit`] over every region matrix; the exact propagator has none).
 fn check_stable_step<S>(sys: &S, method: Method, dt: f64) -> Result<(), SweepError>

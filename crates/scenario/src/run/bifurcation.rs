@@ -44,7 +44,7 @@ pub(super) fn parameter(
         }
         ParameterSpec::AsymmetryRatio => {
             let (k, dof) = idx(b.nonlinearity)?;
-            let total = to_internal(dof, b.total_deg.unwrap_or(0.0));
+            let total = to_internal(dof, b.total_deg.or(b.total_m).unwrap_or(0.0));
             (
                 Parameter::AsymmetryRatio { index: k, total },
                 Box::new(|v| v),
@@ -72,6 +72,21 @@ pub(super) fn parameter(
             )
         }
     })
+}
+
+/// Every case the sweep integrates (its grid applied to the scenario's case), with its value
+/// in the scenario's unit: what the step-limit check of [`super::step_problems`] scans.
+pub(super) fn step_cases(ctx: &Ctx, b: &BifurcationSpec) -> Res<Vec<(f64, studies::sweep::Case)>> {
+    let (param, conv, _) = parameter(ctx, b)?;
+    let values = sweep_values(b);
+    let Some(&first) = values.first() else {
+        return Ok(Vec::new());
+    };
+    let case = ctx.case(b.speed_m_s.unwrap_or(first), ctx.observe(&b.observe));
+    values
+        .iter()
+        .map(|&v| case.with(param, conv(v)).map(|c| (v, c)).map_err(err))
+        .collect()
 }
 
 /// The grid of a sweep, ascending.
@@ -173,7 +188,7 @@ pub(super) fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<P
                    p: &Point,
                    pts_json: &mut Vec<Value>,
                    sc: &mut Vec<(f64, f64)>| {
-        let ms = mode.map_or(String::new(), |m| m.0.to_string());
+        let ms = mode.map_or(String::new(), |m| (m.0 + 1).to_string());
         let _ = write!(
             csv,
             "{label},{ms},{},{},{},{}",
@@ -204,7 +219,7 @@ pub(super) fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<P
         }
         let mut pj = point_json(ctx, &observe, p, v);
         if let (Some((m, f)), Value::Object(o)) = (mode, &mut pj) {
-            o.insert("mode".into(), json!(m));
+            o.insert("mode".into(), json!(m + 1));
             o.insert("mode_frequency_hz".into(), j(f));
         }
         pts_json.push(pj);

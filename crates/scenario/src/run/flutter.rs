@@ -49,7 +49,7 @@ pub(super) fn flutter(ctx: &Ctx, a: &Analysis, f: &FlutterSpec) -> Res<Produced>
                 "speed_m_s": j(c.speed),
                 "frequency_hz": j(c.freq_hz),
                 "direction": direction_name(c.direction),
-                "mode": c.branch,
+                "mode": c.branch + 1,
             })
         })
         .collect();
@@ -59,7 +59,7 @@ pub(super) fn flutter(ctx: &Ctx, a: &Analysis, f: &FlutterSpec) -> Res<Produced>
             let _ = writeln!(
                 csv,
                 "{},{},{},{},{},{}",
-                b.id,
+                b.id + 1,
                 c(p.speed),
                 c(p.g),
                 c(p.freq_hz),
@@ -76,7 +76,7 @@ pub(super) fn flutter(ctx: &Ctx, a: &Analysis, f: &FlutterSpec) -> Res<Produced>
             c(x.speed),
             c(x.freq_hz),
             direction_name(x.direction),
-            x.branch
+            x.branch + 1
         );
     }
     let mut warnings = Vec::new();

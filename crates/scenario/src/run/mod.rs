@@ -288,7 +288,7 @@ fn run_settings(i: &Integration, l: &LcoDetection, t_max: f64) -> RunSettings {
         t_max,
         method: method(i.method),
         lco_package: l.package,
-        lco_tol: l.tolerance,
+        lco_tol: l.tolerance_internal(),
         lco_packages: l.identical_packages,
         sample_dt: l.sample_dt(i.dt_s),
         n_harmonics: l.n_harmonics,
@@ -461,6 +461,92 @@ fn state_csv<'a>(
         csv.push('\n');
     }
     csv
+}
+
+/// The explicit-method steps of `scenario` beyond their stability limit (issue 11, item 7):
+/// one problem at `analyses[i].integration.dt_s` per such analysis, naming the value of the
+/// swept parameter (or the speed) where the limit is smallest. `run` refuses the same steps
+/// point by point; this lets `check` refuse them before anything runs.
+pub fn step_problems(scenario: &Scenario, built: &Built) -> Vec<crate::Problem> {
+    let ctx = Ctx {
+        built,
+        scenario,
+        progress: &NoProgress,
+    };
+    let mut out = Vec::new();
+    for (i, a) in scenario.analyses.iter().enumerate() {
+        let (integ, cases, label): (&Integration, Res<Vec<(f64, Case)>>, String) = match &a.spec {
+            AnalysisSpec::Simulate(x) => (
+                &x.integration,
+                Ok(vec![(
+                    x.speed_m_s,
+                    ctx.case(x.speed_m_s, ctx.observe(&x.observe)),
+                )]),
+                "V".into(),
+            ),
+            AnalysisSpec::Poincare(x) => (
+                &x.integration,
+                Ok(vec![(x.speed_m_s, ctx.case(x.speed_m_s, ctx.observe(&[])))]),
+                "V".into(),
+            ),
+            AnalysisSpec::Bifurcation(b) => (
+                &b.integration,
+                bifurcation::step_cases(&ctx, b),
+                match b.parameter {
+                    crate::spec::ParameterSpec::Airspeed => "V".into(),
+                    _ => format!(
+                        "the swept value (at V = {} m/s)",
+                        b.speed_m_s.unwrap_or(0.0)
+                    ),
+                },
+            ),
+            _ => continue,
+        };
+        if integ.method == MethodSpec::Exact {
+            continue;
+        }
+        // A case the model layer rejects is the run's to report, with its own message.
+        let Ok(cases) = cases else { continue };
+        let mut worst: Option<(f64, henon::StepLimit)> = None;
+        for (v, case) in &cases {
+            if let Ok(Some(l)) = studies::sweep::step_limit(case, method(integ.method)) {
+                if worst.as_ref().is_none_or(|w| l.dt < w.1.dt) {
+                    worst = Some((*v, l));
+                }
+            }
+        }
+        let Some((v, l)) = worst else { continue };
+        if integ.dt_s > l.dt {
+            let e = studies::sweep::SweepError::UnstableStep {
+                method: match integ.method {
+                    MethodSpec::Rk4Henon => "rk4-henon",
+                    _ => "rk5-henon",
+                },
+                dt: integ.dt_s,
+                limit: l.dt,
+                re: l.lambda.re,
+                im: l.lambda.im,
+            };
+            let at = if label == "V" {
+                format!("V = {v} m/s")
+            } else {
+                format!("{label} {v}")
+            };
+            let whole = if cases.len() > 1 {
+                format!(
+                    " (the smallest limit over the {} values of the sweep)",
+                    cases.len()
+                )
+            } else {
+                String::new()
+            };
+            out.push(crate::Problem::new(
+                format!("analyses[{i}].integration.dt_s"),
+                format!("{e}; at {at}{whole}"),
+            ));
+        }
+    }
+    out
 }
 
 /// Runs every analysis of a built scenario.

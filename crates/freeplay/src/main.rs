@@ -261,6 +261,11 @@ fn execute(
         Ok(b) => b,
         Err(p) => return report_problems(label, &[p]),
     };
+    // What `check` refuses after building, `run` refuses too (exit 2, nothing written).
+    let unstable = scenario::run::step_problems(s, &built);
+    if !unstable.is_empty() {
+        return report_problems(label, &unstable);
+    }
     let keep: Vec<&Path> = scenario_file.into_iter().collect();
     // Refused before the analyses run, not after minutes of work (checked again, under the
     // lock, when the directory is written).

@@ -550,3 +550,20 @@ fn check_fails_where_run_would_on_the_freeplay_stiffness_and_tab_damping() {
         &["airfoil.table1.damping.d_gamma"],
     );
 }
+
+/// Issue 11 item 7: an explicit step past its stability limit is refused by `check` and by
+/// `run` alike (exit 2, nothing written), not run and reported as a failed analysis.
+#[test]
+fn an_unstable_explicit_step_is_refused_before_running() {
+    let m = rejected(
+        "rk4-unstable",
+        &with(|v| {
+            v["analyses"][1]["integration"] = json!({"method": "rk4-henon", "dt_s": 0.01});
+        }),
+        &["analyses[1].integration.dt_s"],
+    );
+    assert!(
+        m[0].contains("stability limit") && m[0].contains("V = 30 m/s"),
+        "{m:?}"
+    );
+}

@@ -264,36 +264,6 @@ where
     Ok(())
 }
 
-/// Adds a legend entry `label` (a short line with a filled marker of `shape`) to the chart by
-/// attaching it to an empty series.
-fn add_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
-    chart: &mut ChartContext<'a, DB, CT>,
-    label: &str,
-    shape: Shape,
-    color: RGBColor,
-) -> Result<(), PlotError> {
-    let anno = chart.draw_series(std::iter::empty::<PathElement<CT::From>>())?;
-    anno.label(label);
-    let r = MARKER_RADIUS;
-    let line = move |(x, y)| {
-        EmptyElement::at((x, y)) + PathElement::new(vec![(0, 0), (20, 0)], color.stroke_width(1))
-    };
-    match shape {
-        Shape::Circle => anno.legend(move |c| line(c) + Circle::new((10, 0), r, color.filled())),
-        Shape::Square => anno.legend(move |c| {
-            line(c) + Rectangle::new([(10 - r + 1, 1 - r), (10 + r - 1, r - 1)], color.filled())
-        }),
-        _ => {
-            let corners: Vec<_> = polygon(shape, r)
-                .into_iter()
-                .map(|(dx, dy)| (10 + dx, dy))
-                .collect();
-            anno.legend(move |c| line(c) + Polygon::new(corners.clone(), color.filled()))
-        }
-    };
-    Ok(())
-}
-
 /// Smallest and largest finite value, or `None` if there is none.
 fn finite_bounds(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
     values
@@ -321,14 +291,6 @@ fn linear_range((lo, hi): (f64, f64)) -> std::ops::Range<f64> {
         1.0
     };
     (lo - pad).max(-AXIS_LIMIT)..(hi + pad).min(AXIS_LIMIT)
-}
-
-/// Logarithmic axis range around positive `[lo, hi]`: a margin of 5 % of the decades spanned
-/// (at least a factor 1.2 on each side).
-fn log_range((lo, hi): (f64, f64)) -> std::ops::Range<f64> {
-    let decades = (hi / lo).log10();
-    let factor = 10f64.powf((0.05 * decades).max(0.08));
-    (lo / factor).max(f64::MIN_POSITIVE)..(hi * factor).min(AXIS_LIMIT)
 }
 
 /// Tick-label formatter: 6 significant digits on a linear axis (with ticks within rounding
@@ -442,8 +404,17 @@ fn draw_vgf_panel<DB: DrawingBackend>(
         ))?;
     }
 
-    let flutter = fig.markers.iter().filter(|m| m.speed_m_s.is_finite());
-    for (i, m) in flutter.enumerate() {
+    let flutter: Vec<&VgfMarker> = fig
+        .markers
+        .iter()
+        .filter(|m| m.speed_m_s.is_finite())
+        .collect();
+    // Short tags at the lines (the full labels are in the legend column): tags closer than
+    // TAG_GAP pixels are stacked so that none covers another.
+    let width = (area.dim_in_pixel().0 as f64 - 105.0).max(1.0);
+    let px = |v: f64| (v - x.start) / (x.end - x.start) * width;
+    let mut placed: Vec<(f64, i32)> = Vec::new();
+    for (i, m) in flutter.iter().enumerate() {
         let v = m.speed_m_s;
         chart.draw_series(DashedLineSeries::new(
             [(v, y.start), (v, y.end)],
@@ -452,29 +423,49 @@ fn draw_vgf_panel<DB: DrawingBackend>(
             RGBColor(90, 90, 90).stroke_width(1),
         ))?;
         if panel == Panel::Damping {
-            // Stagger labels of nearby markers; near the right edge put the label left of the
-            // line so it stays inside the figure.
-            let dy = 4 + 16 * (i as i32 % 8);
-            let right_half = v > x.start + 0.6 * (x.end - x.start);
-            let (h_pos, dx) = if right_half {
-                (HPos::Right, -4)
-            } else {
-                (HPos::Left, 4)
-            };
-            let style = TextStyle::from((FONT, 14).into_font()).pos(Pos::new(h_pos, VPos::Top));
+            const TAG_GAP: f64 = 34.0;
+            let mut row = 0;
+            while placed
+                .iter()
+                .any(|&(p, r)| r == row && (p - px(v)).abs() < TAG_GAP)
+            {
+                row += 1;
+            }
+            placed.push((px(v), row));
+            let style = TextStyle::from((FONT, 13).into_font())
+                .color(&RGBColor(60, 60, 60))
+                .pos(Pos::new(HPos::Center, VPos::Top));
             chart.draw_series(std::iter::once(
-                EmptyElement::at((v, y.end)) + Text::new(marker_text(m), (dx, dy), style),
+                EmptyElement::at((v, y.end)) + Text::new(vgf_tag(i), (0, 3 + 15 * row), style),
             ))?;
         }
     }
 
     for (i, s) in fig.series.iter().enumerate() {
         let (color, shape) = series_style(i);
+        let dense = s.points.iter().filter(|p| p.is_finite()).count() >= DENSE_POINTS;
         for run in runs(&s.points, VgfPoint::is_finite) {
-            chart.draw_series(LineSeries::new(
-                run.iter().map(|p| (p.speed_m_s, panel.value(p))),
-                color.stroke_width(1),
-            ))?;
+            // Solid where damped (g < 0), dashed where not: the stability convention of every
+            // figure. A piece keeps the boundary point so the curve is continuous.
+            let mut start = 0;
+            for k in 1..=run.len() {
+                let split = k == run.len() || ((run[k].g < 0.0) != (run[start].g < 0.0));
+                if !split {
+                    continue;
+                }
+                let end = (k + 1).min(run.len());
+                let pts = run[start..end].iter().map(|p| (p.speed_m_s, panel.value(p)));
+                let w = if dense { 2 } else { 1 };
+                if run[start].g < 0.0 {
+                    chart.draw_series(LineSeries::new(pts, color.stroke_width(w)))?;
+                } else {
+                    chart.draw_series(DashedLineSeries::new(pts, 6, 4, color.stroke_width(w)))?;
+                }
+                start = k;
+            }
+        }
+        if dense {
+            continue;
         }
         let (damped, undamped): (Vec<_>, Vec<_>) = s
             .points
@@ -486,21 +477,59 @@ fn draw_vgf_panel<DB: DrawingBackend>(
         };
         draw_markers(&mut chart, &xy(damped), shape, color, true)?;
         draw_markers(&mut chart, &xy(undamped), shape, color, false)?;
-        if panel == Panel::Damping && !s.label.is_empty() {
-            add_legend(&mut chart, &s.label, shape, color)?;
-        }
-    }
-
-    if panel == Panel::Damping && fig.series.iter().any(|s| !s.label.is_empty()) {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font((FONT, 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()?;
     }
     Ok(())
+}
+
+/// Tag of the `i`-th flutter-speed line (its full label is in the legend).
+fn vgf_tag(i: usize) -> String {
+    format!("V{}", i + 1)
+}
+
+/// Legend of a V-g-f diagram: modes (line style as drawn), then the crossings by tag.
+fn vgf_legend(fig: &VgfFigure) -> (Vec<LegendEntry>, Vec<String>) {
+    let modes = fig
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.label.is_empty())
+        .map(|(i, s)| {
+            let (color, shape) = series_style(i);
+            LegendEntry {
+                label: s.label.clone(),
+                color,
+                shape,
+                line: true,
+                markers: s.points.iter().filter(|p| p.is_finite()).count() < DENSE_POINTS,
+                dashed: false,
+            }
+        })
+        .collect();
+    let crossings = fig
+        .markers
+        .iter()
+        .filter(|m| m.speed_m_s.is_finite())
+        .enumerate()
+        .map(|(i, m)| {
+            let t = marker_text(m);
+            let tag = vgf_tag(i);
+            if t.starts_with(&format!("{tag} ")) {
+                t
+            } else {
+                format!("{tag}: {t}")
+            }
+        })
+        .collect();
+    (modes, crossings)
+}
+
+/// Legend column width of a V-g-f diagram.
+fn vgf_legend_width(fig: &VgfFigure) -> u32 {
+    let (modes, crossings) = vgf_legend(fig);
+    let mut labels: Vec<String> = modes.into_iter().map(|e| e.label).collect();
+    labels.extend(crossings);
+    labels.push("solid: damped (g < 0)".into());
+    legend_width(&labels)
 }
 
 /// Draws a titled two-panel V-g-f diagram into `area`; a figure without data shows its title
@@ -533,10 +562,25 @@ fn draw_vgf<DB: DrawingBackend>(
         return Ok(());
     };
     let v = linear_range(v);
-    let (_, h) = body.dim_in_pixel();
-    let (top, bottom) = body.split_vertically(h / 2);
+    let (w, h) = body.dim_in_pixel();
+    let lw = vgf_legend_width(fig).min(w / 2);
+    let (plots, legend) = body.split_horizontally(w - lw);
+    let (top, bottom) = plots.split_vertically(h / 2);
     draw_vgf_panel(&top, fig, Panel::Damping, v.clone(), linear_range(g))?;
     draw_vgf_panel(&bottom, fig, Panel::Frequency, v, linear_range(f))?;
+    let (modes, crossings) = vgf_legend(fig);
+    draw_legend(&legend, &modes, 30)?;
+    let style = TextStyle::from((FONT, 14).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    let mut y = 30 + 22 * modes.len() as i32 + 12;
+    for line in ["solid: damped (g < 0)", "dashed: g >= 0"] {
+        legend.draw_text(line, &style.color(&RGBColor(70, 70, 70)), (4, y))?;
+        y += 22;
+    }
+    y += 10;
+    for c in &crossings {
+        legend.draw_text(c, &style, (4, y))?;
+        y += 22;
+    }
     Ok(())
 }
 
@@ -551,7 +595,8 @@ pub fn vgf_svg(fig: &VgfFigure) -> Result<String, PlotError> {
     }
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, VGF_SIZE).into_drawing_area();
+        let size = (VGF_SIZE.0 + vgf_legend_width(fig), VGF_SIZE.1);
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE)?;
         draw_vgf(&root, fig)?;
         root.present()?;
@@ -579,7 +624,8 @@ pub fn vgf_svg_grid(figs: &[VgfFigure], columns: usize) -> Result<String, PlotEr
     let rows = figs.len().div_ceil(cols);
     let to_u32 = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
     let size = (
-        VGF_SIZE.0.saturating_mul(to_u32(cols)),
+        (VGF_SIZE.0 + figs.iter().map(vgf_legend_width).max().unwrap_or(0))
+            .saturating_mul(to_u32(cols)),
         VGF_SIZE.1.saturating_mul(to_u32(rows)),
     );
     let mut svg = String::new();
@@ -594,16 +640,362 @@ pub fn vgf_svg_grid(figs: &[VgfFigure], columns: usize) -> Result<String, PlotEr
     Ok(svg)
 }
 
-/// Draws the curves of [`line_plot_svg`] on an already chosen pair of axes (linear or log).
+/// How a series is drawn ([`Series`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Mark {
+    /// Lines for dense series (at least [`DENSE_POINTS`] points: a branch, a time history),
+    /// lines with markers for sparse ones (time-domain sweep points).
+    #[default]
+    Auto,
+    /// A line only.
+    Line,
+    /// Markers only (discrete points: inversion points, Poincaré intersections).
+    Markers,
+    /// A line with a marker at every point.
+    LineMarkers,
+}
+
+/// A series of at least this many finite points is dense: [`Mark::Auto`] draws it as a line
+/// without markers (markers on hundreds of points merge into a thick band).
+pub const DENSE_POINTS: usize = 40;
+
+/// One named curve of a [`Plot`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Series {
+    /// Legend label (empty: no legend entry).
+    pub label: String,
+    /// `(x, y)` in drawing order; a non-finite point interrupts the line.
+    pub points: Vec<(f64, f64)>,
+    /// Line, markers or both.
+    pub mark: Mark,
+    /// Dashed line and hollow markers: the convention for unstable solutions (stable ones are
+    /// solid and filled).
+    pub unstable: bool,
+    /// The series may run off to large values (a describing-function or HB3 branch as
+    /// `p → 1`, a divergent run): it does not set the axis range; where it leaves the range it
+    /// is clipped, marked with an arrow, and its legend entry says so.
+    pub may_diverge: bool,
+}
+
+impl Series {
+    /// A series drawn by the [`Mark::Auto`] rule, stable, setting the axis range.
+    pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            label: label.into(),
+            points,
+            ..Series::default()
+        }
+    }
+
+    /// Draws it with `mark`.
+    pub fn mark(mut self, mark: Mark) -> Self {
+        self.mark = mark;
+        self
+    }
+
+    /// Draws it as unstable (dashed, hollow markers).
+    pub fn unstable(mut self, unstable: bool) -> Self {
+        self.unstable = unstable;
+        self
+    }
+
+    /// Lets it run beyond the axis range (clipped and marked).
+    pub fn may_diverge(mut self) -> Self {
+        self.may_diverge = true;
+        self
+    }
+}
+
+/// A line plot or scatter plot: named series over linear or logarithmic axes, the legend
+/// outside the plot area (it never covers data), every rule of docs/figures.md applied.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Plot {
+    /// Title above the plot.
+    pub title: String,
+    /// Second title line: what case the figure shows (section, gap, friction, direction).
+    pub subtitle: String,
+    /// x-axis label with its unit.
+    pub x_label: String,
+    /// y-axis label with its unit.
+    pub y_label: String,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// Logarithmic x axis.
+    pub log_x: bool,
+    /// Logarithmic y axis.
+    pub log_y: bool,
+    /// Fixed x range (e.g. the thesis figure's), instead of the data's.
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed y range; data beyond it is clipped and marked like a diverging series.
+    pub y_range: Option<(f64, f64)>,
+}
+
+impl Plot {
+    /// An empty plot with its title and axis labels.
+    pub fn new(title: impl Into<String>, x_label: impl Into<String>, y_label: impl Into<String>) -> Self {
+        Plot {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Plot::default()
+        }
+    }
+
+    /// Adds a series.
+    pub fn with(mut self, s: Series) -> Self {
+        self.series.push(s);
+        self
+    }
+
+    /// Sets the second title line.
+    pub fn subtitle(mut self, s: impl Into<String>) -> Self {
+        self.subtitle = s.into();
+        self
+    }
+
+    /// Logarithmic axes.
+    pub fn log(mut self, log_x: bool, log_y: bool) -> Self {
+        self.log_x = log_x;
+        self.log_y = log_y;
+        self
+    }
+
+    /// A fixed y range.
+    pub fn y_range(mut self, lo: f64, hi: f64) -> Self {
+        self.y_range = Some((lo, hi));
+        self
+    }
+
+    /// A fixed x range.
+    pub fn x_range(mut self, lo: f64, hi: f64) -> Self {
+        self.x_range = Some((lo, hi));
+        self
+    }
+
+    /// Renders the plot as an SVG document.
+    ///
+    /// # Errors
+    /// [`PlotError::NoData`] if no point is left to plot; [`PlotError::Backend`] if drawing
+    /// fails.
+    pub fn svg(&self) -> Result<String, PlotError> {
+        render_plot(self)
+    }
+}
+
+/// A diverging series without bounded company is cut at this multiple of its median |y|
+/// (a describing-function branch `U₁(p)` grows like `1/(1 − p)`; its median is a few δ).
+const DIVERGE_MEDIAN_FACTOR: f64 = 4.0;
+/// A diverging series may extend the range set by the bounded ones by this share of it.
+const DIVERGE_OVERSHOOT: f64 = 0.25;
+
+/// Axis coordinate of a data value (log10 on a log axis), `None` where not drawable.
+fn to_axis(v: f64, log: bool) -> Option<f64> {
+    if !v.is_finite() || (log && v <= 0.0) {
+        None
+    } else if log {
+        Some(v.log10())
+    } else {
+        Some(v)
+    }
+}
+
+fn from_axis(v: f64, log: bool) -> f64 {
+    if log {
+        10f64.powf(v)
+    } else {
+        v
+    }
+}
+
+/// The y range in axis coordinates: from the bounded series, diverging ones allowed a little
+/// overshoot (or, alone, cut at a multiple of their median).
+fn y_axis_bounds(plot: &Plot, runs: &[Vec<Run>]) -> Option<(f64, f64)> {
+    let values = |bounded: bool| -> Vec<f64> {
+        plot.series
+            .iter()
+            .zip(runs)
+            .filter(|(s, _)| s.may_diverge != bounded)
+            .flat_map(|(_, r)| r.iter().flatten().map(|p| p.1))
+            .collect()
+    };
+    let bounded = values(true);
+    let diverging = values(false);
+    let b = finite_bounds(bounded.iter().copied());
+    let d = match b {
+        Some((lo, hi)) => {
+            let over = DIVERGE_OVERSHOOT * (hi - lo).max(1e-300);
+            finite_bounds(
+                diverging
+                    .iter()
+                    .copied()
+                    .filter(|&v| v >= lo - over && v <= hi + over),
+            )
+        }
+        None => {
+            let mut mags: Vec<f64> = diverging.iter().map(|v| v.abs()).collect();
+            mags.sort_by(f64::total_cmp);
+            let cap = mags.get(mags.len() / 2).map(|m| DIVERGE_MEDIAN_FACTOR * m);
+            cap.and_then(|c| {
+                finite_bounds(diverging.iter().copied().filter(|v| {
+                    if plot.log_y {
+                        // On a log axis the median is of log10 values: cut one decade above.
+                        *v <= c.max(0.0) + 1.0
+                    } else {
+                        v.abs() <= c
+                    }
+                }))
+            })
+        }
+    };
+    match (b, d) {
+        (Some(b), Some(d)) => Some((b.0.min(d.0), b.1.max(d.1))),
+        (x, None) | (None, x) => x,
+    }
+}
+
+/// Where a clipped line leaves the range: its x (axis coordinates) and whether at the top.
+type Exit = (f64, bool);
+
+/// Clips one polyline (axis coordinates) to `lo ≤ y ≤ hi`: the pieces inside, and every point
+/// where it leaves through the top or bottom.
+fn clip_run(run: &[(f64, f64)], lo: f64, hi: f64) -> (Vec<Run>, Vec<Exit>) {
+    let inside = |p: &(f64, f64)| p.1 >= lo && p.1 <= hi;
+    let mut pieces: Vec<Run> = Vec::new();
+    let mut exits = Vec::new();
+    if run.len() == 1 {
+        if inside(&run[0]) {
+            pieces.push(run.to_vec());
+        } else {
+            exits.push((run[0].0, run[0].1 > hi));
+        }
+        return (pieces, exits);
+    }
+    let mut current: Run = Vec::new();
+    for w in run.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let at = |t: f64| (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+        let (t0, t1) = if a.1 == b.1 {
+            if inside(&a) {
+                (0.0, 1.0)
+            } else {
+                (1.0, 0.0)
+            }
+        } else {
+            let ta = (lo - a.1) / (b.1 - a.1);
+            let tb = (hi - a.1) / (b.1 - a.1);
+            (ta.min(tb).max(0.0), ta.max(tb).min(1.0))
+        };
+        if t0 > t1 {
+            // Wholly outside: a jump across the whole range still shows where it passes.
+            if (a.1 > hi) != (b.1 > hi) && !current.is_empty() {
+                pieces.push(std::mem::take(&mut current));
+            }
+            continue;
+        }
+        let (p, q) = (at(t0), at(t1));
+        if t0 > 0.0 {
+            // Entering from outside.
+            if !current.is_empty() {
+                pieces.push(std::mem::take(&mut current));
+            }
+            current.push(p);
+        } else if current.is_empty() {
+            current.push(p);
+        }
+        current.push(q);
+        if t1 < 1.0 {
+            exits.push((q.0, b.1 > hi));
+            pieces.push(std::mem::take(&mut current));
+        }
+    }
+    if !current.is_empty() {
+        pieces.push(current);
+    }
+    (pieces, exits)
+}
+
+/// Width in pixels of the legend column for these labels (14 px sans-serif, about 7.7 px a
+/// character, plus the sample line).
+fn legend_width(labels: &[String]) -> u32 {
+    let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    if longest == 0 {
+        0
+    } else {
+        (longest as f64 * 7.7 + 56.0).clamp(120.0, 520.0) as u32
+    }
+}
+
+/// One legend entry: its label, colour, shape, line, markers, hollow.
+struct LegendEntry {
+    label: String,
+    color: RGBColor,
+    shape: Shape,
+    line: bool,
+    markers: bool,
+    dashed: bool,
+}
+
+/// Draws the legend entries top-down into `area` (the column right of the plot).
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+    top: i32,
+) -> Result<(), PlotError> {
+    let style = TextStyle::from((FONT, 14).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    for (i, e) in entries.iter().enumerate() {
+        let y = top + 22 * i as i32;
+        let stroke = e.color.stroke_width(if e.line { 2 } else { 1 });
+        if e.line {
+            if e.dashed {
+                for x in [4, 16] {
+                    area.draw(&PathElement::new(vec![(x, y), (x + 8, y)], stroke))?;
+                }
+            } else {
+                area.draw(&PathElement::new(vec![(4, y), (28, y)], stroke))?;
+            }
+        }
+        if e.markers {
+            let r = MARKER_RADIUS;
+            let fill = if e.dashed {
+                WHITE.filled()
+            } else {
+                e.color.filled()
+            };
+            let c = (16, y);
+            match e.shape {
+                Shape::Circle => {
+                    area.draw(&Circle::new(c, r, fill))?;
+                    area.draw(&Circle::new(c, r, e.color.stroke_width(1)))?;
+                }
+                shape => {
+                    let pts: Vec<(i32, i32)> =
+                        polygon(shape, r).into_iter().map(|(dx, dy)| (16 + dx, y + dy)).collect();
+                    area.draw(&Polygon::new(pts.clone(), fill))?;
+                    let mut closed = pts.clone();
+                    closed.extend(pts.first().copied());
+                    area.draw(&PathElement::new(closed, e.color.stroke_width(1)))?;
+                }
+            }
+        }
+        area.draw_text(&e.label, &style, (36, y))?;
+    }
+    Ok(())
+}
+
+/// What is drawn of one series after the range is known.
+struct Prepared {
+    pieces: Vec<Run>,
+    exits: Vec<Exit>,
+    line: bool,
+    markers: bool,
+}
+
+/// Draws the prepared series on an already chosen pair of axes (linear or log).
 macro_rules! draw_curves {
-    (
-        $root:expr, $title:expr, $x_label:expr, $y_label:expr, $curves:expr,
-        $x:expr, $y:expr, $fx:expr, $fy:expr
-    ) => {{
-        let mut chart = ChartBuilder::on($root)
-            .caption($title, (FONT, 22))
+    ($area:expr, $plot:expr, $prepared:expr, $x:expr, $y:expr, $fx:expr, $fy:expr, $yr:expr) => {{
+        let mut chart = ChartBuilder::on($area)
             .margin(15)
-            .margin_right(30)
+            .margin_right(10)
             .x_label_area_size(50)
             .y_label_area_size(80)
             .build_cartesian_2d($x, $y)?;
@@ -611,37 +1003,214 @@ macro_rules! draw_curves {
             .configure_mesh()
             .x_label_formatter(&$fx)
             .y_label_formatter(&$fy)
-            .x_desc($x_label)
-            .y_desc($y_label)
+            .x_desc($plot.x_label.as_str())
+            .y_desc($plot.y_label.as_str())
             .axis_desc_style((FONT, 16))
             .label_style((FONT, 13))
             .light_line_style(RGBColor(235, 235, 235))
             .draw()?;
-        for (i, (label, runs)) in $curves.iter().enumerate() {
+        let data = |p: &(f64, f64)| (from_axis(p.0, $plot.log_x), from_axis(p.1, $plot.log_y));
+        for (i, (s, pr)) in $plot.series.iter().zip($prepared).enumerate() {
             let (color, shape) = series_style(i);
-            for run in runs.iter().filter(|r| r.len() > 1) {
-                chart.draw_series(LineSeries::new(run.iter().copied(), color.stroke_width(1)))?;
+            let width = if pr.markers { 1 } else { 2 };
+            if pr.line {
+                for piece in pr.pieces.iter().filter(|r| r.len() > 1) {
+                    let pts = piece.iter().map(data);
+                    if s.unstable {
+                        chart.draw_series(DashedLineSeries::new(
+                            pts,
+                            6,
+                            4,
+                            color.stroke_width(width),
+                        ))?;
+                    } else {
+                        chart.draw_series(LineSeries::new(pts, color.stroke_width(width)))?;
+                    }
+                }
             }
-            let points: Vec<(f64, f64)> = runs.iter().flatten().copied().collect();
-            draw_markers(&mut chart, &points, shape, color, true)?;
-            if !label.is_empty() {
-                add_legend(&mut chart, label, shape, color)?;
+            if pr.markers {
+                let points: Vec<(f64, f64)> = pr.pieces.iter().flatten().map(data).collect();
+                draw_markers(&mut chart, &points, shape, color, !s.unstable)?;
             }
-        }
-        if $curves.iter().any(|(label, _)| !label.is_empty()) {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .label_font((FONT, 14))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()?;
+            // An arrow at the edge where the series leaves the range.
+            for &(x, top) in &pr.exits {
+                let (arrow, y, v) = if top {
+                    ("↑", $yr.1, VPos::Top)
+                } else {
+                    ("↓", $yr.0, VPos::Bottom)
+                };
+                let style = TextStyle::from((FONT, 16).into_font())
+                    .color(&color)
+                    .pos(Pos::new(HPos::Center, v));
+                chart.draw_series(std::iter::once(Text::new(
+                    arrow,
+                    (from_axis(x, $plot.log_x), from_axis(y, $plot.log_y)),
+                    style,
+                )))?;
+            }
         }
     }};
 }
 
-/// Renders named curves `(label, [(x, y), …])` as an SVG line plot with markers, optionally
-/// with logarithmic axes (e.g. error against step size).
+fn render_plot(plot: &Plot) -> Result<String, PlotError> {
+    // Drawable runs in axis coordinates.
+    let runs: Vec<Vec<Run>> = plot
+        .series
+        .iter()
+        .map(|s| {
+            let pts: Vec<Option<(f64, f64)>> = s
+                .points
+                .iter()
+                .map(|&(x, y)| Some((to_axis(x, plot.log_x)?, to_axis(y, plot.log_y)?)))
+                .collect();
+            runs(&pts, Option::is_some)
+                .into_iter()
+                .map(|r| r.into_iter().flatten().collect())
+                .collect()
+        })
+        .collect();
+    let xb = match plot.x_range {
+        Some((a, b)) => to_axis(a, plot.log_x).zip(to_axis(b, plot.log_x)),
+        None => finite_bounds(runs.iter().flatten().flatten().map(|p| p.0)),
+    };
+    let yb = match plot.y_range {
+        Some((a, b)) => to_axis(a, plot.log_y).zip(to_axis(b, plot.log_y)),
+        None => y_axis_bounds(plot, &runs),
+    };
+    let (Some(xb), Some(yb)) = (xb, yb) else {
+        return Err(PlotError::NoData);
+    };
+    // Ranges with their margin (a fixed range is used as given).
+    let axis = |b: (f64, f64), fixed: bool| -> (f64, f64) {
+        if fixed {
+            b
+        } else {
+            let r = linear_range(b);
+            (r.start, r.end)
+        }
+    };
+    let xr = axis(xb, plot.x_range.is_some());
+    let yr = axis(yb, plot.y_range.is_some());
+    let prepared: Vec<Prepared> = plot
+        .series
+        .iter()
+        .zip(&runs)
+        .map(|(s, rs)| {
+            let n: usize = rs.iter().map(Vec::len).sum();
+            let (line, markers) = match s.mark {
+                Mark::Auto => (true, n < DENSE_POINTS),
+                Mark::Line => (true, false),
+                Mark::Markers => (false, true),
+                Mark::LineMarkers => (true, true),
+            };
+            let mut pieces = Vec::new();
+            let mut exits = Vec::new();
+            for r in rs {
+                // Scattered points are clipped one by one (no line joins them).
+                let parts: Vec<&[(f64, f64)]> = if line {
+                    vec![r.as_slice()]
+                } else {
+                    r.chunks(1).collect()
+                };
+                for part in parts {
+                    let (p, e) = clip_run(part, yr.0, yr.1);
+                    pieces.extend(p);
+                    exits.extend(e);
+                }
+            }
+            // One arrow per 2 % of the width is enough to show where.
+            exits.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let min_gap = 0.02 * (xr.1 - xr.0);
+            let mut kept: Vec<Exit> = Vec::new();
+            for e in exits {
+                if kept
+                    .iter()
+                    .rev()
+                    .find(|k| k.1 == e.1)
+                    .is_none_or(|k| e.0 - k.0 > min_gap)
+                {
+                    kept.push(e);
+                }
+            }
+            Prepared {
+                pieces,
+                exits: kept,
+                line,
+                markers,
+            }
+        })
+        .collect();
+    if prepared.iter().all(|p| p.pieces.is_empty()) {
+        return Err(PlotError::NoData);
+    }
+    let entries: Vec<LegendEntry> = plot
+        .series
+        .iter()
+        .zip(&prepared)
+        .enumerate()
+        .filter(|(_, (s, _))| !s.label.is_empty())
+        .map(|(i, (s, p))| {
+            let (color, shape) = series_style(i);
+            let clipped = if p.exits.is_empty() {
+                String::new()
+            } else {
+                " (↑↓ beyond the axis: clipped)".to_string()
+            };
+            LegendEntry {
+                label: format!("{}{clipped}", s.label),
+                color,
+                shape,
+                line: p.line,
+                markers: p.markers,
+                dashed: s.unstable,
+            }
+        })
+        .collect();
+    let labels: Vec<String> = entries.iter().map(|e| e.label.clone()).collect();
+    let lw = legend_width(&labels);
+    let size = (LINE_PLOT_SIZE.0 + lw, LINE_PLOT_SIZE.1);
+    let x = xr.0..xr.1;
+    let y = yr.0..yr.1;
+    let ticks = |r: &std::ops::Range<f64>, log: bool| {
+        let data = from_axis(r.start, log)..from_axis(r.end, log);
+        tick_formatter(&data, log)
+    };
+    let (fx, fy) = (ticks(&x, plot.log_x), ticks(&y, plot.log_y));
+    let dx = |r: std::ops::Range<f64>, log: bool| from_axis(r.start, log)..from_axis(r.end, log);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        let title_h = if plot.subtitle.is_empty() { 36 } else { 58 };
+        let (head, body) = root.split_vertically(title_h);
+        let centre = (size.0 as i32 / 2, 8);
+        let t = TextStyle::from((FONT, 20).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+        head.draw_text(&plot.title, &t, centre)?;
+        if !plot.subtitle.is_empty() {
+            let t2 = TextStyle::from((FONT, 15).into_font())
+                .color(&RGBColor(70, 70, 70))
+                .pos(Pos::new(HPos::Center, VPos::Top));
+            head.draw_text(&plot.subtitle, &t2, (centre.0, 34))?;
+        }
+        let (area, legend) = body.split_horizontally(LINE_PLOT_SIZE.0);
+        let (xd, yd) = (dx(x, plot.log_x), dx(y, plot.log_y));
+        match (plot.log_x, plot.log_y) {
+            (false, false) => draw_curves!(&area, plot, &prepared, xd, yd, fx, fy, yr),
+            (true, false) => draw_curves!(&area, plot, &prepared, xd.log_scale(), yd, fx, fy, yr),
+            (false, true) => draw_curves!(&area, plot, &prepared, xd, yd.log_scale(), fx, fy, yr),
+            (true, true) => {
+                draw_curves!(&area, plot, &prepared, xd.log_scale(), yd.log_scale(), fx, fy, yr)
+            }
+        }
+        draw_legend(&legend, &entries, 30)?;
+        root.present()?;
+    }
+    Ok(svg)
+}
+
+/// Renders named curves `(label, [(x, y), …])` as an SVG line plot, optionally with
+/// logarithmic axes (e.g. error against step size): a [`Plot`] of [`Mark::Auto`] series
+/// (lines for dense series, lines with markers for sparse ones).
 ///
 /// Points with a non-finite coordinate, or a non-positive one on a log axis, are skipped and
 /// interrupt their curve. An empty label gives no legend entry.
@@ -656,94 +1225,31 @@ pub fn line_plot_svg(
     log_x: bool,
     log_y: bool,
 ) -> Result<String, PlotError> {
-    let ok = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
-    let keep = |p: &(f64, f64)| ok(p.0, log_x) && ok(p.1, log_y);
-    let curves: Vec<(&String, Vec<Run>)> = series
+    series
         .iter()
-        .map(|(label, pts)| (label, runs(pts, keep)))
-        .collect();
-    let all = || curves.iter().flat_map(|(_, r)| r.iter().flatten());
-    let (Some(xb), Some(yb)) = (
-        finite_bounds(all().map(|p| p.0)),
-        finite_bounds(all().map(|p| p.1)),
-    ) else {
-        return Err(PlotError::NoData);
-    };
-    let range = |b, log| if log { log_range(b) } else { linear_range(b) };
-    let (x, y) = (range(xb, log_x), range(yb, log_y));
-    let (fx, fy) = (tick_formatter(&x, log_x), tick_formatter(&y, log_y));
-
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, LINE_PLOT_SIZE).into_drawing_area();
-        root.fill(&WHITE)?;
-        match (log_x, log_y) {
-            (false, false) => draw_curves!(&root, title, x_label, y_label, curves, x, y, fx, fy),
-            (true, false) => {
-                draw_curves!(
-                    &root,
-                    title,
-                    x_label,
-                    y_label,
-                    curves,
-                    x.log_scale(),
-                    y,
-                    fx,
-                    fy
-                )
-            }
-            (false, true) => {
-                draw_curves!(
-                    &root,
-                    title,
-                    x_label,
-                    y_label,
-                    curves,
-                    x,
-                    y.log_scale(),
-                    fx,
-                    fy
-                )
-            }
-            (true, true) => draw_curves!(
-                &root,
-                title,
-                x_label,
-                y_label,
-                curves,
-                x.log_scale(),
-                y.log_scale(),
-                fx,
-                fy
-            ),
-        }
-        root.present()?;
-    }
-    Ok(svg)
+        .fold(Plot::new(title, x_label, y_label), |p, (l, pts)| {
+            p.with(Series::new(l.clone(), pts.clone()))
+        })
+        .log(log_x, log_y)
+        .svg()
 }
 
 /// A scatter plot (markers only): bifurcation diagrams of inversion points, Poincaré sections.
 ///
-/// Each point becomes its own curve segment (a non-finite separator interrupts the line), so
-/// [`line_plot_svg`] draws its markers and no connecting lines.
+/// # Errors
+/// As [`line_plot_svg`].
 pub fn scatter_svg(
     title: &str,
     x_label: &str,
     y_label: &str,
     series: &[(String, Vec<(f64, f64)>)],
 ) -> Result<String, PlotError> {
-    let split: Vec<(String, Vec<(f64, f64)>)> = series
+    series
         .iter()
-        .map(|(l, pts)| {
-            (
-                l.clone(),
-                pts.iter()
-                    .flat_map(|&p| [p, (f64::NAN, f64::NAN)])
-                    .collect(),
-            )
+        .fold(Plot::new(title, x_label, y_label), |p, (l, pts)| {
+            p.with(Series::new(l.clone(), pts.clone()).mark(Mark::Markers))
         })
-        .collect();
-    line_plot_svg(title, x_label, y_label, &split, false, false)
+        .svg()
 }
 
 #[cfg(test)]

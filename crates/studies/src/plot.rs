@@ -63,6 +63,8 @@ pub struct VgfMarker {
 pub struct VgfFigure {
     /// Title above both panels.
     pub title: String,
+    /// Second title line: the case shown (section, nonlinearities); may be empty.
+    pub subtitle: String,
     /// The mode branches.
     pub series: Vec<VgfSeries>,
     /// Flutter-speed markers.
@@ -112,6 +114,7 @@ impl VgfFigure {
             .collect();
         VgfFigure {
             title: title.to_string(),
+            subtitle: String::new(),
             series,
             markers,
         }
@@ -454,7 +457,9 @@ fn draw_vgf_panel<DB: DrawingBackend>(
                     continue;
                 }
                 let end = (k + 1).min(run.len());
-                let pts = run[start..end].iter().map(|p| (p.speed_m_s, panel.value(p)));
+                let pts = run[start..end]
+                    .iter()
+                    .map(|p| (p.speed_m_s, panel.value(p)));
                 let w = if dense { 2 } else { 1 };
                 if run[start].g < 0.0 {
                     chart.draw_series(LineSeries::new(pts, color.stroke_width(w)))?;
@@ -502,6 +507,7 @@ fn vgf_legend(fig: &VgfFigure) -> (Vec<LegendEntry>, Vec<String>) {
                 line: true,
                 markers: s.points.iter().filter(|p| p.is_finite()).count() < DENSE_POINTS,
                 dashed: false,
+                hollow: false,
             }
         })
         .collect();
@@ -538,7 +544,13 @@ fn draw_vgf<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     fig: &VgfFigure,
 ) -> Result<(), PlotError> {
-    let body = area.titled(&fig.title, (FONT, 22))?;
+    let mut body = area.titled(&fig.title, (FONT, 22))?;
+    if !fig.subtitle.is_empty() {
+        body = body.titled(
+            &fig.subtitle,
+            (FONT, 15).into_font().color(&RGBColor(70, 70, 70)),
+        )?;
+    }
     let finite = || {
         fig.series
             .iter()
@@ -671,6 +683,9 @@ pub struct Series {
     /// Dashed line and hollow markers: the convention for unstable solutions (stable ones are
     /// solid and filled).
     pub unstable: bool,
+    /// Hollow markers (white inside), so that a series drawn on top of another at the same
+    /// points leaves both visible (e.g. a decreasing sweep over an increasing one).
+    pub hollow: bool,
     /// The series may run off to large values (a describing-function or HB3 branch as
     /// `p → 1`, a divergent run): it does not set the axis range; where it leaves the range it
     /// is clipped, marked with an arrow, and its legend entry says so.
@@ -696,6 +711,12 @@ impl Series {
     /// Draws it as unstable (dashed, hollow markers).
     pub fn unstable(mut self, unstable: bool) -> Self {
         self.unstable = unstable;
+        self
+    }
+
+    /// Draws its markers hollow.
+    pub fn hollow(mut self, hollow: bool) -> Self {
+        self.hollow = hollow;
         self
     }
 
@@ -732,7 +753,11 @@ pub struct Plot {
 
 impl Plot {
     /// An empty plot with its title and axis labels.
-    pub fn new(title: impl Into<String>, x_label: impl Into<String>, y_label: impl Into<String>) -> Self {
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
         Plot {
             title: title.into(),
             x_label: x_label.into(),
@@ -821,36 +846,41 @@ fn y_axis_bounds(plot: &Plot, runs: &[Vec<Run>]) -> Option<(f64, f64)> {
     let bounded = values(true);
     let diverging = values(false);
     let b = finite_bounds(bounded.iter().copied());
-    let d = match b {
+    // A diverging value is shown when it lies near the bounded data's range, or below a
+    // multiple of the diverging series' own median (|y|; on a log axis one decade above the
+    // median of log10 y): a branch is seen rising, not only where the bounded data is.
+    let mut mags: Vec<f64> = diverging.iter().map(|v| v.abs()).collect();
+    mags.sort_by(f64::total_cmp);
+    let median = mags.get(mags.len() / 2).copied();
+    let below_cap = |v: f64| match median {
+        Some(m) if plot.log_y => v <= diverging_log_median(&diverging) + 1.0 || m.is_nan(),
+        Some(m) => v.abs() <= DIVERGE_MEDIAN_FACTOR * m,
+        None => false,
+    };
+    let near = |v: f64| match b {
         Some((lo, hi)) => {
             let over = DIVERGE_OVERSHOOT * (hi - lo).max(1e-300);
-            finite_bounds(
-                diverging
-                    .iter()
-                    .copied()
-                    .filter(|&v| v >= lo - over && v <= hi + over),
-            )
+            v >= lo - over && v <= hi + over
         }
-        None => {
-            let mut mags: Vec<f64> = diverging.iter().map(|v| v.abs()).collect();
-            mags.sort_by(f64::total_cmp);
-            let cap = mags.get(mags.len() / 2).map(|m| DIVERGE_MEDIAN_FACTOR * m);
-            cap.and_then(|c| {
-                finite_bounds(diverging.iter().copied().filter(|v| {
-                    if plot.log_y {
-                        // On a log axis the median is of log10 values: cut one decade above.
-                        *v <= c.max(0.0) + 1.0
-                    } else {
-                        v.abs() <= c
-                    }
-                }))
-            })
-        }
+        None => false,
     };
+    let d = finite_bounds(
+        diverging
+            .iter()
+            .copied()
+            .filter(|&v| near(v) || below_cap(v)),
+    );
     match (b, d) {
         (Some(b), Some(d)) => Some((b.0.min(d.0), b.1.max(d.1))),
         (x, None) | (None, x) => x,
     }
+}
+
+/// Median of log10 values (axis coordinates of a log axis).
+fn diverging_log_median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    s.get(s.len() / 2).copied().unwrap_or(0.0)
 }
 
 /// Where a clipped line leaves the range: its x (axis coordinates) and whether at the top.
@@ -914,14 +944,14 @@ fn clip_run(run: &[(f64, f64)], lo: f64, hi: f64) -> (Vec<Run>, Vec<Exit>) {
     (pieces, exits)
 }
 
-/// Width in pixels of the legend column for these labels (14 px sans-serif, about 7.7 px a
-/// character, plus the sample line).
+/// Width in pixels of the legend column for these labels (14 px sans-serif: DejaVu Sans
+/// averages about 6.5 px a character, 7.2 leaves room; plus the sample line).
 fn legend_width(labels: &[String]) -> u32 {
     let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
     if longest == 0 {
         0
     } else {
-        (longest as f64 * 7.7 + 56.0).clamp(120.0, 520.0) as u32
+        (longest as f64 * 7.2 + 56.0).clamp(120.0, 520.0) as u32
     }
 }
 
@@ -933,6 +963,7 @@ struct LegendEntry {
     line: bool,
     markers: bool,
     dashed: bool,
+    hollow: bool,
 }
 
 /// Draws the legend entries top-down into `area` (the column right of the plot).
@@ -956,7 +987,7 @@ fn draw_legend<DB: DrawingBackend>(
         }
         if e.markers {
             let r = MARKER_RADIUS;
-            let fill = if e.dashed {
+            let fill = if e.hollow {
                 WHITE.filled()
             } else {
                 e.color.filled()
@@ -967,9 +998,17 @@ fn draw_legend<DB: DrawingBackend>(
                     area.draw(&Circle::new(c, r, fill))?;
                     area.draw(&Circle::new(c, r, e.color.stroke_width(1)))?;
                 }
+                Shape::Square => {
+                    let q = r - 1;
+                    let corners = [(16 - q, y - q), (16 + q, y + q)];
+                    area.draw(&Rectangle::new(corners, fill))?;
+                    area.draw(&Rectangle::new(corners, e.color.stroke_width(1)))?;
+                }
                 shape => {
-                    let pts: Vec<(i32, i32)> =
-                        polygon(shape, r).into_iter().map(|(dx, dy)| (16 + dx, y + dy)).collect();
+                    let pts: Vec<(i32, i32)> = polygon(shape, r)
+                        .into_iter()
+                        .map(|(dx, dy)| (16 + dx, y + dy))
+                        .collect();
                     area.draw(&Polygon::new(pts.clone(), fill))?;
                     let mut closed = pts.clone();
                     closed.extend(pts.first().copied());
@@ -1030,7 +1069,7 @@ macro_rules! draw_curves {
             }
             if pr.markers {
                 let points: Vec<(f64, f64)> = pr.pieces.iter().flatten().map(data).collect();
-                draw_markers(&mut chart, &points, shape, color, !s.unstable)?;
+                draw_markers(&mut chart, &points, shape, color, !(s.unstable || s.hollow))?;
             }
             // An arrow at the edge where the series leaves the range.
             for &(x, top) in &pr.exits {
@@ -1154,7 +1193,7 @@ fn render_plot(plot: &Plot) -> Result<String, PlotError> {
             let clipped = if p.exits.is_empty() {
                 String::new()
             } else {
-                " (↑↓ beyond the axis: clipped)".to_string()
+                " (clipped ↑)".to_string()
             };
             LegendEntry {
                 label: format!("{}{clipped}", s.label),
@@ -1163,6 +1202,7 @@ fn render_plot(plot: &Plot) -> Result<String, PlotError> {
                 line: p.line,
                 markers: p.markers,
                 dashed: s.unstable,
+                hollow: s.unstable || s.hollow,
             }
         })
         .collect();
@@ -1199,7 +1239,16 @@ fn render_plot(plot: &Plot) -> Result<String, PlotError> {
             (true, false) => draw_curves!(&area, plot, &prepared, xd.log_scale(), yd, fx, fy, yr),
             (false, true) => draw_curves!(&area, plot, &prepared, xd, yd.log_scale(), fx, fy, yr),
             (true, true) => {
-                draw_curves!(&area, plot, &prepared, xd.log_scale(), yd.log_scale(), fx, fy, yr)
+                draw_curves!(
+                    &area,
+                    plot,
+                    &prepared,
+                    xd.log_scale(),
+                    yd.log_scale(),
+                    fx,
+                    fy,
+                    yr
+                )
             }
         }
         draw_legend(&legend, &entries, 30)?;
@@ -1294,6 +1343,7 @@ mod tests {
     fn sample() -> VgfFigure {
         VgfFigure {
             title: "Fig. 20 test".into(),
+            subtitle: String::new(),
             series: vec![
                 VgfSeries {
                     label: "plunge".into(),
@@ -1370,9 +1420,11 @@ mod tests {
     #[test]
     fn markers_filled_below_and_hollow_above_g_zero() {
         // Series 0 (circles, first palette colour): branch crosses g = 0; g < 0 at 2 of 4
-        // points. In each of the two panels 2 filled + 2 hollow, plus a filled legend marker.
+        // points. In each of the two panels 2 filled + 2 hollow, plus the legend marker (a
+        // filled disc with its outline).
         let fig = VgfFigure {
             title: "crossing".into(),
+            subtitle: String::new(),
             series: vec![VgfSeries {
                 label: "mode".into(),
                 points: vec![
@@ -1385,7 +1437,7 @@ mod tests {
             markers: vec![],
         };
         let svg = vgf_svg(&fig).unwrap();
-        assert_eq!(circles(&svg, "#1F77B4"), (2 * 2 + 1, 2 * 2));
+        assert_eq!(circles(&svg, "#1F77B4"), (2 * 2 + 1, 2 * 2 + 1));
     }
 
     #[test]
@@ -1401,7 +1453,7 @@ mod tests {
         let svg = vgf_svg(&fig).unwrap();
         assert_well_formed(&svg);
         // Series 0 is all damped: 8 finite points in 2 panels, plus the legend marker.
-        assert_eq!(circles(&svg, "#1F77B4"), (8 * 2 + 1, 0));
+        assert_eq!(circles(&svg, "#1F77B4"), (8 * 2 + 1, 1));
         assert!(!svg.contains("bad ="));
     }
 
@@ -1410,6 +1462,7 @@ mod tests {
         assert_eq!(vgf_svg(&VgfFigure::default()), Err(PlotError::NoData));
         let fig = VgfFigure {
             title: "nan".into(),
+            subtitle: String::new(),
             series: vec![VgfSeries {
                 label: "x".into(),
                 points: vec![pt(f64::NAN, 0.0, 1.0)],
@@ -1441,6 +1494,7 @@ mod tests {
         for points in cases {
             let fig = VgfFigure {
                 title: "degenerate".into(),
+                subtitle: String::new(),
                 series: vec![
                     VgfSeries {
                         label: String::new(),
@@ -1468,14 +1522,16 @@ mod tests {
             .collect();
         let svg = vgf_svg_grid(&figs, 2).unwrap();
         assert_well_formed(&svg);
-        assert!(svg.starts_with(r#"<svg width="1600" height="1800""#));
+        // Each cell is the diagram plus its legend column, outside the plot area.
+        let cell = VGF_SIZE.0 + figs.iter().map(vgf_legend_width).max().unwrap();
+        assert!(svg.starts_with(&format!(r#"<svg width="{}" height="1800""#, 2 * cell)));
         for i in 1..=4 {
             assert!(svg.contains(&format!("system {i}")));
         }
         assert!(svg.contains("no data"));
         // More columns than figures: one row.
         let svg = vgf_svg_grid(&figs[..2], 5).unwrap();
-        assert!(svg.starts_with(r#"<svg width="1600" height="900""#));
+        assert!(svg.starts_with(&format!(r#"<svg width="{}" height="900""#, 2 * cell)));
     }
 
     #[test]
@@ -1517,5 +1573,191 @@ mod tests {
             line_plot_svg("t", "x", "y", &only_bad, true, false),
             Err(PlotError::NoData)
         );
+    }
+
+    /// x positions of every text element whose content is `text`.
+    fn text_x(svg: &str, text: &str) -> Vec<f64> {
+        svg.split("<text")
+            .skip(1)
+            .filter(|t| {
+                t.split_once('>')
+                    .is_some_and(|(_, rest)| rest.trim_start().starts_with(text))
+            })
+            .filter_map(|t| {
+                let x = t.split("x=\"").nth(1)?.split('"').next()?;
+                x.parse().ok()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn dense_series_are_lines_sparse_ones_have_markers() {
+        let dense: Vec<(f64, f64)> = (0..200)
+            .map(|i| (i as f64, (i as f64 * 0.1).sin()))
+            .collect();
+        let sparse: Vec<(f64, f64)> = (0..10).map(|i| (i as f64 * 20.0, 0.5)).collect();
+        let svg = Plot::new("t", "x [s]", "y [m]")
+            .with(Series::new("dense", dense))
+            .with(Series::new("sparse", sparse))
+            .svg()
+            .unwrap();
+        assert_well_formed(&svg);
+        // Dense (first colour, circles): no marker but the legend has none either (a line).
+        assert_eq!(circles(&svg, "#1F77B4"), (0, 0));
+        // Sparse (second colour, squares): ten markers plus the legend's.
+        assert_eq!(
+            svg.matches(r##"fill="#D62728" stroke="none""##).count(),
+            10 + 1
+        );
+    }
+
+    #[test]
+    fn legend_lies_outside_the_plot_area() {
+        let svg = Plot::new("t", "x [s]", "y [m]")
+            .with(Series::new(
+                "a long legend label that would cover data",
+                vec![(0.0, 0.0), (1.0, 1.0)],
+            ))
+            .svg()
+            .unwrap();
+        let xs = text_x(&svg, "a long legend label");
+        assert_eq!(xs.len(), 1);
+        assert!(xs[0] > LINE_PLOT_SIZE.0 as f64, "{xs:?}");
+        let width: f64 = svg
+            .split("width=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(width > LINE_PLOT_SIZE.0 as f64 + 40.0 * 7.0);
+    }
+
+    #[test]
+    fn diverging_series_are_clipped_to_the_bounded_range_and_marked() {
+        // A DF-like branch U = 1/(1 − p) running to 1000 next to bounded points near 1–2.
+        let branch: Vec<(f64, f64)> = (0..1000)
+            .map(|i| {
+                let p = i as f64 / 1000.0;
+                (p, 1.0 / (1.0 - p))
+            })
+            .collect();
+        let td = vec![(0.2, 1.3), (0.4, 1.7), (0.5, 2.1)];
+        let plot = Plot::new("t", "p [-]", "U [deg]")
+            .with(Series::new("DF", branch.clone()).may_diverge())
+            .with(Series::new("time domain", td));
+        let svg = plot.svg().unwrap();
+        assert_well_formed(&svg);
+        assert!(
+            svg.contains("DF (clipped ↑)"),
+            "legend does not say it is clipped"
+        );
+        assert!(svg.contains('↑'));
+        // The y ticks stop well below the branch's 1000: the range is the data's.
+        assert!(!text_x(&svg, "1000").iter().any(|_| true));
+        // Without the flag the branch sets the range and nothing is clipped.
+        let all = Plot::new("t", "p [-]", "U [deg]")
+            .with(Series::new("DF", branch))
+            .svg()
+            .unwrap();
+        assert!(!all.contains("clipped"));
+    }
+
+    #[test]
+    fn clip_run_interpolates_where_a_line_leaves_and_reenters() {
+        let run = vec![(0.0, 0.0), (1.0, 2.0), (2.0, 0.0), (3.0, 0.5)];
+        let (pieces, exits) = clip_run(&run, -1.0, 1.0);
+        assert_eq!(pieces.len(), 2);
+        assert_eq!(pieces[0], vec![(0.0, 0.0), (0.5, 1.0)]);
+        assert_eq!(pieces[1], vec![(1.5, 1.0), (2.0, 0.0), (3.0, 0.5)]);
+        assert_eq!(exits, vec![(0.5, true)]);
+        // A single point outside is an exit marker only.
+        assert_eq!(
+            clip_run(&[(1.0, -5.0)], -1.0, 1.0),
+            (vec![], vec![(1.0, false)])
+        );
+    }
+
+    #[test]
+    fn unstable_series_are_dashed_and_hollow() {
+        let pts: Vec<(f64, f64)> = (0..100).map(|i| (i as f64, i as f64)).collect();
+        let solid = Plot::new("t", "x", "y")
+            .with(Series::new("s", pts.clone()))
+            .svg()
+            .unwrap();
+        let dashed = Plot::new("t", "x", "y")
+            .with(Series::new("s", pts).unstable(true))
+            .svg()
+            .unwrap();
+        // A dashed line is drawn as many short segments.
+        assert!(dashed.matches("<polyline").count() > solid.matches("<polyline").count() + 10);
+        let few = vec![(0.0, 0.0), (1.0, 1.0), (2.0, 0.5)];
+        let hollow = Plot::new("t", "x", "y")
+            .with(Series::new("s", few).unstable(true))
+            .svg()
+            .unwrap();
+        assert_eq!(
+            circles(&hollow, "#1F77B4").0,
+            0,
+            "unstable markers are hollow"
+        );
+    }
+
+    #[test]
+    fn vgf_labels_sit_in_the_legend_column_and_dense_branches_have_no_markers() {
+        let many = |g0: f64| -> Vec<VgfPoint> {
+            (0..300)
+                .map(|i| pt(i as f64 * 0.2, g0 + 0.002 * i as f64, 3.0 + 0.01 * i as f64))
+                .collect()
+        };
+        let fig = VgfFigure {
+            title: "dense".into(),
+            subtitle: "A1 · linear".into(),
+            series: vec![
+                VgfSeries {
+                    label: "mode 1".into(),
+                    points: many(-0.3),
+                },
+                VgfSeries {
+                    label: "mode 2".into(),
+                    points: many(-0.1),
+                },
+            ],
+            markers: vec![
+                VgfMarker {
+                    speed_m_s: 10.0,
+                    label: "V1 (+)".into(),
+                },
+                VgfMarker {
+                    speed_m_s: 10.3,
+                    label: "V2 (-)".into(),
+                },
+            ],
+        };
+        let svg = vgf_svg(&fig).unwrap();
+        assert_well_formed(&svg);
+        assert!(svg.contains("A1 · linear"));
+        // No data marker: only the legend's line samples.
+        assert_eq!(circles(&svg, "#1F77B4"), (0, 0));
+        for label in ["V1 (+) = 10 m/s", "V2 (-) = 10.3 m/s"] {
+            let xs = text_x(&svg, label);
+            assert_eq!(xs.len(), 1, "{label}");
+            assert!(xs[0] > VGF_SIZE.0 as f64 - 10.0, "{label} at {xs:?}");
+        }
+        // The two tags of nearby crossings are stacked, not drawn on top of each other.
+        let ys: Vec<f64> = svg
+            .split("<text")
+            .skip(1)
+            .filter(|t| {
+                t.split_once('>').is_some_and(|(_, r)| {
+                    matches!(r.split('<').next().map(str::trim), Some("V1" | "V2"))
+                })
+            })
+            .filter_map(|t| t.split("y=\"").nth(1)?.split('"').next()?.parse().ok())
+            .collect();
+        assert_eq!(ys.len(), 2);
+        assert!((ys[0] - ys[1]).abs() >= 12.0, "{ys:?}");
     }
 }

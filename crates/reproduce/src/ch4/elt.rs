@@ -7,7 +7,7 @@ use freqdomain::{hb3, roots_at_speed, Elt, NewtonSettings};
 use super::td::TdLco;
 use super::{fq, DELTA_DEG};
 use crate::{push_figure as svg, record as rec, Output, ReproError};
-use studies::plot::line_plot_svg;
+use studies::plot::{line_plot_svg, Mark, Plot, Series};
 use studies::sweep::{Case, Classification, Point};
 
 /// Fig. 27: one LCO period of A2 at 0.44 V_F over the phase θ — the time integration (exact
@@ -280,42 +280,66 @@ pub(super) fn td_vs_df_figure(
         }
         v
     };
-    let mut amp = class_series(elt, |q| deg(delta * q.u1_over_delta));
-    amp.push(("HB3 U1 (observable ELT points)".into(), hb_series(false)));
-    amp.push(("HB3 U3 (observable ELT points)".into(), hb_series(true)));
-    amp.push((
-        "time domain U1".into(),
-        td_line(&|q| deg(q.harmonics.first().copied().unwrap_or(f64::NAN))),
-    ));
-    amp.push((
-        "time domain U3".into(),
-        td_line(&|q| deg(q.harmonics.get(2).copied().unwrap_or(f64::NAN))),
-    ));
+    // The time-domain LCOs are what the figure is for: they set the y range; DF and HB3
+    // branches run off to U₁ → ∞ as p → 1 near V_F and are clipped (thesis Fig. 21: 0–4°).
+    let mut amp = branch_plot_series(class_series(elt, |q| deg(delta * q.u1_over_delta)));
+    amp.push(Series::new("HB3 U1 (observable ELT points)", hb_series(false)).may_diverge());
+    amp.push(Series::new("HB3 U3 (observable ELT points)", hb_series(true)).may_diverge());
+    amp.push(
+        Series::new(
+            "time domain U1",
+            td_line(&|q| deg(q.harmonics.first().copied().unwrap_or(f64::NAN))),
+        )
+        .mark(Mark::LineMarkers),
+    );
+    amp.push(
+        Series::new(
+            "time domain U3",
+            td_line(&|q| deg(q.harmonics.get(2).copied().unwrap_or(f64::NAN))),
+        )
+        .mark(Mark::LineMarkers),
+    );
+    let mut plot = amp.into_iter().fold(
+        Plot::new(
+            format!("{fig}: {tag} LCO amplitude, ELT/DF, HB3 and time domain"),
+            "V [m/s]",
+            "U_n [deg]",
+        )
+        .subtitle(format!(
+            "{tag} · control-surface freeplay ±{DELTA_DEG} deg · time domain: decreasing sweep"
+        )),
+        Plot::with,
+    );
+    if fig == "fig21" {
+        plot = plot.y_range(0.0, 4.0);
+    }
     svg(
         out,
         &format!("{fig}_{tag}_td_vs_df_amplitude.svg"),
-        line_plot_svg(
-            &format!("{fig}: {tag} LCO amplitude, ELT/DF, HB3 and time domain (decreasing V)"),
-            "V [m/s]",
-            "U_n [deg]",
-            &amp,
-            false,
-            false,
-        ),
+        plot.svg(),
     )?;
-    let mut fr = class_series(elt, |q| q.freq_hz);
-    fr.push(("time domain f1".into(), td_line(&|q| q.f1_hz)));
+    let fr = class_series(elt, |q| q.freq_hz)
+        .into_iter()
+        .map(|(l, pts)| {
+            let unstable = l.starts_with("unstable");
+            Series::new(l, pts).unstable(unstable)
+        })
+        .chain([Series::new("time domain f1", td_line(&|q| q.f1_hz)).mark(Mark::LineMarkers)])
+        .fold(
+            Plot::new(
+                format!("{fig}: {tag} LCO frequency, ELT/DF and time domain"),
+                "V [m/s]",
+                "f [Hz]",
+            )
+            .subtitle(format!(
+                "{tag} · control-surface freeplay ±{DELTA_DEG} deg · time domain: decreasing sweep"
+            )),
+            Plot::with,
+        );
     svg(
         out,
         &format!("{fig}_{tag}_td_vs_df_frequency.svg"),
-        line_plot_svg(
-            &format!("{fig}: {tag} LCO frequency, ELT/DF and time domain"),
-            "V [m/s]",
-            "f [Hz]",
-            &fr,
-            false,
-            false,
-        ),
+        fr.svg(),
     )
 }
 
@@ -384,6 +408,18 @@ pub(super) fn class_series(
         .collect()
 }
 
+/// [`class_series`] as plot series: continuous branches (lines), the unstable class dashed,
+/// every branch allowed to run off as `p → 1` (U₁ → ∞ at V_F) and clipped there.
+pub(super) fn branch_plot_series(series: Vec<(String, Vec<(f64, f64)>)>) -> Vec<Series> {
+    series
+        .into_iter()
+        .map(|(l, pts)| {
+            let unstable = l.starts_with("unstable");
+            Series::new(l, pts).unstable(unstable).may_diverge()
+        })
+        .collect()
+}
+
 pub(super) fn branch_figures(
     out: &mut Output,
     tag: &str,
@@ -391,29 +427,40 @@ pub(super) fn branch_figures(
     elt: &Elt,
     delta: f64,
 ) -> Result<(), ReproError> {
-    svg(
-        out,
-        &format!("{fig}_{tag}_elt_amplitude.svg"),
-        line_plot_svg(
-            &format!("{fig}: {tag} ELT LCO branches, delta = {DELTA_DEG} deg"),
+    let case = format!("{tag} · control-surface freeplay ±{DELTA_DEG} deg · classic DF (Eq. 16)");
+    let amp = branch_plot_series(class_series(elt, |q| {
+        (delta * q.u1_over_delta).to_degrees()
+    }))
+    .into_iter()
+    .fold(
+        Plot::new(
+            format!("{fig}: {tag} ELT LCO branches, delta = {DELTA_DEG} deg"),
             "V [m/s]",
             "U1 [deg]",
-            &class_series(elt, |q| (delta * q.u1_over_delta).to_degrees()),
-            false,
-            false,
-        ),
-    )?;
+        )
+        .subtitle(case.as_str()),
+        Plot::with,
+    );
+    svg(out, &format!("{fig}_{tag}_elt_amplitude.svg"), amp.svg())?;
     svg(
         out,
         &format!("{fig}_{tag}_elt_frequency.svg"),
-        line_plot_svg(
-            &format!("{fig}: {tag} ELT LCO frequency"),
-            "V [m/s]",
-            "f [Hz]",
-            &class_series(elt, |q| q.freq_hz),
-            false,
-            false,
-        ),
+        class_series(elt, |q| q.freq_hz)
+            .into_iter()
+            .map(|(l, pts)| {
+                let unstable = l.starts_with("unstable");
+                Series::new(l, pts).unstable(unstable)
+            })
+            .fold(
+                Plot::new(
+                    format!("{fig}: {tag} ELT LCO frequency"),
+                    "V [m/s]",
+                    "f [Hz]",
+                )
+                .subtitle(case.as_str()),
+                Plot::with,
+            )
+            .svg(),
     )
 }
 

@@ -55,7 +55,7 @@ use studies::progress::Progress;
 
 use super::linear::figure;
 use super::{push_figure as svg, record as rec, Output, ReproError};
-use studies::plot::{line_plot_svg, vgf_svg_grid};
+use studies::plot::{line_plot_svg, vgf_svg_grid, Plot, Series};
 use studies::sweep::Point;
 
 use elt::{branch_figures, branch_records, elt_csv, fig27, nearest_root, td_vs_df_figure};
@@ -506,20 +506,20 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     svg(
         &mut out,
         "fig30_A2_df_hb3_amplitudes.svg",
-        line_plot_svg(
+        // DF and HB3 run to U₁ → ∞ as p → 1 (V → V_F): clipped so that the LCOs of interest
+        // (0.5–2°) are readable.
+        Plot::new(
             "Fig. 30: A2 observable ELT branch, DF and HB3 amplitudes",
             "V / V_F",
             "U_n [deg]",
-            &[
-                ("DF U1".into(), df1),
-                ("HB3 U1".into(), hb1),
-                ("HB3 U3".into(), hb3s),
-                ("time domain U1 (0.44 V_F)".into(), td1),
-                ("time domain U3 (0.44 V_F)".into(), td3),
-            ],
-            false,
-            false,
-        ),
+        )
+        .subtitle(format!("A2 · control-surface freeplay ±{DELTA_DEG} deg"))
+        .with(Series::new("DF U1", df1).may_diverge())
+        .with(Series::new("HB3 U1", hb1).may_diverge())
+        .with(Series::new("HB3 U3", hb3s).may_diverge())
+        .with(Series::new("time domain U1 (0.44 V_F)", td1))
+        .with(Series::new("time domain U3 (0.44 V_F)", td3))
+        .svg(),
     )?;
 
     // ---- Iterative ELT (Fig. 33–35).

@@ -12,7 +12,7 @@ use super::{
 };
 use crate::spec::{Analysis, BifurcationSpec, Nonlinearity, ParameterSpec, SweepDirection};
 use crate::validate::unit;
-use studies::plot::scatter_svg;
+use studies::plot::{Mark, Plot, Series};
 use studies::sweep::{independent_runs, sweep, sweep_both, Parameter, Point};
 
 /// Scenario unit → library unit of a swept value.
@@ -256,18 +256,44 @@ pub(super) fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<P
         .ok()
         .and_then(|v| v.as_str().map(String::from))
         .unwrap_or_default();
+    let bif_subtitle = {
+        let dir = match b.direction {
+            SweepDirection::Up => "increasing",
+            SweepDirection::Down => "decreasing",
+            SweepDirection::Both => "increasing and decreasing",
+        };
+        let at = match (b.parameter, b.speed_m_s) {
+            (ParameterSpec::Airspeed, _) | (_, None) => String::new(),
+            (_, Some(v)) => format!(" at V = {v} m/s"),
+        };
+        format!("{} · {dir} sweep{at}", ctx.case_label())
+    };
     svg_file(
         &format!("{}.bifurcation.svg", a.name),
-        scatter_svg(
-            &format!(
-                "{}: inversion points of {} vs {pname}",
-                ctx.title(a),
-                ctx.name(l0)
-            ),
-            &format!("{pname} [{param_unit}]"),
-            &format!("{} inversion points [{u0}]", ctx.name(l0)),
-            &scatter,
-        ),
+        scatter
+            .iter()
+            .fold(
+                Plot::new(
+                    format!(
+                        "{}: inversion points of {} vs {pname}",
+                        ctx.title(a),
+                        ctx.name(l0)
+                    ),
+                    format!("{pname} [{param_unit}]"),
+                    format!("{} inversion points [{u0}]", ctx.name(l0)),
+                )
+                .subtitle(bif_subtitle),
+                // Where the sweeps agree their points coincide: the decreasing sweep and the
+                // modal runs are hollow so that the increasing sweep shows through.
+                |p, (l, pts)| {
+                    p.with(
+                        Series::new(l.clone(), pts.clone())
+                            .mark(Mark::Markers)
+                            .hollow(!l.starts_with("up")),
+                    )
+                },
+            )
+            .svg(),
         &mut warnings,
         &mut files,
     );

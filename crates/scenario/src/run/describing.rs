@@ -12,7 +12,7 @@ use super::flutter::direction_name;
 use super::{c, err, j, svg_file, to_user, Ctx, Produced, Res};
 use crate::spec::{Analysis, EltSpec};
 use crate::validate::{elt_freeplay, unit};
-use studies::plot::scatter_svg;
+use studies::plot::{Plot, Series};
 
 /// The freeplay (DOF, symmetric δ in the library unit) an ELT acts on, the friction torque on
 /// its DOF, and warnings about the nonlinearities it does not model.
@@ -132,6 +132,7 @@ pub(super) struct Row {
 pub(super) fn lco_files(
     name: &str,
     title: &str,
+    case: &str,
     dof: usize,
     rows: &[Row],
     warnings: &mut Vec<String>,
@@ -157,33 +158,42 @@ pub(super) fn lco_files(
         );
     }
     let mut files = vec![(format!("{name}.branches.csv"), csv.into_bytes())];
-    let series: Vec<(String, Vec<(f64, f64)>)> = [
+    // Branches are continuous curves: one line per stability kind, following each branch in
+    // order (a kind change keeps the joining point, a new branch starts a new line); unstable
+    // LCOs dashed; every branch may run off to U₁ → ∞ as p → 1, so it is clipped there.
+    let mut plot = Plot::new(title, "V [m/s]", format!("LCO amplitude U1 [{u}]")).subtitle(case);
+    for k in [
         Kind::Observable,
         Kind::StableOtherUnstable,
         Kind::Stable,
         Kind::Unstable,
         Kind::Unknown,
-    ]
-    .into_iter()
-    .map(|k| {
-        (
-            k.label().to_string(),
-            rows.iter()
-                .filter(|r| r.kind == k)
-                .map(|r| (r.speed, r.amplitude))
-                .collect::<Vec<_>>(),
-        )
-    })
-    .filter(|(_, pts)| !pts.is_empty())
-    .collect();
+    ] {
+        let mut pts: Vec<(f64, f64)> = Vec::new();
+        let gap = (f64::NAN, f64::NAN);
+        for (i, r) in rows.iter().enumerate() {
+            let prev = i.checked_sub(1).map(|j| &rows[j]);
+            if prev.is_some_and(|q| q.branch != r.branch) {
+                pts.push(gap);
+            }
+            if r.kind == k {
+                pts.push((r.speed, r.amplitude));
+            } else if prev.is_some_and(|q| q.branch == r.branch && q.kind == k) {
+                pts.push((r.speed, r.amplitude));
+                pts.push(gap);
+            }
+        }
+        if pts.iter().any(|p| p.0.is_finite()) {
+            plot = plot.with(
+                Series::new(k.label(), pts)
+                    .unstable(k == Kind::Unstable)
+                    .may_diverge(),
+            );
+        }
+    }
     svg_file(
         &format!("{name}.branches.svg"),
-        scatter_svg(
-            title,
-            "V [m/s]",
-            &format!("LCO amplitude U1 [{u}]"),
-            &series,
-        ),
+        plot.svg(),
         warnings,
         &mut files,
     );
@@ -278,6 +288,7 @@ pub(super) fn elt(ctx: &Ctx, a: &Analysis, e: &EltSpec, with_hb3: bool) -> Res<P
     let files = lco_files(
         &a.name,
         &format!("{}: LCO branches, ELT with {method}", ctx.title(a)),
+        &ctx.case_label(),
         dof,
         &rows,
         &mut warnings,

@@ -96,7 +96,10 @@ pub(super) fn flutter(ctx: &Ctx, a: &Analysis, f: &FlutterSpec) -> Res<Produced>
     let title = format!("{}: V-g-f", ctx.title(a));
     svg_file(
         &format!("{}.vgf.svg", a.name),
-        vgf_svg(&VgfFigure::from_analysis(&title, &fa)),
+        vgf_svg(&VgfFigure {
+            subtitle: ctx.case_label(),
+            ..VgfFigure::from_analysis(&title, &fa)
+        }),
         &mut warnings,
         &mut files,
     );

@@ -129,6 +129,7 @@ pub(super) fn iterative(ctx: &Ctx, a: &Analysis, e: &IterativeSpec) -> Res<Produ
             "{}: LCO branches, iterative ELT (C = {torque} N m/m)",
             ctx.title(a)
         ),
+        &ctx.case_label(),
         dof,
         &rows,
         &mut warnings,

@@ -189,6 +189,54 @@ impl Ctx<'_> {
         }
     }
 
+    /// What case a figure shows, its second title line: the section and every nonlinearity
+    /// with its size (in the scenario's units), e.g. `A1 · beta freeplay ±0.5 deg`.
+    fn case_label(&self) -> String {
+        let mut parts = vec![match &self.scenario.airfoil {
+            crate::spec::Airfoil::Preset(p) => p.clone(),
+            crate::spec::Airfoil::Table1(_) => "custom section (table1)".into(),
+            crate::spec::Airfoil::Parts(_) => "custom section (parts)".into(),
+        }];
+        let num = |x: f64| studies::report::format_sig(x, 6);
+        for n in &self.scenario.nonlinearities {
+            parts.push(match n {
+                Nonlinearity::Freeplay(f) => {
+                    let (u, l, r) = if f.dof == 0 {
+                        (
+                            "m",
+                            f.delta_left_m.or(f.delta_m),
+                            f.delta_right_m.or(f.delta_m),
+                        )
+                    } else {
+                        (
+                            "deg",
+                            f.delta_left_deg.or(f.delta_deg),
+                            f.delta_right_deg.or(f.delta_deg),
+                        )
+                    };
+                    let (l, r) = (l.unwrap_or(0.0), r.unwrap_or(0.0));
+                    if l == r {
+                        format!("{} freeplay ±{} {u}", self.name(f.dof), num(l))
+                    } else {
+                        format!("{} freeplay -{}/+{} {u}", self.name(f.dof), num(l), num(r))
+                    }
+                }
+                Nonlinearity::Friction(f) => {
+                    let (v, u) = match (f.torque_nm_per_m, f.force_n_per_m) {
+                        (Some(t), _) => (t, "N m/m"),
+                        (None, Some(fo)) => (fo, "N/m"),
+                        _ => (0.0, ""),
+                    };
+                    format!("{} friction {} {u}", self.name(f.dof), num(v))
+                }
+            });
+        }
+        if self.scenario.nonlinearities.is_empty() {
+            parts.push("linear".into());
+        }
+        parts.join(" · ")
+    }
+
     fn model(&self) -> &AeroelasticModel {
         &self.built.model
     }

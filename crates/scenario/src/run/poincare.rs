@@ -8,7 +8,7 @@ use super::{
 };
 use crate::spec::{Analysis, CrossingSpec, PoincareSpec, SectionQuantity};
 use crate::validate::unit;
-use studies::plot::scatter_svg;
+use studies::plot::{Mark, Plot, Series};
 use studies::poincare::{distinct_points, run_section, Section, SectionEnd, SectionSettings};
 
 /// §5.3.1: the crossings of `u_l = c` or `u̇_l = c`, each the exact state on the surface.
@@ -60,12 +60,14 @@ pub(super) fn poincare(ctx: &Ctx, a: &Analysis, p: &PoincareSpec) -> Res<Produce
     let mut files = vec![(format!("{}.section.csv", a.name), csv.into_bytes())];
     svg_file(
         &format!("{}.section.svg", a.name),
-        scatter_svg(
-            &format!("{}: Poincaré section at {} m/s", ctx.title(a), p.speed_m_s),
-            &format!("{} [{}]", ctx.name(plot), unit(plot)),
-            &format!("d{}/dt [{}/s]", ctx.name(plot), unit(plot)),
-            &[(format!("{} points", run.points.len()), pts)],
-        ),
+        Plot::new(
+            format!("{}: Poincaré section at {} m/s", ctx.title(a), p.speed_m_s),
+            format!("{} [{}]", ctx.name(plot), unit(plot)),
+            format!("d{}/dt [{}/s]", ctx.name(plot), unit(plot)),
+        )
+        .subtitle(ctx.case_label())
+        .with(Series::new(format!("{} points", run.points.len()), pts).mark(Mark::Markers))
+        .svg(),
         &mut warnings,
         &mut files,
     );

@@ -9,7 +9,7 @@ use super::{
 };
 use crate::spec::{Analysis, SimulateSpec};
 use crate::validate::unit;
-use studies::plot::line_plot_svg;
+use studies::plot::{Mark, Plot, Series};
 use studies::sweep::run_point;
 
 pub(super) fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
@@ -89,10 +89,12 @@ pub(super) fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produce
             )
         })
         .collect();
-    svg_file(
-        &format!("{}.history.svg", a.name),
-        line_plot_svg(
-            &format!(
+    // The y label names the units actually drawn (degrees for rotations, metres for h).
+    let mut units: Vec<&str> = observe.iter().map(|&l| unit(l)).collect();
+    units.dedup();
+    let history = series.into_iter().fold(
+        Plot::new(
+            format!(
                 "{}: time history at {} m/s, t = {:.3}-{:.3} s",
                 ctx.title(a),
                 s.speed_m_s,
@@ -100,39 +102,44 @@ pub(super) fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produce
                 t_last
             ),
             "t [s]",
-            "displacement [deg, m]",
-            &series,
-            false,
-            false,
-        ),
+            format!("displacement [{}]", units.join(", ")),
+        )
+        .subtitle(ctx.case_label()),
+        |p, (l, pts)| p.with(Series::new(l, pts).mark(Mark::Line)),
+    );
+    svg_file(
+        &format!("{}.history.svg", a.name),
+        history.svg(),
         &mut warnings,
         &mut files,
     );
     let l0 = observe[0];
     let (k, v) = idx[l0];
-    let portrait = vec![(
-        ctx.name(l0),
-        shown
-            .iter()
-            .map(|s| (to_user(l0, s.x[k]), to_user(l0, s.x[v])))
-            .collect(),
-    )];
+    let portrait = Plot::new(
+        format!(
+            "{}: phase portrait of {}, t = {:.3}-{:.3} s",
+            ctx.title(a),
+            ctx.name(l0),
+            t_from,
+            t_last
+        ),
+        format!("{} [{}]", ctx.name(l0), unit(l0)),
+        format!("d{}/dt [{}/s]", ctx.name(l0), unit(l0)),
+    )
+    .subtitle(format!("{} · V = {} m/s", ctx.case_label(), s.speed_m_s))
+    .with(
+        Series::new(
+            ctx.name(l0),
+            shown
+                .iter()
+                .map(|s| (to_user(l0, s.x[k]), to_user(l0, s.x[v])))
+                .collect(),
+        )
+        .mark(Mark::Line),
+    );
     svg_file(
         &format!("{}.phase.svg", a.name),
-        line_plot_svg(
-            &format!(
-                "{}: phase portrait of {}, t = {:.3}-{:.3} s",
-                ctx.title(a),
-                ctx.name(l0),
-                t_from,
-                t_last
-            ),
-            &format!("{} [{}]", ctx.name(l0), unit(l0)),
-            &format!("d{}/dt [{}/s]", ctx.name(l0), unit(l0)),
-            &portrait,
-            false,
-            false,
-        ),
+        portrait.svg(),
         &mut warnings,
         &mut files,
     );

@@ -6,8 +6,9 @@ use freqdomain::IterativeElt;
 
 use super::elt::SAME_MODE_REL_F;
 use super::td::oscillates;
+use super::DELTA_DEG;
 use crate::{push_figure as svg, record as rec, Output, ReproError};
-use studies::plot::scatter_svg;
+use studies::plot::{scatter_svg, Mark, Plot, Series};
 use studies::sweep::Point;
 
 /// `(U₁, f)` of the iterative ELT at speed `v` on the mode of frequency `f_ref` (within
@@ -136,12 +137,28 @@ pub(super) fn fig35(
     svg(
         out,
         "fig35_A1_iterative_vs_td_amplitude.svg",
-        scatter_svg(
-            "Fig. 35: A1 LCO amplitude, iterative ELT and time domain (stick friction)",
-            "V [m/s]",
-            "U1 [deg]",
-            &amp,
-        ),
+        // The iterative-ELT points run to U₁ → ∞ near V_F like every DF branch: clipped to
+        // the range of the time-domain LCOs.
+        amp.iter()
+            .fold(
+                Plot::new(
+                    "Fig. 35: A1 LCO amplitude, iterative ELT and time domain (stick friction)",
+                    "V [m/s]",
+                    "U1 [deg]",
+                )
+                .subtitle(format!(
+                    "A1 · control-surface freeplay ±{DELTA_DEG} deg + friction C [N m/m]"
+                )),
+                |p, (l, pts)| {
+                    let s = Series::new(l.clone(), pts.clone()).mark(Mark::Markers);
+                    p.with(if l.starts_with("iterative") {
+                        s.may_diverge().hollow(true)
+                    } else {
+                        s
+                    })
+                },
+            )
+            .svg(),
     )?;
     svg(
         out,

@@ -177,7 +177,7 @@ fn lco() -> Value {
             "tolerance_deg": pos("epsilon_LCO of Eq. 15 [deg] (first observed DOF a rotation)"),
             "tolerance_m": pos("epsilon_LCO of Eq. 15 [m] (first observed DOF the plunge)"),
             "tolerance": pos("epsilon_LCO of Eq. 15 in rad (m on the plunge); older form of tolerance_deg/tolerance_m (default 1e-10)"),
-            "identical_packages": int_d("identical consecutive packages", 1, 4),
+            "identical_packages": int_d("identical consecutive packages (n - 1 comparisons of Eq. 15)", 2, 4),
             "n_harmonics": int_d("harmonics U1..Un reported", 1, 6),
             "sample_dt_s": pos("spectrum sampling interval [s] (default: integration.dt_s)"),
         }),

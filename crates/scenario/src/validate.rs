@@ -516,7 +516,7 @@ fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64, first: 
     c.count(
         &format!("{prefix}.lco.identical_packages"),
         l.identical_packages,
-        1,
+        2,
         1000,
     );
     c.count(&format!("{prefix}.lco.n_harmonics"), l.n_harmonics, 1, 50);
@@ -528,6 +528,7 @@ fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64, first: 
     let sample = l.sample_dt(dt);
     if ok && dt.is_finite() && sample < dt {
         c.fail(
+    // Eq. (15) compares n − 1 consecutive packages: henon's LcoSettings needs n >= 2.
             format!("{prefix}.lco.sample_dt_s"),
             format!("value {sample} is out of range: allowed >= integration.dt_s = {dt}"),
         );

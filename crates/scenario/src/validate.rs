@@ -22,6 +22,21 @@ pub const MAX_STEPS: f64 = 1e8;
 /// Largest number of speeds of a V-g-f grid, values of a sweep, or `p` values.
 pub const MAX_GRID: usize = 100_000;
 
+/// Number of speeds of the uniform grid `v_min, v_min + step, …, v_max` as the run builds it
+/// (flutter and describing-function/hb3): `round((v_max − v_min)/step) + 1`, at least 2.
+/// Computed in `f64` so that a huge count does not overflow before it is refused.
+pub fn speed_grid_count(v_min: f64, v_max: f64, step: f64) -> f64 {
+    (((v_max - v_min) / step).round() + 1.0).max(2.0)
+}
+
+/// Number of lattice speeds the iterative ELT scans (freqdomain::iterative's chunks): the
+/// whole steps `ΔV` below `v_max` plus `v_min`, and `v_max` itself when the last step is short.
+pub fn lattice_count(v_min: f64, v_max: f64, step: f64) -> f64 {
+    let whole = ((v_max - v_min) / step * (1.0 + 1e-12)).floor();
+    let short = v_min + whole * step < v_max * (1.0 - 1e-12);
+    whole + 1.0 + if short { 1.0 } else { 0.0 }
+}
+
 /// Collects problems.
 #[derive(Debug, Default)]
 pub(crate) struct Checker {
@@ -648,12 +663,12 @@ fn flutter(c: &mut Checker, pre: &str, f: &FlutterSpec, n: usize) {
             ) && a
                 && b
             {
-                let np = (f.v_max_m_s - f.v_min_m_s) / f.speed_step_m_s;
+                let np = speed_grid_count(f.v_min_m_s, f.v_max_m_s, f.speed_step_m_s);
                 if np > MAX_GRID as f64 {
                     c.fail(
                         format!("{pre}.speed_step_m_s"),
                         format!(
-                            "value {} gives {np:.0} speeds: allowed at most {MAX_GRID}",
+                            "value {} gives {np:.0} speeds: allowed at most {MAX_GRID} speeds (a larger step or a shorter speed range)",
                             f.speed_step_m_s
                         ),
                     );
@@ -994,10 +1009,15 @@ fn elt_common(
     }
     let s = c.num(&p("speed_step_m_s"), step, positive, "step > 0 m/s");
     if a && b && s && vmax > vmin {
-        if (vmax - vmin) / step > MAX_GRID as f64 {
+        let np = if iterative {
+            lattice_count(vmin, vmax, step)
+        } else {
+            speed_grid_count(vmin, vmax, step)
+        };
+        if np > MAX_GRID as f64 {
             c.fail(
                 p("speed_step_m_s"),
-                format!("value {step} gives too many speeds: allowed at most {MAX_GRID}"),
+                format!("value {step} gives {np:.0} speeds: allowed at most {MAX_GRID} speeds (a larger step or a shorter speed range)"),
             );
         }
         if iterative && step >= vmax - vmin {

@@ -54,3 +54,43 @@ fn identical_packages_1_is_refused_with_the_range_2_to_1000() {
     ));
     assert_eq!(r["analyses"][0]["status"], "ok", "{r}");
 }
+
+/// F9: the run builds `round((v_max − v_min)/step) + 1` speeds; 0–1000 m/s at 0.01 m/s is
+/// 100001 of them, one more than the documented 100000, and check used to accept it.
+#[test]
+fn speed_count_limit_counts_the_grid_as_the_run_builds_it() {
+    let df = |step: f64, v_max: f64| {
+        json!({"kind": "describing-function", "v_min_m_s": 0, "v_max_m_s": v_max,
+            "speed_step_m_s": step, "p_count": 1})
+    };
+    let fl = |step: f64, v_max: f64| json!({"kind": "flutter", "v_min_m_s": 0, "v_max_m_s": v_max, "speed_step_m_s": step});
+    let it = |step: f64, v_max: f64| {
+        json!({"kind": "iterative-elt", "v_min_m_s": 0, "v_max_m_s": v_max,
+            "speed_step_m_s": step, "p_count": 1})
+    };
+    for (what, a) in [
+        ("df", df(0.01, 1000.0)),
+        ("flutter", fl(0.01, 1000.0)),
+        ("iterative", it(0.01, 1000.0)),
+    ] {
+        let p = problems(&a1_freeplay(a));
+        assert_eq!(p.len(), 1, "{what}: {p:?}");
+        assert_eq!(p[0].path, "analyses[0].speed_step_m_s", "{what}: {p:?}");
+        assert!(
+            p[0].message.contains("100001 speeds") && p[0].message.contains("at most 100000"),
+            "{what}: {p:?}"
+        );
+    }
+    // 0–999.99 m/s at 0.01 m/s: exactly 100000 speeds, allowed.
+    for a in [df(0.01, 999.99), fl(0.01, 999.99), it(0.01, 999.99)] {
+        let p = problems(&a1_freeplay(a.clone()));
+        assert!(p.is_empty(), "{a}: {p:?}");
+    }
+    // The iterative lattice adds v_max after a short last step: 0–999.995 at 0.01 is
+    // 100000 whole-step speeds plus 999.995 itself.
+    let p = problems(&a1_freeplay(it(0.01, 999.995)));
+    assert!(
+        p.iter().any(|p| p.message.contains("100001 speeds")),
+        "{p:?}"
+    );
+}

@@ -68,8 +68,8 @@ pub(super) fn elt_target(
 }
 
 pub(crate) fn elt_sweep(v_min: f64, v_max: f64, step: f64) -> SweepSettings {
-    let n = ((v_max - v_min) / step).round() as usize + 1;
-    SweepSettings::new(v_min, v_max, n.max(2))
+    let n = crate::validate::speed_grid_count(v_min, v_max, step) as usize;
+    SweepSettings::new(v_min, v_max, n)
 }
 
 /// A branch point as JSON, with the amplitude in the DOF's unit.

@@ -13,9 +13,9 @@ use studies::plot::{vgf_svg, VgfFigure};
 /// The V-g-f grid: `round((v_max − v_min)/step) + 1` speeds, the reproduction's rule
 /// (reproduce::linear), so a preset scenario takes the same code path as Table 5.
 pub fn flutter_sweep(f: &FlutterSpec) -> SweepSettings {
-    let n = f
-        .n_points
-        .unwrap_or_else(|| ((f.v_max_m_s - f.v_min_m_s) / f.speed_step_m_s).round() as usize + 1);
+    let n = f.n_points.unwrap_or_else(|| {
+        crate::validate::speed_grid_count(f.v_min_m_s, f.v_max_m_s, f.speed_step_m_s) as usize
+    });
     SweepSettings::new(f.v_min_m_s, f.v_max_m_s, n.max(2))
 }
 

@@ -94,3 +94,141 @@ fn speed_count_limit_counts_the_grid_as_the_run_builds_it() {
         "{p:?}"
     );
 }
+
+fn findings(name: &str) -> Value {
+    let t = std::fs::read_to_string(format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR")))
+        .unwrap();
+    serde_json::from_str(&t).unwrap()
+}
+
+fn flutter_of(r: &Value) -> (&Value, String) {
+    let a = &r["analyses"][0];
+    assert_eq!(a["status"], "ok", "{a}");
+    (&a["result"], a["warnings"].to_string())
+}
+
+/// F7: A1 fitted only up to k_max = 0.5 has a destabilising crossing near 8 m/s at k ≈ 1.9,
+/// far outside the fit; the warning names its speed, k and the fitted range. k is computed
+/// here from the crossing's own speed and frequency and A1's semi-chord b = 0.15 m (Table 1).
+#[test]
+fn a_crossing_beyond_the_fitted_k_range_is_flagged_as_extrapolated() {
+    let r = run(findings("F7_kmax_extrapolation_spurious_flutter.json"));
+    let (res, w) = flutter_of(&r);
+    let low = res["crossings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["speed_m_s"].as_f64().unwrap() < 20.0)
+        .unwrap_or_else(|| panic!("{res}"));
+    let (v, f) = (
+        low["speed_m_s"].as_f64().unwrap(),
+        low["frequency_hz"].as_f64().unwrap(),
+    );
+    let k = 2.0 * std::f64::consts::PI * f * 0.15 / v;
+    assert!(k > 0.5, "k = {k}");
+    assert!(
+        (low["reduced_frequency"].as_f64().unwrap() - k).abs() <= 1e-9 * k,
+        "{low}"
+    );
+    assert_eq!(low["extrapolated"], true, "{low}");
+    assert_eq!(res["k_fit_max"], 0.5, "{res}");
+    assert!(
+        w.contains("extrapolated")
+            && w.contains(&format!("{v:.4} m/s"))
+            && w.contains(&format!("{k:.3}"))
+            && w.contains("0 to 0.5"),
+        "{w}"
+    );
+    // The default fit (k_max 2) covers A1's flutter crossing near 47 m/s: no such warning.
+    let r = run(json!({"version": 1, "airfoil": {"preset": "A1"},
+        "analyses": [{"kind": "flutter", "v_max_m_s": 60}]}));
+    let (res, w) = flutter_of(&r);
+    assert!(!w.contains("extrapolated"), "{w}");
+    assert!(
+        res["crossings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c["extrapolated"] == false),
+        "{res}"
+    );
+}
+
+/// F7b: at ρ = 1e-4 kg/m³ a mode of A1 is undamped already at v_min = 0.5 m/s (its g in the
+/// V-g-f table is positive there): the system is unstable from the start of the range.
+#[test]
+fn a_mode_undamped_at_v_min_is_reported() {
+    let r = run(findings("F7b_unstable_at_vmin_no_warning.json"));
+    let (res, w) = flutter_of(&r);
+    let modes = res["unstable_at_v_min_modes"].as_array().unwrap();
+    assert!(!modes.is_empty(), "{res}");
+    let v_min = res["v_min_m_s"].as_f64().unwrap();
+    assert!(
+        w.contains(&format!("already undamped at v_min = {v_min} m/s"))
+            && w.contains("unstable from the start"),
+        "{w}"
+    );
+    // A1 at sea level is damped at 0.5 m/s.
+    let r = run(json!({"version": 1, "airfoil": {"preset": "A1"},
+        "analyses": [{"kind": "flutter", "v_max_m_s": 60}]}));
+    let (res, w) = flutter_of(&r);
+    assert_eq!(res["unstable_at_v_min_modes"], json!([]), "{res}");
+    assert!(!w.contains("already undamped"), "{w}");
+}
+
+/// The static divergence speed from the statics alone: the lag states vanish at rest, so the
+/// equilibrium stiffness is `K_a(V) = K − (ρV²/2) Q₀` (Eq. 24) and divergence is where
+/// `det K_a(V)` changes sign; bisection to 1e-9 m/s on `[lo, hi]`.
+fn divergence_from_statics(model: &dynsys::AeroelasticModel, lo: f64, hi: f64) -> f64 {
+    let det = |v: f64| {
+        let (_, _, k) = model.aeroelastic_matrices(v).unwrap();
+        k.determinant()
+    };
+    let (mut lo, mut hi) = (lo, hi);
+    let s_lo = det(lo).signum();
+    assert_ne!(
+        s_lo,
+        det(hi).signum(),
+        "no sign change of det K_a on [{lo}, {hi}]"
+    );
+    while hi - lo > 1e-9 {
+        let m = 0.5 * (lo + hi);
+        if det(m).signum() == s_lo {
+            lo = m;
+        } else {
+            hi = m;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// F3: Table 1 with k_alpha = 5 N m/rad/m diverges statically (a simulate at 30 m/s diverges)
+/// with no g = 0 crossing to show it. The reported speed agrees with det K_a(V) = 0 to the
+/// refinement tolerance speed_tol_m_s (default 1e-6 m/s) plus the bisection's 1e-9.
+#[test]
+fn static_divergence_is_reported_with_its_speed() {
+    let s = findings("F3_static_divergence_not_reported.json");
+    let (_, built) = scenario::check(&s.to_string()).unwrap();
+    let r = run(s);
+    let (res, w) = flutter_of(&r);
+    let v = res["divergence_speed_m_s"]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{res}"));
+    let golden = divergence_from_statics(&built.model, 0.5, 40.0);
+    eprintln!("divergence: reported {v} m/s, det K_a = 0 at {golden} m/s");
+    assert!(
+        (v - golden).abs() <= 1e-6 + 1e-9,
+        "reported {v}, det K_a = 0 at {golden}"
+    );
+    assert!(
+        w.contains("static divergence (a real root with Re λ > 0) from about V ="),
+        "{w}"
+    );
+    assert_eq!(r["analyses"][1]["result"]["classification"], "divergent");
+    // A1 has no divergence below 60 m/s: det K_a keeps its sign there.
+    let r = run(json!({"version": 1, "airfoil": {"preset": "A1"},
+        "analyses": [{"kind": "flutter", "v_max_m_s": 60}]}));
+    let (res, w) = flutter_of(&r);
+    assert!(res["divergence_speed_m_s"].is_null(), "{res}");
+    assert!(!w.contains("static divergence"), "{w}");
+}

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use dynsys::{Direction, SweepSettings};
+use dynsys::{eigenpairs, AeroelasticModel, Direction, FlutterAnalysis, SweepSettings};
 use serde_json::{json, Value};
 
 use super::{c, err, j, svg_file, Ctx, Produced, Res};
@@ -17,6 +17,96 @@ pub fn flutter_sweep(f: &FlutterSpec) -> SweepSettings {
         crate::validate::speed_grid_count(f.v_min_m_s, f.v_max_m_s, f.speed_step_m_s) as usize
     });
     SweepSettings::new(f.v_min_m_s, f.v_max_m_s, n.max(2))
+}
+
+/// A real eigenvalue of `A(V)` counts as positive (a static divergence root) above this
+/// fraction of the spectral radius: far above the eigen-solver's round-off (`~ε‖A‖`), far
+/// below any root that grows with the speed past divergence.
+const DIVERGENCE_REL_TOL: f64 = 1e-9;
+
+/// Whether `A(V)` has a real eigenvalue with `Re λ > 0` (a root is real when
+/// `|Im λ| ≤ real_tol·max(|λ|, 1)`, the tracking's rule; Eq. 22's state matrix).
+fn has_divergence_root(model: &AeroelasticModel, v: f64, real_tol: f64) -> Result<bool, String> {
+    let a = model.dynamic_matrix(v).map_err(|e| e.to_string())?;
+    let modes = eigenpairs(&a, v).map_err(|e| e.to_string())?;
+    let radius = modes.iter().map(|m| m.lambda.norm()).fold(0.0, f64::max);
+    Ok(modes.iter().any(|m| {
+        m.lambda.im.abs() <= real_tol * m.lambda.norm().max(1.0)
+            && m.lambda.re > DIVERGENCE_REL_TOL * radius
+    }))
+}
+
+/// Static divergence: the lowest grid speed where `A(V)` has a real root with `Re λ > 0`,
+/// refined by bisection against the grid speed below to `tol` m/s; `None` if no grid speed
+/// has one. `Some(v_min)` when the root is there from the start of the range.
+pub(crate) fn divergence_speed(
+    model: &AeroelasticModel,
+    settings: &SweepSettings,
+    tol: f64,
+) -> Result<Option<f64>, String> {
+    let speeds = settings.speeds();
+    let Some(i) = (0..speeds.len()).try_fold(None, |found, i| match found {
+        Some(_) => Ok(found),
+        None => has_divergence_root(model, speeds[i], settings.real_tol).map(|d| {
+            if d {
+                Some(i)
+            } else {
+                None
+            }
+        }),
+    })?
+    else {
+        return Ok(None);
+    };
+    if i == 0 {
+        return Ok(Some(speeds[0]));
+    }
+    let (mut lo, mut hi) = (speeds[i - 1], speeds[i]);
+    while hi - lo > tol {
+        let mid = 0.5 * (lo + hi);
+        if has_divergence_root(model, mid, settings.real_tol)? {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(Some(hi))
+}
+
+/// The largest reduced frequency the Roger fit was made on (`k_max`, or the largest
+/// `k_values`).
+fn fitted_k_max(ctx: &Ctx) -> f64 {
+    crate::build::aero_config(ctx.scenario)
+        .rfa
+        .grid()
+        .into_iter()
+        .fold(0.0, f64::max)
+}
+
+/// Reduced frequency `k = ω b / V = 2π f b / V` of a crossing (`∞` at rest).
+fn reduced_frequency(freq_hz: f64, b: f64, v: f64) -> f64 {
+    if v > 0.0 {
+        2.0 * std::f64::consts::PI * freq_hz * b / v
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Modes (counted from 1) already undamped (`Re λ > 0`, `g > 0`) at the first grid speed,
+/// with their `g` and frequency there.
+fn unstable_at_start(fa: &FlutterAnalysis) -> Vec<(usize, f64, f64)> {
+    fa.sweep
+        .branches
+        .iter()
+        .filter_map(|b| {
+            let p = b.points.first()?;
+            (p.speed <= fa.sweep.settings.v_min && p.lambda.re > 0.0 && p.g > 0.0).then_some((
+                b.id + 1,
+                p.g,
+                p.freq_hz,
+            ))
+        })
+        .collect()
 }
 
 pub(super) fn direction_name(d: Direction) -> &'static str {
@@ -41,18 +131,25 @@ pub(super) fn flutter(ctx: &Ctx, a: &Analysis, f: &FlutterSpec) -> Res<Produced>
         .flutter_analysis(&settings, f.speed_tol_m_s)
         .map_err(err)?;
     let onset = fa.flutter();
+    let k_fit = fitted_k_max(ctx);
+    let b = model.b();
     let crossings: Vec<Value> = fa
         .crossings
         .iter()
         .map(|c| {
+            let k = reduced_frequency(c.freq_hz, b, c.speed);
             json!({
                 "speed_m_s": j(c.speed),
                 "frequency_hz": j(c.freq_hz),
                 "direction": direction_name(c.direction),
                 "mode": c.branch + 1,
+                "reduced_frequency": j(k),
+                "extrapolated": k > k_fit,
             })
         })
         .collect();
+    let divergence = divergence_speed(&model, &settings, f.speed_tol_m_s)?;
+    let unstable = unstable_at_start(&fa);
     let mut csv = String::from("mode,speed_m_s,g,frequency_hz,re_lambda,im_lambda\n");
     for b in &fa.sweep.branches {
         for p in &b.points {
@@ -83,10 +180,39 @@ pub(super) fn flutter(ctx: &Ctx, a: &Analysis, f: &FlutterSpec) -> Res<Produced>
     if !ctx.scenario.nonlinearities.is_empty() && f.zero_stiffness_dofs.is_empty() {
         warnings.push("the flutter analysis is linear: it uses the nominal stiffnesses (outside every freeplay) and ignores friction".into());
     }
-    if onset.is_none() {
+    if onset.is_none() && unstable.is_empty() {
         warnings.push(format!(
             "no destabilising crossing in {}–{} m/s",
             f.v_min_m_s, f.v_max_m_s
+        ));
+    }
+    for x in &fa.crossings {
+        let k = reduced_frequency(x.freq_hz, b, x.speed);
+        if k > k_fit {
+            warnings.push(format!(
+                "the {} crossing of mode {} at {:.4} m/s has reduced frequency k = 2 pi f b / V = {:.3}, beyond the Roger fit's range k = 0 to {k_fit} (aerodynamics.k_max or the largest aerodynamics.k_values): the aerodynamics are extrapolated there and the crossing may be spurious (a larger k_max covers it)",
+                direction_name(x.direction),
+                x.branch + 1,
+                x.speed,
+                k
+            ));
+        }
+    }
+    for &(m, g, f_hz) in &unstable {
+        let k = reduced_frequency(f_hz, b, settings.v_min);
+        let fit = if k > k_fit {
+            format!(" (its reduced frequency there, k = {k:.3}, is beyond the fitted range k = 0 to {k_fit}: the aerodynamics are extrapolated)")
+        } else {
+            String::new()
+        };
+        warnings.push(format!(
+            "mode {m} is already undamped at v_min = {} m/s (g = {g:.3e} > 0){fit}: the system is unstable from the start of the range, so its flutter onset lies at or below v_min (a lower v_min_m_s finds it)",
+            settings.v_min
+        ));
+    }
+    if let Some(v) = divergence {
+        warnings.push(format!(
+            "static divergence (a real root with Re λ > 0) from about V = {v:.4} m/s: A(V) has a real eigenvalue with positive real part there; a non-oscillatory instability the g = 0 crossings do not show"
         ));
     }
     let mut files = vec![
@@ -105,6 +231,9 @@ pub(super) fn flutter(ctx: &Ctx, a: &Analysis, f: &FlutterSpec) -> Res<Produced>
             "flutter_speed_m_s": onset.map(|c| j(c.speed)),
             "flutter_frequency_hz": onset.map(|c| j(c.freq_hz)),
             "crossings": crossings,
+            "k_fit_max": j(k_fit),
+            "unstable_at_v_min_modes": unstable.iter().map(|&(m, ..)| m).collect::<Vec<_>>(),
+            "divergence_speed_m_s": divergence.map(j),
             "n_modes": fa.sweep.branches.len(),
             "v_min_m_s": settings.v_min,
             "v_max_m_s": settings.v_max,

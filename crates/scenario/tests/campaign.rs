@@ -232,3 +232,24 @@ fn static_divergence_is_reported_with_its_speed() {
     assert!(res["divergence_speed_m_s"].is_null(), "{res}");
     assert!(!w.contains("static divergence"), "{w}");
 }
+
+/// F4: linear A1 at 46.9 m/s, just below flutter (V_F ≈ 47.2 m/s): every eigenvalue is damped
+/// and the peaks fall from 1° to about 0.005° over 20 s. That is a decay still going on at the
+/// end of the run, not a quasi-periodic motion.
+#[test]
+fn a_slow_linear_decay_is_decay_still_decaying() {
+    let r = run(findings("F4_linear_decay_called_quasiperiodic.json"));
+    let a = &r["analyses"][0];
+    assert_eq!(a["result"]["classification"], "decay", "{a}");
+    assert!(
+        a["warnings"]
+            .to_string()
+            .contains("still decaying at the end of the run"),
+        "{a}"
+    );
+    // A genuine freeplay LCO at 30 m/s stays an LCO.
+    let r = run(a1_freeplay(
+        json!({"kind": "simulate", "speed_m_s": 30, "t_end_s": 20}),
+    ));
+    assert_eq!(r["analyses"][0]["result"]["classification"], "lco", "{r}");
+}

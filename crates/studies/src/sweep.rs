@@ -183,6 +183,27 @@ pub fn growing(w: &[f64]) -> bool {
     amp.windows(2).all(|p| p[1] > p[0]) && amp[7] >= GROWTH_RATIO * amp[4]
 }
 
+/// Whether the envelope of `w` (the first observed DOF over the last [`GROWTH_SPAN`] of a run)
+/// falls like a damped motion, the mirror of [`growing`]: split into eight segments, the half
+/// peak-to-peak of every segment is below the one before, and the last four (the steady
+/// window) fall by [`GROWTH_RATIO`] or more. A beat rises again within such a span; an LCO
+/// converging from above falls by far less over its last 30 % (and its system has an unstable
+/// region, which [`run_point`] also requires to be absent); linear A1 just below V_F
+/// (46.9 m/s) falls by about 1.3 per segment.
+pub fn decaying(w: &[f64]) -> bool {
+    if w.len() < 16 {
+        return false;
+    }
+    let q = w.len() / 8;
+    let amp: Vec<f64> = (0..8)
+        .map(|i| {
+            let (lo, hi) = min_max(&w[i * q..(i + 1) * q]);
+            0.5 * (hi - lo)
+        })
+        .collect();
+    amp.windows(2).all(|p| p[1] < p[0]) && GROWTH_RATIO * amp[7] <= amp[4]
+}
+
 /// Samples per period of the highest reported harmonic below which a spectrum is resampled:
 /// `U_n` at `n·f₁` needs `f_s > 2 n f₁` (Nyquist); 2.5 keeps it at 80 % of the Nyquist
 /// frequency, where the Hann-windowed DTFT still separates it from its alias.
@@ -380,6 +401,10 @@ pub struct Point {
     pub spectrum_dt: f64,
     /// The run stopped because it chattered (too many events; [`CHATTER_STEPS`]).
     pub chattered: bool,
+    /// A [`Classification::Decay`] whose envelope is still falling at the end of the run
+    /// ([`decaying`]), not yet below the decay tolerance: its extremes and harmonics are those
+    /// of the last window, not steady.
+    pub still_decaying: bool,
     /// Final state (the next point's initial condition).
     #[serde(skip)]
     pub x_end: Vec<f64>,
@@ -599,6 +624,8 @@ pub fn run_point(
     // The sampling interval of the spectrum window (the user's, unless it cannot resolve the
     // harmonics: then the window is integrated again, sampled finely).
     let mut spectrum_dt = s.sample_dt;
+    // A decay still visible at the end of the run ([`decaying`]), not one below `decay_tol`.
+    let mut still_decaying = false;
     let (class, extremes, window, t_stop, x_end) = match &out.stop {
         StopReason::Lco(r) => {
             // A clean steady window: continue for whole periods from the detected state,
@@ -659,6 +686,13 @@ pub fn run_point(
                 && has_unstable_region(&sys)?
             {
                 Classification::Growing
+            } else if decaying(&sampled(&out.samples, out.t * (1.0 - GROWTH_SPAN)))
+                && !has_unstable_region(&sys)?
+            {
+                // Every region damped and the envelope still falling: a decay slower than the
+                // run, not a bounded steady motion.
+                still_decaying = true;
+                Classification::Decay
             } else {
                 Classification::QuasiPeriodicOrChaotic
             };
@@ -668,22 +702,24 @@ pub fn run_point(
             let span = out.t - t_from;
             let n_max = ex.first().map_or(0, Vec::len) / 2;
             let f_est = if span > 0.0 { n_max as f64 / span } else { 0.0 };
-            let w = match (class, resolving_dt(s.sample_dt, f_est, s.n_harmonics)) {
-                (Classification::QuasiPeriodicOrChaotic | Classification::Growing, Some(need)) => {
-                    match out.samples.iter().find(|q| q.t >= t_from) {
-                        Some(first) => {
-                            let dt_c = s.dt.min(need);
-                            let again = Settings::new(dt_c, out.t - first.t)
-                                .map_err(integ_err)?
-                                .with_sampling(1)
-                                .with_event_recording(false);
-                            let re = propagate(&sys, s.method, &first.x, &again, &[])?;
-                            spectrum_dt = dt_c;
-                            re.samples.iter().map(|q| q.x[idx[0].0]).collect()
-                        }
-                        None => w,
+            let spectral = matches!(
+                class,
+                Classification::QuasiPeriodicOrChaotic | Classification::Growing
+            ) || still_decaying;
+            let w = match (spectral, resolving_dt(s.sample_dt, f_est, s.n_harmonics)) {
+                (true, Some(need)) => match out.samples.iter().find(|q| q.t >= t_from) {
+                    Some(first) => {
+                        let dt_c = s.dt.min(need);
+                        let again = Settings::new(dt_c, out.t - first.t)
+                            .map_err(integ_err)?
+                            .with_sampling(1)
+                            .with_event_recording(false);
+                        let re = propagate(&sys, s.method, &first.x, &again, &[])?;
+                        spectrum_dt = dt_c;
+                        re.samples.iter().map(|q| q.x[idx[0].0]).collect()
                     }
-                }
+                    None => w,
+                },
                 _ => w,
             };
             (class, ex, w, out.t, out.x.clone())
@@ -695,7 +731,7 @@ pub fn run_point(
     ) || window.len() < MIN_WINDOW_SAMPLES
     {
         (0.0, vec![0.0; s.n_harmonics], 0.0)
-    } else if class == Classification::Decay {
+    } else if class == Classification::Decay && !still_decaying {
         (
             0.0,
             vec![0.0; s.n_harmonics],
@@ -714,6 +750,7 @@ pub fn run_point(
         value,
         spectrum_dt,
         chattered: matches!(out.stop, StopReason::TooManyEvents { .. }),
+        still_decaying,
         periodicity,
         class,
         extremes,

@@ -337,6 +337,7 @@ mod tests {
             periodicity: None,
             spectrum_dt: 1e-3,
             chattered: false,
+            still_decaying: false,
             x_end: vec![],
         }
     }

@@ -405,6 +405,13 @@ fn point_notes(p: &Point, sample_dt: f64) -> Vec<String> {
              (an instability slower than the run): its extremes and harmonics are not steady"
                 .into(),
         ),
+        Classification::Decay if p.still_decaying => v.push(
+            "the motion is still decaying at the end of the run (every region of the system is \
+             damped and the envelope falls through the last 60 % of the run without reaching \
+             the decay tolerance): its extremes and harmonics are not steady; a longer t_end_s \
+             lets it decay"
+                .into(),
+        ),
         Classification::Drift => v.push(
             "the motion drifts (its mean moves more than it oscillates): no f1 or harmonics".into(),
         ),

@@ -253,3 +253,77 @@ fn a_slow_linear_decay_is_decay_still_decaying() {
     ));
     assert_eq!(r["analyses"][0]["result"]["classification"], "lco", "{r}");
 }
+
+fn sim_result(r: &Value) -> &Value {
+    let a = &r["analyses"][0];
+    assert_eq!(a["status"], "ok", "{a}");
+    &a["result"]
+}
+
+fn fp_sim(fp: Value, ic_deg: f64) -> Value {
+    json!({"version": 1, "airfoil": {"preset": "A1"},
+        "nonlinearities": [fp],
+        "analyses": [{"kind": "simulate", "speed_m_s": 30, "t_end_s": 20,
+            "initial_conditions": [{"dof": 2, "displacement_deg": ic_deg}]}]})
+}
+
+/// F12: a symmetric freeplay LCO (x(t + T/2) = −x(t)) has zero mean; over the whole periods
+/// of its steady window the computed mean is zero to the trapezoidal rule's error on a motion
+/// whose third derivative jumps at the four gap-edge crossings of a period: about
+/// `Δt⁴ ω_β² |β̇| / T` ≈ (1e-3 s)⁴ · 7.7e3 1/s² · 3 rad/s / 0.066 s ≈ 3.5e-7 rad per edge
+/// before cancellation, i.e. below 1e-6 of the ~1.9° (0.034 rad) amplitude at Δt = 1 ms,
+/// whichever window (start) the run has (was 0.00314°, 1.6e-3 of it). Mirror-symmetric gaps
+/// with mirrored starts give exactly mirrored motions: opposite means to rounding.
+#[test]
+fn lco_mean_is_over_whole_periods() {
+    for ic in [1.0, -0.7, 2.0] {
+        let r = run(fp_sim(
+            json!({"kind": "freeplay", "dof": 2, "delta_deg": 0.5}),
+            ic,
+        ));
+        let res = sim_result(&r);
+        assert_eq!(res["classification"], "lco", "{res}");
+        let amp = 0.5 * res["dofs"][0]["peak_to_peak_deg"].as_f64().unwrap();
+        let mean = res["mean_deg"].as_f64().unwrap();
+        assert!(
+            mean.abs() < 1e-6 * amp,
+            "start {ic}: mean {mean} deg, amplitude {amp} deg"
+        );
+    }
+    let asym = |l: f64, r: f64, ic: f64| {
+        let r = run(fp_sim(
+            json!({"kind": "freeplay", "dof": 2, "delta_left_deg": l, "delta_right_deg": r}),
+            ic,
+        ));
+        let res = sim_result(&r).clone();
+        assert_eq!(res["classification"], "lco", "{res}");
+        (
+            res["mean_deg"].as_f64().unwrap(),
+            0.5 * res["dofs"][0]["peak_to_peak_deg"].as_f64().unwrap(),
+        )
+    };
+    let ((a, amp), (b, _)) = (asym(0.25, 0.75, 1.0), asym(0.75, 0.25, -1.0));
+    assert!(a.abs() > 1e-3, "{a}");
+    assert!((a + b).abs() <= 1e-9 * a.abs(), "{a} vs {b}");
+    // The same start (not mirrored): the windows differ, each mean is within the bound above.
+    let (c, _) = asym(0.75, 0.25, 1.0);
+    assert!((a + c).abs() <= 2e-6 * amp, "{a} vs {c} (amplitude {amp})");
+}
+
+/// F6: a plunge freeplay of ±1 mm at 30 m/s lets the section slide to the edge of its gap and
+/// stay there: a drift at about −1 mm, whose mean is that level, not 0.
+#[test]
+fn a_drift_reports_its_level_as_mean() {
+    let r = run(findings("F6_drift_mean_zero.json"));
+    let p = &r["analyses"][0]["result"]["branches"][0]["points"][0];
+    assert_eq!(p["classification"], "drift", "{p}");
+    let mean = p["mean_m"].as_f64().unwrap();
+    let (lo, hi) = (
+        p["dofs"][0]["min_m"].as_f64(),
+        p["dofs"][0]["max_m"].as_f64(),
+    );
+    assert!(
+        (mean + 1e-3).abs() < 1e-4,
+        "mean {mean} m (extremes {lo:?} – {hi:?})"
+    );
+}

@@ -239,6 +239,22 @@ pub fn drifting(w: &[f64]) -> bool {
     (up || down) && (means[3] - means[0]).abs() > 2.0 * amp
 }
 
+/// Time mean `(1/(t_n − t_0)) ∫ x dt` of the points `(t, x)` (increasing `t`) by the
+/// trapezoidal rule; the plain mean of `x` when they span no time.
+pub fn time_mean(pts: &[(f64, f64)]) -> f64 {
+    let (Some(a), Some(b)) = (pts.first(), pts.last()) else {
+        return 0.0;
+    };
+    let span = b.0 - a.0;
+    if span <= 0.0 {
+        return pts.iter().map(|p| p.1).sum::<f64>() / pts.len() as f64;
+    }
+    pts.windows(2)
+        .map(|w| 0.5 * (w[1].0 - w[0].0) * (w[0].1 + w[1].1))
+        .sum::<f64>()
+        / span
+}
+
 /// Growth rate (1/s) above which a region's mode counts as growing ([`has_unstable_region`]): a
 /// growth by e in 100 s is slower than anything a run of this library can tell from a beat.
 pub const UNSTABLE_RATE: f64 = 1e-2;
@@ -385,7 +401,8 @@ pub struct Point {
     pub f1_hz: f64,
     /// Harmonic amplitudes `U₁ … U_n` of the first observed DOF.
     pub harmonics: Vec<f64>,
-    /// Mean of the first observed DOF over the steady window.
+    /// Mean of the first observed DOF: over the whole periods of the steady window for an
+    /// LCO, over the whole steady window otherwise (0 for a divergent run).
     pub mean: f64,
     /// Frequency from the LCO detector's period (events), when an LCO was detected \[Hz\].
     pub lco_frequency_hz: Option<f64>,
@@ -626,6 +643,7 @@ pub fn run_point(
     let mut spectrum_dt = s.sample_dt;
     // A decay still visible at the end of the run ([`decaying`]), not one below `decay_tol`.
     let mut still_decaying = false;
+    let mut lco_mean = None;
     let (class, extremes, window, t_stop, x_end) = match &out.stop {
         StopReason::Lco(r) => {
             // A clean steady window: continue for whole periods from the detected state,
@@ -644,6 +662,20 @@ pub fn run_point(
                 .map_err(integ_err)?
                 .with_sampling(stride_c);
             let cont = propagate(&sys, s.method, &out.x, &more, &obs)?;
+            // The mean over exactly the m whole periods [0, m T] of the continuation, from the
+            // detected state to the final one (a sample grid that does not divide the period
+            // would otherwise weigh one part of the cycle once more than the rest).
+            let k0 = idx[0].0;
+            let mut pts: Vec<(f64, f64)> = Vec::with_capacity(cont.samples.len() + 2);
+            pts.push((0.0, out.x[k0]));
+            pts.extend(
+                cont.samples
+                    .iter()
+                    .filter(|q| q.t > 0.0 && q.t < cont.t)
+                    .map(|q| (q.t, q.x[k0])),
+            );
+            pts.push((cont.t, cont.x[k0]));
+            lco_mean = Some(time_mean(&pts));
             // Exactly one period, half-open, ending one tenth of a period before the end so
             // that an extreme at the window edge is neither counted twice nor lost.
             let t_to = t_more - 0.1 * r.period;
@@ -725,21 +757,23 @@ pub fn run_point(
             (class, ex, w, out.t, out.x.clone())
         }
     };
+    // The mean of a non-periodic motion: over the whole steady window (uniform samples).
+    let window_mean = if window.is_empty() || class == Classification::Divergent {
+        0.0
+    } else {
+        window.iter().sum::<f64>() / window.len() as f64
+    };
     let (f1, amps, mean) = if matches!(
         class,
         Classification::Divergent | Classification::Undetermined | Classification::Drift
     ) || window.len() < MIN_WINDOW_SAMPLES
     {
-        (0.0, vec![0.0; s.n_harmonics], 0.0)
+        (0.0, vec![0.0; s.n_harmonics], window_mean)
     } else if class == Classification::Decay && !still_decaying {
-        (
-            0.0,
-            vec![0.0; s.n_harmonics],
-            window.iter().sum::<f64>() / window.len() as f64,
-        )
+        (0.0, vec![0.0; s.n_harmonics], window_mean)
     } else {
         let h = harmonics(&window, spectrum_dt, s.n_harmonics)?;
-        (h.f1_hz, h.amplitudes, h.mean)
+        (h.f1_hz, h.amplitudes, lco_mean.unwrap_or(h.mean))
     };
     let periodicity = if class == Classification::QuasiPeriodicOrChaotic {
         extremes.first().and_then(|e| periodicity(e))

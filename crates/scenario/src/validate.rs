@@ -528,6 +528,7 @@ fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64, first: 
             );
         }
     }
+    // Eq. (15) compares n − 1 consecutive packages: henon's LcoSettings needs n >= 2.
     c.count(
         &format!("{prefix}.lco.identical_packages"),
         l.identical_packages,
@@ -543,7 +544,6 @@ fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64, first: 
     let sample = l.sample_dt(dt);
     if ok && dt.is_finite() && sample < dt {
         c.fail(
-    // Eq. (15) compares n − 1 consecutive packages: henon's LcoSettings needs n >= 2.
             format!("{prefix}.lco.sample_dt_s"),
             format!("value {sample} is out of range: allowed >= integration.dt_s = {dt}"),
         );
@@ -610,6 +610,95 @@ fn initial(c: &mut Checker, prefix: &str, ics: &[InitialCondition], n: usize) {
             c.fail(
                 p(right[0].0),
                 format!("missing: give {} and/or {}", right[0].0, right[1].0),
+            );
+        }
+    }
+}
+
+/// The initial state against `integration.divergence_bound`: a run whose initial state is
+/// already beyond the bound stops as divergent at t = 0. The bound applies to the state in rad,
+/// rad/s, m and m/s; with `scaled` (simulate, bifurcation: studies::sweep::divergence_scale)
+/// it grows with a state larger than DIVERGENCE_SCALE_FROM. `default_dof` carries the 1°
+/// (1 cm on the plunge) start used when no initial condition is given.
+fn initial_vs_bound(
+    c: &mut Checker,
+    pre: &str,
+    ics: &[InitialCondition],
+    bound: f64,
+    default_dof: usize,
+    scaled: bool,
+) {
+    if !(bound.is_finite() && bound > 0.0) {
+        return;
+    }
+    let internal = |dof: usize, v: f64| if dof == 0 { v } else { v.to_radians() };
+    // (path, value as given, its unit, internal value)
+    let mut states: Vec<(String, f64, String, f64)> = Vec::new();
+    if ics.is_empty() {
+        let v = if default_dof == 0 { 0.01 } else { 1.0 };
+        states.push((
+            String::new(),
+            v,
+            unit(default_dof).to_string(),
+            internal(default_dof, v),
+        ));
+    }
+    for (i, ic) in ics.iter().enumerate() {
+        let (d, r) = if ic.dof == 0 {
+            (
+                ("displacement_m", ic.displacement_m),
+                ("velocity_m_s", ic.velocity_m_s),
+            )
+        } else {
+            (
+                ("displacement_deg", ic.displacement_deg),
+                ("velocity_deg_s", ic.velocity_deg_s),
+            )
+        };
+        for ((name, v), u) in [
+            (d, unit(ic.dof).to_string()),
+            (r, format!("{}/s", unit(ic.dof))),
+        ] {
+            if let Some(v) = v.filter(|v| v.is_finite()) {
+                states.push((
+                    format!("{pre}.initial_conditions[{i}].{name}"),
+                    v,
+                    u,
+                    internal(ic.dof, v),
+                ));
+            }
+        }
+    }
+    let largest = states.iter().map(|s| s.3.abs()).fold(0.0, f64::max);
+    let scale = if scaled {
+        (largest / studies::sweep::DIVERGENCE_SCALE_FROM).max(1.0)
+    } else {
+        1.0
+    };
+    let effective = bound * scale;
+    let bound_path = format!("{pre}.integration.divergence_bound");
+    for (path, v, u, x) in states {
+        if x.abs() <= effective {
+            continue;
+        }
+        let si = if u.starts_with("deg") {
+            format!(" ({:.4e} {})", x, u.replacen("deg", "rad", 1))
+        } else {
+            String::new()
+        };
+        if path.is_empty() {
+            c.fail(
+                bound_path.clone(),
+                format!(
+                    "value {bound} is below the default initial condition {v} {u}{si} on DOF {default_dof}: the run would stop as divergent at t = 0; allowed a divergence_bound above the initial state (in rad, rad/s, m, m/s), or smaller initial_conditions"
+                ),
+            );
+        } else {
+            c.fail(
+                path,
+                format!(
+                    "value {v} {u}{si} is beyond {bound_path} = {bound} (which bounds every state in rad, rad/s, m, m/s): the run would stop as divergent at t = 0; allowed |value| <= {bound} in those units, or a larger divergence_bound"
+                ),
             );
         }
     }
@@ -733,6 +822,14 @@ fn simulate(c: &mut Checker, pre: &str, s: &SimulateSpec, nl: &[Nonlinearity], n
         );
     }
     initial(c, pre, &s.initial_conditions, n);
+    initial_vs_bound(
+        c,
+        pre,
+        &s.initial_conditions,
+        s.integration.divergence_bound,
+        first_observed(&s.observe, nl),
+        true,
+    );
     observe(c, &format!("{pre}.observe"), &s.observe, n);
 }
 
@@ -907,10 +1004,18 @@ fn bifurcation(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlineari
         "0 < amplitude <= 1e4 (deg, m on the plunge)",
     );
     initial(c, pre, &b.initial_conditions, n);
+    initial_vs_bound(
+        c,
+        pre,
+        &b.initial_conditions,
+        b.integration.divergence_bound,
+        first_observed(&b.observe, nl),
+        true,
+    );
     observe(c, &p("observe"), &b.observe, n);
 }
 
-fn poincare(c: &mut Checker, pre: &str, s: &PoincareSpec, n: usize) {
+fn poincare(c: &mut Checker, pre: &str, s: &PoincareSpec, nl: &[Nonlinearity], n: usize) {
     let p = |x: &str| format!("{pre}.{x}");
     c.num(
         &p("speed_m_s"),
@@ -940,6 +1045,14 @@ fn poincare(c: &mut Checker, pre: &str, s: &PoincareSpec, n: usize) {
     }
     integration(c, pre, &s.integration, s.t_end_s);
     initial(c, pre, &s.initial_conditions, n);
+    initial_vs_bound(
+        c,
+        pre,
+        &s.initial_conditions,
+        s.integration.divergence_bound,
+        s.plot_dof.unwrap_or_else(|| first_observed(&[], nl)),
+        false,
+    );
 }
 
 /// The freeplay an ELT acts on: index of the first freeplay on `dof` (or the first freeplay).
@@ -1133,7 +1246,7 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
             AnalysisSpec::Flutter(f) => flutter(&mut c, &pre, f, n),
             AnalysisSpec::Simulate(x) => simulate(&mut c, &pre, x, &s.nonlinearities, n),
             AnalysisSpec::Bifurcation(b) => bifurcation(&mut c, &pre, b, &s.nonlinearities, n),
-            AnalysisSpec::Poincare(p) => poincare(&mut c, &pre, p, n),
+            AnalysisSpec::Poincare(p) => poincare(&mut c, &pre, p, &s.nonlinearities, n),
             AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => {
                 elt(&mut c, &pre, e, &s.nonlinearities, n)
             }

@@ -327,3 +327,46 @@ fn a_drift_reports_its_level_as_mean() {
         "mean {mean} m (extremes {lo:?} – {hi:?})"
     );
 }
+
+/// F13: the default 1° start on β (0.01745 rad) is already beyond a divergence bound of 0.01:
+/// every run would stop as divergent at t = 0. Refused by check, naming both fields.
+#[test]
+fn an_initial_state_beyond_the_divergence_bound_is_refused() {
+    let p = problems(&findings("F13_ic_beyond_divergence_bound.json"));
+    assert_eq!(p.len(), 1, "{p:?}");
+    assert_eq!(
+        p[0].path, "analyses[0].integration.divergence_bound",
+        "{p:?}"
+    );
+    assert!(
+        p[0].message.contains("value 0.01") && p[0].message.contains("initial condition 1 deg"),
+        "{p:?}"
+    );
+    let with_ic = |ic: Value, bound: f64| {
+        a1_freeplay(json!({"kind": "simulate", "speed_m_s": 30, "t_end_s": 5,
+            "initial_conditions": [ic], "integration": {"divergence_bound": bound}}))
+    };
+    let p = problems(&with_ic(json!({"dof": 1, "velocity_deg_s": 120.0}), 2.0));
+    assert_eq!(p.len(), 1, "{p:?}");
+    assert_eq!(
+        p[0].path, "analyses[0].initial_conditions[0].velocity_deg_s",
+        "{p:?}"
+    );
+    assert!(
+        p[0].message
+            .contains("analyses[0].integration.divergence_bound = 2"),
+        "{p:?}"
+    );
+    // 120°/s = 2.094 rad/s; a bound of 2.1 holds it.
+    assert!(problems(&with_ic(json!({"dof": 1, "velocity_deg_s": 120.0}), 2.1)).is_empty());
+    let p = problems(&json!({"version": 1, "airfoil": {"preset": "A1"},
+        "analyses": [{"kind": "poincare", "speed_m_s": 30, "t_end_s": 1, "t_from_s": 0,
+            "section": {"dof": 2, "quantity": "displacement", "direction": "both"},
+            "initial_conditions": [{"dof": 0, "displacement_m": 0.5}],
+            "integration": {"divergence_bound": 0.1}}]}));
+    assert_eq!(p.len(), 1, "{p:?}");
+    assert_eq!(
+        p[0].path, "analyses[0].initial_conditions[0].displacement_m",
+        "{p:?}"
+    );
+}

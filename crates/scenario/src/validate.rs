@@ -22,6 +22,21 @@ pub const MAX_STEPS: f64 = 1e8;
 /// Largest number of speeds of a V-g-f grid, values of a sweep, or `p` values.
 pub const MAX_GRID: usize = 100_000;
 
+/// Number of speeds of the uniform grid `v_min, v_min + step, …, v_max` as the run builds it
+/// (flutter and describing-function/hb3): `round((v_max − v_min)/step) + 1`, at least 2.
+/// Computed in `f64` so that a huge count does not overflow before it is refused.
+pub fn speed_grid_count(v_min: f64, v_max: f64, step: f64) -> f64 {
+    (((v_max - v_min) / step).round() + 1.0).max(2.0)
+}
+
+/// Number of lattice speeds the iterative ELT scans (freqdomain::iterative's chunks): the
+/// whole steps `ΔV` below `v_max` plus `v_min`, and `v_max` itself when the last step is short.
+pub fn lattice_count(v_min: f64, v_max: f64, step: f64) -> f64 {
+    let whole = ((v_max - v_min) / step * (1.0 + 1e-12)).floor();
+    let short = v_min + whole * step < v_max * (1.0 - 1e-12);
+    whole + 1.0 + if short { 1.0 } else { 0.0 }
+}
+
 /// Collects problems.
 #[derive(Debug, Default)]
 pub(crate) struct Checker {
@@ -513,10 +528,11 @@ fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64, first: 
             );
         }
     }
+    // Eq. (15) compares n − 1 consecutive packages: henon's LcoSettings needs n >= 2.
     c.count(
         &format!("{prefix}.lco.identical_packages"),
         l.identical_packages,
-        1,
+        2,
         1000,
     );
     c.count(&format!("{prefix}.lco.n_harmonics"), l.n_harmonics, 1, 50);
@@ -599,6 +615,95 @@ fn initial(c: &mut Checker, prefix: &str, ics: &[InitialCondition], n: usize) {
     }
 }
 
+/// The initial state against `integration.divergence_bound`: a run whose initial state is
+/// already beyond the bound stops as divergent at t = 0. The bound applies to the state in rad,
+/// rad/s, m and m/s; with `scaled` (simulate, bifurcation: studies::sweep::divergence_scale)
+/// it grows with a state larger than DIVERGENCE_SCALE_FROM. `default_dof` carries the 1°
+/// (1 cm on the plunge) start used when no initial condition is given.
+fn initial_vs_bound(
+    c: &mut Checker,
+    pre: &str,
+    ics: &[InitialCondition],
+    bound: f64,
+    default_dof: usize,
+    scaled: bool,
+) {
+    if !(bound.is_finite() && bound > 0.0) {
+        return;
+    }
+    let internal = |dof: usize, v: f64| if dof == 0 { v } else { v.to_radians() };
+    // (path, value as given, its unit, internal value)
+    let mut states: Vec<(String, f64, String, f64)> = Vec::new();
+    if ics.is_empty() {
+        let v = if default_dof == 0 { 0.01 } else { 1.0 };
+        states.push((
+            String::new(),
+            v,
+            unit(default_dof).to_string(),
+            internal(default_dof, v),
+        ));
+    }
+    for (i, ic) in ics.iter().enumerate() {
+        let (d, r) = if ic.dof == 0 {
+            (
+                ("displacement_m", ic.displacement_m),
+                ("velocity_m_s", ic.velocity_m_s),
+            )
+        } else {
+            (
+                ("displacement_deg", ic.displacement_deg),
+                ("velocity_deg_s", ic.velocity_deg_s),
+            )
+        };
+        for ((name, v), u) in [
+            (d, unit(ic.dof).to_string()),
+            (r, format!("{}/s", unit(ic.dof))),
+        ] {
+            if let Some(v) = v.filter(|v| v.is_finite()) {
+                states.push((
+                    format!("{pre}.initial_conditions[{i}].{name}"),
+                    v,
+                    u,
+                    internal(ic.dof, v),
+                ));
+            }
+        }
+    }
+    let largest = states.iter().map(|s| s.3.abs()).fold(0.0, f64::max);
+    let scale = if scaled {
+        (largest / studies::sweep::DIVERGENCE_SCALE_FROM).max(1.0)
+    } else {
+        1.0
+    };
+    let effective = bound * scale;
+    let bound_path = format!("{pre}.integration.divergence_bound");
+    for (path, v, u, x) in states {
+        if x.abs() <= effective {
+            continue;
+        }
+        let si = if u.starts_with("deg") {
+            format!(" ({:.4e} {})", x, u.replacen("deg", "rad", 1))
+        } else {
+            String::new()
+        };
+        if path.is_empty() {
+            c.fail(
+                bound_path.clone(),
+                format!(
+                    "value {bound} is below the default initial condition {v} {u}{si} on DOF {default_dof}: the run would stop as divergent at t = 0; allowed a divergence_bound above the initial state (in rad, rad/s, m, m/s), or smaller initial_conditions"
+                ),
+            );
+        } else {
+            c.fail(
+                path,
+                format!(
+                    "value {v} {u}{si} is beyond {bound_path} = {bound} (which bounds every state in rad, rad/s, m, m/s): the run would stop as divergent at t = 0; allowed |value| <= {bound} in those units, or a larger divergence_bound"
+                ),
+            );
+        }
+    }
+}
+
 fn observe(c: &mut Checker, path: &str, dofs: &[usize], n: usize) {
     for (i, &d) in dofs.iter().enumerate() {
         let p = format!("{path}[{i}]");
@@ -647,12 +752,12 @@ fn flutter(c: &mut Checker, pre: &str, f: &FlutterSpec, n: usize) {
             ) && a
                 && b
             {
-                let np = (f.v_max_m_s - f.v_min_m_s) / f.speed_step_m_s;
+                let np = speed_grid_count(f.v_min_m_s, f.v_max_m_s, f.speed_step_m_s);
                 if np > MAX_GRID as f64 {
                     c.fail(
                         format!("{pre}.speed_step_m_s"),
                         format!(
-                            "value {} gives {np:.0} speeds: allowed at most {MAX_GRID}",
+                            "value {} gives {np:.0} speeds: allowed at most {MAX_GRID} speeds (a larger step or a shorter speed range)",
                             f.speed_step_m_s
                         ),
                     );
@@ -717,6 +822,14 @@ fn simulate(c: &mut Checker, pre: &str, s: &SimulateSpec, nl: &[Nonlinearity], n
         );
     }
     initial(c, pre, &s.initial_conditions, n);
+    initial_vs_bound(
+        c,
+        pre,
+        &s.initial_conditions,
+        s.integration.divergence_bound,
+        first_observed(&s.observe, nl),
+        true,
+    );
     observe(c, &format!("{pre}.observe"), &s.observe, n);
 }
 
@@ -891,10 +1004,18 @@ fn bifurcation(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlineari
         "0 < amplitude <= 1e4 (deg, m on the plunge)",
     );
     initial(c, pre, &b.initial_conditions, n);
+    initial_vs_bound(
+        c,
+        pre,
+        &b.initial_conditions,
+        b.integration.divergence_bound,
+        first_observed(&b.observe, nl),
+        true,
+    );
     observe(c, &p("observe"), &b.observe, n);
 }
 
-fn poincare(c: &mut Checker, pre: &str, s: &PoincareSpec, n: usize) {
+fn poincare(c: &mut Checker, pre: &str, s: &PoincareSpec, nl: &[Nonlinearity], n: usize) {
     let p = |x: &str| format!("{pre}.{x}");
     c.num(
         &p("speed_m_s"),
@@ -924,6 +1045,14 @@ fn poincare(c: &mut Checker, pre: &str, s: &PoincareSpec, n: usize) {
     }
     integration(c, pre, &s.integration, s.t_end_s);
     initial(c, pre, &s.initial_conditions, n);
+    initial_vs_bound(
+        c,
+        pre,
+        &s.initial_conditions,
+        s.integration.divergence_bound,
+        s.plot_dof.unwrap_or_else(|| first_observed(&[], nl)),
+        false,
+    );
 }
 
 /// The freeplay an ELT acts on: index of the first freeplay on `dof` (or the first freeplay).
@@ -993,10 +1122,15 @@ fn elt_common(
     }
     let s = c.num(&p("speed_step_m_s"), step, positive, "step > 0 m/s");
     if a && b && s && vmax > vmin {
-        if (vmax - vmin) / step > MAX_GRID as f64 {
+        let np = if iterative {
+            lattice_count(vmin, vmax, step)
+        } else {
+            speed_grid_count(vmin, vmax, step)
+        };
+        if np > MAX_GRID as f64 {
             c.fail(
                 p("speed_step_m_s"),
-                format!("value {step} gives too many speeds: allowed at most {MAX_GRID}"),
+                format!("value {step} gives {np:.0} speeds: allowed at most {MAX_GRID} speeds (a larger step or a shorter speed range)"),
             );
         }
         if iterative && step >= vmax - vmin {
@@ -1112,7 +1246,7 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
             AnalysisSpec::Flutter(f) => flutter(&mut c, &pre, f, n),
             AnalysisSpec::Simulate(x) => simulate(&mut c, &pre, x, &s.nonlinearities, n),
             AnalysisSpec::Bifurcation(b) => bifurcation(&mut c, &pre, b, &s.nonlinearities, n),
-            AnalysisSpec::Poincare(p) => poincare(&mut c, &pre, p, n),
+            AnalysisSpec::Poincare(p) => poincare(&mut c, &pre, p, &s.nonlinearities, n),
             AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => {
                 elt(&mut c, &pre, e, &s.nonlinearities, n)
             }

@@ -183,6 +183,27 @@ pub fn growing(w: &[f64]) -> bool {
     amp.windows(2).all(|p| p[1] > p[0]) && amp[7] >= GROWTH_RATIO * amp[4]
 }
 
+/// Whether the envelope of `w` (the first observed DOF over the last [`GROWTH_SPAN`] of a run)
+/// falls like a damped motion, the mirror of [`growing`]: split into eight segments, the half
+/// peak-to-peak of every segment is below the one before, and the last four (the steady
+/// window) fall by [`GROWTH_RATIO`] or more. A beat rises again within such a span; an LCO
+/// converging from above falls by far less over its last 30 % (and its system has an unstable
+/// region, which [`run_point`] also requires to be absent); linear A1 just below V_F
+/// (46.9 m/s) falls by about 1.3 per segment.
+pub fn decaying(w: &[f64]) -> bool {
+    if w.len() < 16 {
+        return false;
+    }
+    let q = w.len() / 8;
+    let amp: Vec<f64> = (0..8)
+        .map(|i| {
+            let (lo, hi) = min_max(&w[i * q..(i + 1) * q]);
+            0.5 * (hi - lo)
+        })
+        .collect();
+    amp.windows(2).all(|p| p[1] < p[0]) && GROWTH_RATIO * amp[7] <= amp[4]
+}
+
 /// Samples per period of the highest reported harmonic below which a spectrum is resampled:
 /// `U_n` at `n·f₁` needs `f_s > 2 n f₁` (Nyquist); 2.5 keeps it at 80 % of the Nyquist
 /// frequency, where the Hann-windowed DTFT still separates it from its alias.
@@ -216,6 +237,22 @@ pub fn drifting(w: &[f64]) -> bool {
     let down = means.windows(2).all(|p| p[1] < p[0]);
     let amp = amps.iter().copied().fold(0.0, f64::max);
     (up || down) && (means[3] - means[0]).abs() > 2.0 * amp
+}
+
+/// Time mean `(1/(t_n − t_0)) ∫ x dt` of the points `(t, x)` (increasing `t`) by the
+/// trapezoidal rule; the plain mean of `x` when they span no time.
+pub fn time_mean(pts: &[(f64, f64)]) -> f64 {
+    let (Some(a), Some(b)) = (pts.first(), pts.last()) else {
+        return 0.0;
+    };
+    let span = b.0 - a.0;
+    if span <= 0.0 {
+        return pts.iter().map(|p| p.1).sum::<f64>() / pts.len() as f64;
+    }
+    pts.windows(2)
+        .map(|w| 0.5 * (w[1].0 - w[0].0) * (w[0].1 + w[1].1))
+        .sum::<f64>()
+        / span
 }
 
 /// Growth rate (1/s) above which a region's mode counts as growing ([`has_unstable_region`]): a
@@ -364,7 +401,8 @@ pub struct Point {
     pub f1_hz: f64,
     /// Harmonic amplitudes `U₁ … U_n` of the first observed DOF.
     pub harmonics: Vec<f64>,
-    /// Mean of the first observed DOF over the steady window.
+    /// Mean of the first observed DOF: over the whole periods of the steady window for an
+    /// LCO, over the whole steady window otherwise (0 for a divergent run).
     pub mean: f64,
     /// Frequency from the LCO detector's period (events), when an LCO was detected \[Hz\].
     pub lco_frequency_hz: Option<f64>,
@@ -380,6 +418,10 @@ pub struct Point {
     pub spectrum_dt: f64,
     /// The run stopped because it chattered (too many events; [`CHATTER_STEPS`]).
     pub chattered: bool,
+    /// A [`Classification::Decay`] whose envelope is still falling at the end of the run
+    /// ([`decaying`]), not yet below the decay tolerance: its extremes and harmonics are those
+    /// of the last window, not steady.
+    pub still_decaying: bool,
     /// Final state (the next point's initial condition).
     #[serde(skip)]
     pub x_end: Vec<f64>,
@@ -599,6 +641,9 @@ pub fn run_point(
     // The sampling interval of the spectrum window (the user's, unless it cannot resolve the
     // harmonics: then the window is integrated again, sampled finely).
     let mut spectrum_dt = s.sample_dt;
+    // A decay still visible at the end of the run ([`decaying`]), not one below `decay_tol`.
+    let mut still_decaying = false;
+    let mut lco_mean = None;
     let (class, extremes, window, t_stop, x_end) = match &out.stop {
         StopReason::Lco(r) => {
             // A clean steady window: continue for whole periods from the detected state,
@@ -617,6 +662,20 @@ pub fn run_point(
                 .map_err(integ_err)?
                 .with_sampling(stride_c);
             let cont = propagate(&sys, s.method, &out.x, &more, &obs)?;
+            // The mean over exactly the m whole periods [0, m T] of the continuation, from the
+            // detected state to the final one (a sample grid that does not divide the period
+            // would otherwise weigh one part of the cycle once more than the rest).
+            let k0 = idx[0].0;
+            let mut pts: Vec<(f64, f64)> = Vec::with_capacity(cont.samples.len() + 2);
+            pts.push((0.0, out.x[k0]));
+            pts.extend(
+                cont.samples
+                    .iter()
+                    .filter(|q| q.t > 0.0 && q.t < cont.t)
+                    .map(|q| (q.t, q.x[k0])),
+            );
+            pts.push((cont.t, cont.x[k0]));
+            lco_mean = Some(time_mean(&pts));
             // Exactly one period, half-open, ending one tenth of a period before the end so
             // that an extreme at the window edge is neither counted twice nor lost.
             let t_to = t_more - 0.1 * r.period;
@@ -659,6 +718,13 @@ pub fn run_point(
                 && has_unstable_region(&sys)?
             {
                 Classification::Growing
+            } else if decaying(&sampled(&out.samples, out.t * (1.0 - GROWTH_SPAN)))
+                && !has_unstable_region(&sys)?
+            {
+                // Every region damped and the envelope still falling: a decay slower than the
+                // run, not a bounded steady motion.
+                still_decaying = true;
+                Classification::Decay
             } else {
                 Classification::QuasiPeriodicOrChaotic
             };
@@ -668,42 +734,46 @@ pub fn run_point(
             let span = out.t - t_from;
             let n_max = ex.first().map_or(0, Vec::len) / 2;
             let f_est = if span > 0.0 { n_max as f64 / span } else { 0.0 };
-            let w = match (class, resolving_dt(s.sample_dt, f_est, s.n_harmonics)) {
-                (Classification::QuasiPeriodicOrChaotic | Classification::Growing, Some(need)) => {
-                    match out.samples.iter().find(|q| q.t >= t_from) {
-                        Some(first) => {
-                            let dt_c = s.dt.min(need);
-                            let again = Settings::new(dt_c, out.t - first.t)
-                                .map_err(integ_err)?
-                                .with_sampling(1)
-                                .with_event_recording(false);
-                            let re = propagate(&sys, s.method, &first.x, &again, &[])?;
-                            spectrum_dt = dt_c;
-                            re.samples.iter().map(|q| q.x[idx[0].0]).collect()
-                        }
-                        None => w,
+            let spectral = matches!(
+                class,
+                Classification::QuasiPeriodicOrChaotic | Classification::Growing
+            ) || still_decaying;
+            let w = match (spectral, resolving_dt(s.sample_dt, f_est, s.n_harmonics)) {
+                (true, Some(need)) => match out.samples.iter().find(|q| q.t >= t_from) {
+                    Some(first) => {
+                        let dt_c = s.dt.min(need);
+                        let again = Settings::new(dt_c, out.t - first.t)
+                            .map_err(integ_err)?
+                            .with_sampling(1)
+                            .with_event_recording(false);
+                        let re = propagate(&sys, s.method, &first.x, &again, &[])?;
+                        spectrum_dt = dt_c;
+                        re.samples.iter().map(|q| q.x[idx[0].0]).collect()
                     }
-                }
+                    None => w,
+                },
                 _ => w,
             };
             (class, ex, w, out.t, out.x.clone())
         }
+    };
+    // The mean of a non-periodic motion: over the whole steady window (uniform samples).
+    let window_mean = if window.is_empty() || class == Classification::Divergent {
+        0.0
+    } else {
+        window.iter().sum::<f64>() / window.len() as f64
     };
     let (f1, amps, mean) = if matches!(
         class,
         Classification::Divergent | Classification::Undetermined | Classification::Drift
     ) || window.len() < MIN_WINDOW_SAMPLES
     {
-        (0.0, vec![0.0; s.n_harmonics], 0.0)
-    } else if class == Classification::Decay {
-        (
-            0.0,
-            vec![0.0; s.n_harmonics],
-            window.iter().sum::<f64>() / window.len() as f64,
-        )
+        (0.0, vec![0.0; s.n_harmonics], window_mean)
+    } else if class == Classification::Decay && !still_decaying {
+        (0.0, vec![0.0; s.n_harmonics], window_mean)
     } else {
         let h = harmonics(&window, spectrum_dt, s.n_harmonics)?;
-        (h.f1_hz, h.amplitudes, h.mean)
+        (h.f1_hz, h.amplitudes, lco_mean.unwrap_or(h.mean))
     };
     let periodicity = if class == Classification::QuasiPeriodicOrChaotic {
         extremes.first().and_then(|e| periodicity(e))
@@ -714,6 +784,7 @@ pub fn run_point(
         value,
         spectrum_dt,
         chattered: matches!(out.stop, StopReason::TooManyEvents { .. }),
+        still_decaying,
         periodicity,
         class,
         extremes,

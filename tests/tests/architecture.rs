@@ -43,6 +43,9 @@ fn direct_deps(doc: &toml::Table) -> BTreeSet<String> {
 const ALLOWED: &[(&str, &[&str])] = &[
     ("aeromodel", &[]),
     ("henon", &[]),
+    // Tests only: the render check of figures (a dev-dependency of the program and the
+    // reproduction).
+    ("svgcheck", &[]),
     ("dynsys", &["aeromodel", "henon"]),
     ("freqdomain", &["aeromodel", "dynsys", "henon"]),
     ("studies", &["aeromodel", "dynsys", "henon", "freqdomain"]),
@@ -52,7 +55,14 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ),
     (
         "reproduce",
-        &["aeromodel", "dynsys", "henon", "freqdomain", "studies"],
+        &[
+            "aeromodel",
+            "dynsys",
+            "henon",
+            "freqdomain",
+            "studies",
+            "svgcheck",
+        ],
     ),
     (
         "freeplay",
@@ -63,6 +73,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "freqdomain",
             "studies",
             "scenario",
+            "svgcheck",
         ],
     ),
 ];

@@ -311,7 +311,8 @@ fn execute(
     }
     if !quiet {
         if let Some(dir) = out_dir {
-            note!("wrote {} files to {}", out.files.len() + 1, dir.display());
+            // results.json, index.html and the analyses' files.
+            note!("wrote {} files to {}", out.files.len() + 2, dir.display());
         }
     }
     if out.results.any_failed() {

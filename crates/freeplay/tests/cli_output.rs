@@ -378,3 +378,85 @@ fn check_prints_the_work_estimate_and_warns_about_huge_analyses() {
     assert!(e[0]["seconds"].as_f64().unwrap() > 100.0 * e[1]["seconds"].as_f64().unwrap());
     assert_eq!(v["warnings"].as_array().unwrap().len(), 1);
 }
+
+/// Issue 16: `index.html` is written with the other files (listed in the manifest, replaced by
+/// the next run), shows every SVG of the run as a thumbnail linking to it, links every CSV,
+/// and escapes the scenario's own strings (a name `<b>&"x"` stays text).
+#[test]
+fn index_html_lists_every_figure_and_escapes_scenario_strings() {
+    let dir = tmp("index-html");
+    let s = scenario_file(
+        &dir,
+        "odd.json",
+        r#"{"version": 1, "name": "<b>&\"x\"", "description": "a < b & 'c'",
+            "airfoil": {"preset": "A1"},
+            "analyses": [{"kind": "flutter", "name": "first", "v_max_m_s": 60.0},
+                         {"kind": "flutter", "name": "second_one", "v_min_m_s": 20.0, "v_max_m_s": 60.0}]}"#,
+    );
+    let out = dir.join("res");
+    let run = |scenario: &Path| {
+        let o = freeplay(&[
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        fs::read_to_string(out.join("index.html")).unwrap()
+    };
+    let index = run(&s);
+    assert!(index.starts_with("<!DOCTYPE html>"));
+    assert!(
+        index.contains("<title>freeplay results: &lt;b&gt;&amp;&quot;x&quot;</title>"),
+        "{index}"
+    );
+    assert!(index.contains("a &lt; b &amp; &#39;c&#39;"), "{index}");
+    assert!(!index.contains("<b>") && !index.contains("&\"x"), "{index}");
+    let results: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let mut n_svg = 0;
+    for a in results["analyses"].as_array().unwrap() {
+        let name = a["name"].as_str().unwrap();
+        assert!(
+            index.contains(&format!("<h2 id=\"{name}\">{name}</h2>")),
+            "{name}"
+        );
+        assert!(index.contains("status <span class=\"ok\">ok</span>"));
+        for f in a["files"].as_array().unwrap() {
+            let f = f.as_str().unwrap();
+            if f.ends_with(".svg") {
+                n_svg += 1;
+                assert!(
+                    index.contains(&format!(
+                        "<a href=\"{f}\"><img src=\"{f}\" width=\"320\" loading=\"lazy\""
+                    )),
+                    "{f} not shown"
+                );
+            } else {
+                assert!(index.contains(&format!("<a href=\"{f}\">{f}</a>")), "{f}");
+            }
+        }
+    }
+    let on_disk: Vec<String> = fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".svg"))
+        .collect();
+    assert_eq!(n_svg, on_disk.len());
+    assert_eq!(index.matches("<img ").count(), n_svg);
+    // No external resources: every link is a file of the run or an anchor.
+    assert!(!index.contains("://") && !index.contains("<script"));
+    let manifest: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join(".freeplay-output.json")).unwrap())
+            .unwrap();
+    assert!(manifest["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|f| f == "index.html"));
+    // The next run replaces it with its own.
+    let index = run(&examples_dir().join("a1-flutter.json"));
+    assert!(index.contains("<title>freeplay results: A1 flutter</title>"));
+    assert!(!index.contains("second_one"));
+}

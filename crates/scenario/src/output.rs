@@ -367,10 +367,12 @@ fn write_file(p: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     f.sync_all().map_err(io_err("writing", p))
 }
 
-/// The files of a run: `results.json` (pretty-printed) and every analysis file.
+/// The files of a run: `results.json` (pretty-printed), `index.html` ([`index_html`]) and
+/// every analysis file.
 pub fn files(out: &RunOutput) -> Vec<(String, Vec<u8>)> {
-    let mut v = Vec::with_capacity(out.files.len() + 1);
+    let mut v = Vec::with_capacity(out.files.len() + 2);
     v.push(("results.json".to_string(), results_json(out).into_bytes()));
+    v.push(("index.html".to_string(), index_html(out).into_bytes()));
     v.extend(out.files.iter().cloned());
     v
 }
@@ -382,6 +384,81 @@ pub fn results_json(out: &RunOutput) -> String {
         .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     s.push('\n');
     s
+}
+
+/// The page `index.html` of a run: the scenario's name and description, then for each
+/// analysis its name, kind, status, error and warnings, its figures as thumbnails linking to
+/// the SVGs, and links to its CSV and other files. Self-contained (no external resources);
+/// every string from the scenario or the results is HTML-escaped
+/// ([`studies::gallery::escape`]), every link percent-encoded.
+pub fn index_html(out: &RunOutput) -> String {
+    use studies::gallery::{escape, href, page, thumbnails};
+    let r = &out.results;
+    let link = |f: &str| format!("<a href=\"{}\">{}</a>", href(f), escape(f));
+    let status_of = |a: &super::run::AnalysisResult| match a.status {
+        super::run::Status::Ok => "ok",
+        super::run::Status::Failed => "failed",
+    };
+    let mut body = String::new();
+    if let Some(d) = &r.scenario.description {
+        body.push_str(&format!("<p>{}</p>\n", escape(d)));
+    }
+    body.push_str(&format!(
+        "<p>Written by {}. All numbers: {}. Each thumbnail links to its SVG.</p>\n",
+        escape(&r.program),
+        link("results.json")
+    ));
+    body.push_str("<table>\n<tr><th>analysis</th><th>kind</th><th>status</th></tr>\n");
+    for a in &r.analyses {
+        let status = status_of(a);
+        body.push_str(&format!(
+            "<tr><td><a href=\"#{id}\">{n}</a></td><td>{k}</td><td class=\"{status}\">{status}</td></tr>\n",
+            id = href(&a.name),
+            n = escape(&a.name),
+            k = escape(&a.kind),
+        ));
+    }
+    body.push_str("</table>\n");
+    for a in &r.analyses {
+        let status = status_of(a);
+        body.push_str(&format!(
+            "<h2 id=\"{id}\">{n}</h2>\n<p>kind <code>{k}</code>, status <span class=\"{status}\">{status}</span></p>\n",
+            id = href(&a.name),
+            n = escape(&a.name),
+            k = escape(&a.kind),
+        ));
+        if let Some(e) = &a.error {
+            body.push_str(&format!("<p class=\"error\">error: {}</p>\n", escape(e)));
+        }
+        if !a.warnings.is_empty() {
+            body.push_str("<ul class=\"warn\">\n");
+            for w in &a.warnings {
+                body.push_str(&format!("<li>warning: {}</li>\n", escape(w)));
+            }
+            body.push_str("</ul>\n");
+        }
+        let svgs: Vec<&str> = a
+            .files
+            .iter()
+            .map(String::as_str)
+            .filter(|f| f.ends_with(".svg"))
+            .collect();
+        body.push_str(&thumbnails(&svgs));
+        let data: Vec<String> = a
+            .files
+            .iter()
+            .filter(|f| !f.ends_with(".svg"))
+            .map(|f| link(f))
+            .collect();
+        if !data.is_empty() {
+            body.push_str(&format!("<p>Data: {}</p>\n", data.join(", ")));
+        }
+    }
+    let title = match &r.scenario.name {
+        Some(n) => format!("freeplay results: {n}"),
+        None => "freeplay results".to_string(),
+    };
+    page(&title, &body)
 }
 
 /// Writes a run under `target` ([`write_dir`]); `keep` are files that must not be inside it

@@ -27,9 +27,10 @@ pub const DEJAVU_DIR: &str = "/usr/share/fonts/truetype/dejavu";
 /// The family used for `sans-serif`.
 pub const SANS_SERIF: &str = "DejaVu Sans";
 
-/// Least share of pixels that differ from the background for a figure not to be blank. A
-/// plotters line figure (white background, axes, tick labels, one curve) inks 3–10 % of its
-/// pixels; an empty frame with only a title inks well below 1 %.
+/// Least share of pixels that differ from the background (the most frequent colour) for a
+/// figure not to be blank. The figures of the examples and of the `linear` and `ch4` targets
+/// ink 18–60 % of their pixels (the light grid lines count); a background with a title or a
+/// few marks inks well below 1 %.
 pub const MIN_INK: f64 = 0.01;
 
 /// How far (px) a text's bounding box may pass the canvas edge: glyph outlines are
@@ -181,8 +182,7 @@ pub fn check(svg: &str) -> Result<Report, Vec<Problem>> {
             height: h,
         }]
     };
-    let mut pixmap =
-        tiny_skia::Pixmap::new(w.ceil() as u32, h.ceil() as u32).ok_or_else(canvas)?;
+    let mut pixmap = tiny_skia::Pixmap::new(w.ceil() as u32, h.ceil() as u32).ok_or_else(canvas)?;
     resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
 
     let mut problems = Vec::new();
@@ -261,8 +261,7 @@ mod tests {
         )
     }
 
-    const LINE: &str =
-        r##"<polyline fill="none" stroke="#0000FF" stroke-width="3" points="10,90 60,20 110,80 190,10"/>"##;
+    const LINE: &str = r##"<polyline fill="none" stroke="#0000FF" stroke-width="3" points="10,90 60,20 110,80 190,10"/>"##;
 
     /// A figure with a curve and a label inside the canvas passes; its text is counted.
     #[test]
@@ -281,7 +280,10 @@ mod tests {
         let e = check(&svg("")).unwrap_err();
         assert!(matches!(e[0], Problem::Blank { .. }), "{e:?}");
         let dot = r##"<rect x="5" y="5" width="2" height="2" fill="#000000"/>"##;
-        assert!(matches!(check(&svg(dot)).unwrap_err()[0], Problem::Blank { .. }));
+        assert!(matches!(
+            check(&svg(dot)).unwrap_err()[0],
+            Problem::Blank { .. }
+        ));
     }
 
     /// A label running past the right edge, or rotated off the top, is named.
@@ -301,7 +303,10 @@ mod tests {
             .collect();
         assert_eq!(names, ["amplitude [deg]", "rotated label"], "{e:?}");
         let msg = failures([("fig.svg", s.as_str())]);
-        assert!(msg[0].starts_with("fig.svg: text \"amplitude [deg]\" outside"), "{msg:?}");
+        assert!(
+            msg[0].starts_with("fig.svg: text \"amplitude [deg]\" outside"),
+            "{msg:?}"
+        );
     }
 
     /// A text in a family that does not exist falls back to a font (not dropped); `sans-serif`

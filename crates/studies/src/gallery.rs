@@ -45,7 +45,7 @@ pub fn caption(path: &str) -> &str {
     name.strip_suffix(".svg").unwrap_or(name)
 }
 
-/// Width of a thumbnail [CSS px].
+/// Width of a thumbnail \[CSS px\].
 pub const THUMB_WIDTH_PX: u32 = 320;
 
 const STYLE: &str = "body{font-family:sans-serif;margin:1.5em;color:#222;background:#fff}\

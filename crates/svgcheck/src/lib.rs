@@ -46,9 +46,9 @@ pub enum Problem {
     Parse(String),
     /// The canvas has no area or could not be allocated.
     Canvas {
-        /// Width [px].
+        /// Width \[px\].
         width: f32,
-        /// Height [px].
+        /// Height \[px\].
         height: f32,
     },
     /// Fewer text nodes with glyphs than `<text>` elements in the source.
@@ -69,9 +69,9 @@ pub enum Problem {
     TextOutside {
         /// The text.
         text: String,
-        /// Its bounding box: left, top, right, bottom [px].
+        /// Its bounding box: left, top, right, bottom \[px\].
         bbox: [f32; 4],
-        /// The canvas: width, height [px].
+        /// The canvas: width, height \[px\].
         canvas: [f32; 2],
     },
 }
@@ -115,7 +115,7 @@ impl fmt::Display for Problem {
 /// What the check measured on a figure that passed it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {
-    /// Canvas width and height [px].
+    /// Canvas width and height \[px\].
     pub size: [u32; 2],
     /// Share of non-background pixels.
     pub ink: f64,
@@ -166,7 +166,7 @@ fn source_texts(svg: &str) -> usize {
 /// checked then).
 pub fn check(svg: &str) -> Result<Report, Vec<Problem>> {
     let db = fonts();
-    if db.len() == 0 {
+    if db.is_empty() {
         return Err(vec![Problem::NoFont]);
     }
     let opt = usvg::Options {

@@ -763,13 +763,12 @@ pub fn run_point(
     } else {
         window.iter().sum::<f64>() / window.len() as f64
     };
-    let (f1, amps, mean) = if matches!(
+    let no_spectrum = matches!(
         class,
         Classification::Divergent | Classification::Undetermined | Classification::Drift
     ) || window.len() < MIN_WINDOW_SAMPLES
-    {
-        (0.0, vec![0.0; s.n_harmonics], window_mean)
-    } else if class == Classification::Decay && !still_decaying {
+        || (class == Classification::Decay && !still_decaying);
+    let (f1, amps, mean) = if no_spectrum {
         (0.0, vec![0.0; s.n_harmonics], window_mean)
     } else {
         let h = harmonics(&window, spectrum_dt, s.n_harmonics)?;

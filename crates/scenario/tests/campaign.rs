@@ -174,6 +174,12 @@ fn a_mode_undamped_at_v_min_is_reported() {
     let (res, w) = flutter_of(&r);
     assert_eq!(res["unstable_at_v_min_modes"], json!([]), "{res}");
     assert!(!w.contains("already undamped"), "{w}");
+    // From rest the structural modes are neutral (g = 0 to rounding), not undamped.
+    let r = run(json!({"version": 1, "airfoil": {"preset": "A1"},
+        "analyses": [{"kind": "flutter", "v_min_m_s": 0, "v_max_m_s": 1000, "n_points": 50}]}));
+    let (res, w) = flutter_of(&r);
+    assert_eq!(res["unstable_at_v_min_modes"], json!([]), "{res}");
+    assert!(!w.contains("already undamped") && !w.contains("inf"), "{w}");
 }
 
 /// The static divergence speed from the statics alone: the lag states vanish at rest, so the

@@ -100,11 +100,11 @@ fn unstable_at_start(fa: &FlutterAnalysis) -> Vec<(usize, f64, f64)> {
         .iter()
         .filter_map(|b| {
             let p = b.points.first()?;
-            (p.speed <= fa.sweep.settings.v_min && p.lambda.re > 0.0 && p.g > 0.0).then_some((
-                b.id + 1,
-                p.g,
-                p.freq_hz,
-            ))
+            // At rest an undamped structural mode is neutral (g = 0 up to rounding, dynsys'
+            // neutral_at_rest rule), not unstable.
+            let neutral = p.speed <= 0.0 && p.lambda.re.abs() <= 1e-9 * p.lambda.norm();
+            (p.speed <= fa.sweep.settings.v_min && p.lambda.re > 0.0 && p.g > 0.0 && !neutral)
+                .then_some((b.id + 1, p.g, p.freq_hz))
         })
         .collect()
 }
@@ -200,7 +200,8 @@ pub(super) fn flutter(ctx: &Ctx, a: &Analysis, f: &FlutterSpec) -> Res<Produced>
     }
     for &(m, g, f_hz) in &unstable {
         let k = reduced_frequency(f_hz, b, settings.v_min);
-        let fit = if k > k_fit {
+        // At rest there are no aerodynamics to extrapolate (k is unbounded).
+        let fit = if k.is_finite() && k > k_fit {
             format!(" (its reduced frequency there, k = {k:.3}, is beyond the fitted range k = 0 to {k_fit}: the aerodynamics are extrapolated)")
         } else {
             String::new()

@@ -234,3 +234,38 @@ fn check_refuses_an_unstable_rk_step_at_the_binding_speed() {
     s["analyses"][0]["integration"]["method"] = json!("exact");
     assert!(problems(&s).is_empty());
 }
+
+/// Campaign: slip-only friction alone at 30 m/s on A1 (C = 1 N m/m on β, β₀ = 1°) swung to
+/// ±12.6° with no word, though Coulomb friction only dissipates. Every time-domain result of a
+/// slip-only scenario with acting friction now carries the warning; the stick model's does not.
+#[test]
+fn slip_only_friction_results_carry_the_artefact_warning() {
+    let s = |model: &str| {
+        json!({"version": 1, "airfoil": {"preset": "A1"}, "friction_model": model,
+               "nonlinearities": [{"kind": "friction", "dof": 2, "torque_nm_per_m": 1.0}],
+               "analyses": [{"kind": "simulate", "speed_m_s": 30.0, "t_end_s": 2.0,
+                             "initial_conditions": [{"dof": 2, "displacement_deg": 1.0}]},
+                            {"kind": "flutter", "v_max_m_s": 40.0}]})
+    };
+    let has = |r: &Value, i: usize| {
+        r["analyses"][i]["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("slip-only"))
+    };
+    let slip = run(&s("slip-only"));
+    assert!(has(&slip, 0), "{}", slip["analyses"][0]);
+    // Not on a linear analysis, and not with the stick model.
+    assert!(!has(&slip, 1));
+    let stick = run(&s("stick"));
+    assert!(!has(&stick, 0));
+    // The stick model holds β at its initial 1° (the spring torque is below C): no extremum,
+    // and the mean of the steady window is the initial deflection.
+    let res = &stick["analyses"][0]["result"];
+    assert_eq!(res["dofs"][0]["extremes_deg"], json!([]), "{res}");
+    assert!(
+        (res["mean_deg"].as_f64().unwrap() - 1.0).abs() < 1e-9,
+        "{res}"
+    );
+}

@@ -604,6 +604,30 @@ pub fn step_problems(scenario: &Scenario, built: &Built) -> Vec<crate::Problem> 
     out
 }
 
+/// Slip-only friction taken literally (Eq. 2, `sign(β̇)` with no stick phase) on a time-domain
+/// analysis: wherever the friction torque exceeds the restoring torque the sign law chatters
+/// and the stepped solution can gain energy (a campaign run at rest crept against its spring
+/// at 10 deg/s; at 30 m/s a C = 1 N m/m friction alone gave a ±12.6° "oscillation"). The
+/// warning says so on every such result; the stick model has no such artefact.
+fn slip_only_warning(scenario: &Scenario, spec: &AnalysisSpec) -> Option<String> {
+    let time_domain = matches!(
+        spec,
+        AnalysisSpec::Simulate(_) | AnalysisSpec::Bifurcation(_) | AnalysisSpec::Poincare(_)
+    );
+    let acts = scenario.nonlinearities.iter().any(|n| match n {
+        Nonlinearity::Friction(f) => f.torque_nm_per_m.or(f.force_n_per_m).unwrap_or(0.0) > 0.0,
+        Nonlinearity::Freeplay(_) => false,
+    });
+    (time_domain && acts && scenario.friction_model == crate::spec::FrictionModelSpec::SlipOnly)
+        .then(|| {
+            "friction_model slip-only (Eq. 2 literally, no stick phase): where the friction \
+             exceeds the restoring force its sign chatters and the stepped solution can gain \
+             energy, so amplitudes and classes may be numerical artefacts; friction_model \
+             stick (the default) has a stick phase and no such artefact"
+                .to_string()
+        })
+}
+
 /// Runs every analysis of a built scenario.
 ///
 /// The scenario is validated again (it is cheap): a library caller that skipped
@@ -634,8 +658,10 @@ pub fn run(scenario: &Scenario, built: &Built, progress: &dyn Progress) -> RunOu
             AnalysisSpec::IterativeElt(e) => iterative::iterative(&ctx, a, e),
         };
         progress.finish();
+        let slip_warning = slip_only_warning(scenario, &a.spec);
         analyses.push(match produced {
-            Ok(p) => {
+            Ok(mut p) => {
+                p.warnings.extend(slip_warning);
                 let names = p.files.iter().map(|f| f.0.clone()).collect();
                 files.extend(p.files);
                 AnalysisResult {

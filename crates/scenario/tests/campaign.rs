@@ -14,7 +14,6 @@ fn problems(s: &Value) -> Vec<Problem> {
     }
 }
 
-#[allow(dead_code)]
 fn run(s: Value) -> Value {
     let (sc, b) = scenario::check(&s.to_string()).unwrap_or_else(|p| panic!("rejected {p:?}"));
     let out = scenario::run::run(&sc, &b, &NoProgress);

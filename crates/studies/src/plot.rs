@@ -849,14 +849,16 @@ fn y_axis_bounds(plot: &Plot, runs: &[Vec<Run>]) -> Option<(f64, f64)> {
     // A diverging value is shown when it lies near the bounded data's range, or below a
     // multiple of the diverging series' own median (|y|; on a log axis one decade above the
     // median of log10 y): a branch is seen rising, not only where the bounded data is.
-    let mut mags: Vec<f64> = diverging.iter().map(|v| v.abs()).collect();
-    mags.sort_by(f64::total_cmp);
-    let median = mags.get(mags.len() / 2).copied();
-    let below_cap = |v: f64| match median {
-        Some(m) if plot.log_y => v <= diverging_log_median(&diverging) + 1.0 || m.is_nan(),
-        Some(m) => v.abs() <= DIVERGE_MEDIAN_FACTOR * m,
-        None => false,
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied()
     };
+    let cap = if plot.log_y {
+        median(diverging.clone()).map(|m| m + 1.0)
+    } else {
+        median(diverging.iter().map(|v| v.abs()).collect()).map(|m| DIVERGE_MEDIAN_FACTOR * m)
+    };
+    let below_cap = |v: f64| cap.is_some_and(|c| if plot.log_y { v <= c } else { v.abs() <= c });
     let near = |v: f64| match b {
         Some((lo, hi)) => {
             let over = DIVERGE_OVERSHOOT * (hi - lo).max(1e-300);
@@ -874,13 +876,6 @@ fn y_axis_bounds(plot: &Plot, runs: &[Vec<Run>]) -> Option<(f64, f64)> {
         (Some(b), Some(d)) => Some((b.0.min(d.0), b.1.max(d.1))),
         (x, None) | (None, x) => x,
     }
-}
-
-/// Median of log10 values (axis coordinates of a log axis).
-fn diverging_log_median(v: &[f64]) -> f64 {
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    s.get(s.len() / 2).copied().unwrap_or(0.0)
 }
 
 /// Where a clipped line leaves the range: its x (axis coordinates) and whether at the top.

@@ -169,18 +169,37 @@ pub const GROWTH_RATIO: f64 = 1.2;
 /// within such a span, and an LCO converging from below grows by far less over its last 30 %;
 /// flutter just above V_F (A1 at 47.2 m/s) grows by 1.17 per segment.
 pub fn growing(w: &[f64]) -> bool {
-    let tail = w;
-    if tail.len() < 16 {
-        return false;
+    segment_envelope(w)
+        .is_some_and(|a| a.windows(2).all(|p| p[1] > p[0]) && a[7] >= GROWTH_RATIO * a[4])
+}
+
+/// [`Classification::Growing`] for an envelope that rises throughout with an unstable region,
+/// [`Classification::Decay`] for one that falls throughout with none; `None` otherwise. The
+/// region eigen-scan runs only for such an envelope, once.
+fn envelope_trend<S>(tail: &[f64], sys: &S) -> Result<Option<Classification>, SweepError>
+where
+    S: henon::PiecewiseAffine + ?Sized,
+{
+    Ok(if growing(tail) {
+        has_unstable_region(sys)?.then_some(Classification::Growing)
+    } else if decaying(tail) {
+        (!has_unstable_region(sys)?).then_some(Classification::Decay)
+    } else {
+        None
+    })
+}
+
+/// Half peak-to-peak of each of eight equal segments of `w` (`None` below 16 samples): the
+/// envelope [`growing`] and [`decaying`] judge.
+fn segment_envelope(w: &[f64]) -> Option<[f64; 8]> {
+    if w.len() < 16 {
+        return None;
     }
-    let q = tail.len() / 8;
-    let amp: Vec<f64> = (0..8)
-        .map(|i| {
-            let (lo, hi) = min_max(&tail[i * q..(i + 1) * q]);
-            0.5 * (hi - lo)
-        })
-        .collect();
-    amp.windows(2).all(|p| p[1] > p[0]) && amp[7] >= GROWTH_RATIO * amp[4]
+    let q = w.len() / 8;
+    Some(std::array::from_fn(|i| {
+        let (lo, hi) = min_max(&w[i * q..(i + 1) * q]);
+        0.5 * (hi - lo)
+    }))
 }
 
 /// Whether the envelope of `w` (the first observed DOF over the last [`GROWTH_SPAN`] of a run)
@@ -191,17 +210,8 @@ pub fn growing(w: &[f64]) -> bool {
 /// region, which [`run_point`] also requires to be absent); linear A1 just below V_F
 /// (46.9 m/s) falls by about 1.3 per segment.
 pub fn decaying(w: &[f64]) -> bool {
-    if w.len() < 16 {
-        return false;
-    }
-    let q = w.len() / 8;
-    let amp: Vec<f64> = (0..8)
-        .map(|i| {
-            let (lo, hi) = min_max(&w[i * q..(i + 1) * q]);
-            0.5 * (hi - lo)
-        })
-        .collect();
-    amp.windows(2).all(|p| p[1] < p[0]) && GROWTH_RATIO * amp[7] <= amp[4]
+    segment_envelope(w)
+        .is_some_and(|a| a.windows(2).all(|p| p[1] < p[0]) && GROWTH_RATIO * a[7] <= a[4])
 }
 
 /// Samples per period of the highest reported harmonic below which a spectrum is resampled:
@@ -533,24 +543,31 @@ pub fn step_limit(case: &Case, method: Method) -> Result<Option<henon::StepLimit
     henon::explicit_step_limit(&sys, &t).map_err(integ_err)
 }
 
+/// The [`SweepError::UnstableStep`] of a step `dt` of `method` beyond `limit`, or `None` when
+/// the step is within it (or the method is the exact propagator).
+pub fn unstable_step(method: Method, dt: f64, limit: &henon::StepLimit) -> Option<SweepError> {
+    let (name, _) = tableau(method)?;
+    (dt > limit.dt).then_some(SweepError::UnstableStep {
+        method: name,
+        dt,
+        limit: limit.dt,
+        re: limit.lambda.re,
+        im: limit.lambda.im,
+    })
+}
+
 /// Refuses a step of `method` beyond its stability limit on `sys`
 /// ([`henon::explicit_step_limit`] over every region matrix; the exact propagator has none).
 fn check_stable_step<S>(sys: &S, method: Method, dt: f64) -> Result<(), SweepError>
 where
     S: henon::PiecewiseAffine + ?Sized,
 {
-    let Some((name, t)) = tableau(method) else {
+    let Some((_, t)) = tableau(method) else {
         return Ok(());
     };
     match henon::explicit_step_limit(sys, &t).map_err(integ_err)? {
-        Some(l) if dt > l.dt => Err(SweepError::UnstableStep {
-            method: name,
-            dt,
-            limit: l.dt,
-            re: l.lambda.re,
-            im: l.lambda.im,
-        }),
-        _ => Ok(()),
+        Some(l) => unstable_step(method, dt, &l).map_or(Ok(()), Err),
+        None => Ok(()),
     }
 }
 
@@ -714,17 +731,13 @@ pub fn run_point(
                     None if span > 0.0 => Classification::Drift,
                     _ => Classification::Undetermined,
                 }
-            } else if growing(&sampled(&out.samples, out.t * (1.0 - GROWTH_SPAN)))
-                && has_unstable_region(&sys)?
+            } else if let Some(c) =
+                envelope_trend(&sampled(&out.samples, out.t * (1.0 - GROWTH_SPAN)), &sys)?
             {
-                Classification::Growing
-            } else if decaying(&sampled(&out.samples, out.t * (1.0 - GROWTH_SPAN)))
-                && !has_unstable_region(&sys)?
-            {
-                // Every region damped and the envelope still falling: a decay slower than the
-                // run, not a bounded steady motion.
-                still_decaying = true;
-                Classification::Decay
+                // A falling envelope with every region damped: a decay slower than the run,
+                // not a bounded steady motion.
+                still_decaying = c == Classification::Decay;
+                c
             } else {
                 Classification::QuasiPeriodicOrChaotic
             };

@@ -571,17 +571,7 @@ pub fn step_problems(scenario: &Scenario, built: &Built) -> Vec<crate::Problem> 
             }
         }
         let Some((v, l)) = worst else { continue };
-        if integ.dt_s > l.dt {
-            let e = studies::sweep::SweepError::UnstableStep {
-                method: match integ.method {
-                    MethodSpec::Rk4Henon => "rk4-henon",
-                    _ => "rk5-henon",
-                },
-                dt: integ.dt_s,
-                limit: l.dt,
-                re: l.lambda.re,
-                im: l.lambda.im,
-            };
+        if let Some(e) = studies::sweep::unstable_step(method(integ.method), integ.dt_s, &l) {
             let at = if label == "V" {
                 format!("V = {v} m/s")
             } else {

@@ -7,6 +7,7 @@
 //! The scenario format and its runner are the `scenario` crate; the thesis targets are the
 //! `reproduce` crate; the `freeplay` program is its own crate.
 
+pub mod continuation;
 pub mod gallery;
 pub mod plot;
 pub mod poincare;

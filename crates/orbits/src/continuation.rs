@@ -1,0 +1,1284 @@
+//! Pseudo-arclength continuation of periodic orbits in one parameter, with bifurcation
+//! detection, location and branch switching.
+//!
+//! The unknowns are `y = (x₀ … x_{m−1}, T, p)`. A step from a converged point `y_k` with unit
+//! tangent `t_k` predicts `y_k + Δs t_k` and corrects by Newton on the shooting equations, the
+//! phase condition through `x₀` of `y_k`, and Keller's arclength condition
+//! `⟨t_k, y − y_pred⟩ = 0`. The tangent of the new point solves `[DH; t_kᵀ] t = [0; 1]`, a
+//! bordered system that stays regular at a fold, so folds are passed, not stopped at. Norms and
+//! inner products are scaled: each state component by the orbit's size in it (times
+//! `√(mN)`, so the whole state weighs like one scalar), `T` by the period, `p` by the
+//! parameter range. `∂H/∂p` is a central difference (the family builds the system at `p ± h`),
+//! evaluated once per point.
+//!
+//! Between two points the step is checked for
+//! - **grazing**: the sequence of switchings per period changed (the orbit became tangent to
+//!   a switching surface). Located by bisection on the arclength to the point where the
+//!   sequence changes; the branch goes on with the new sequence. The flow locates every
+//!   crossing, so an orbit never crosses a surface it does not switch on;
+//! - **fold**: the parameter component of the tangent changed sign;
+//! - **a multiplier crossing the unit circle** (the count of nontrivial multipliers outside
+//!   it changed): located by bisection; named by the critical multiplier there — at `−1` a
+//!   period doubling, a complex pair a Neimark–Sacker point, at `+1` without a fold a branch
+//!   point: a symmetry-breaking pitchfork when the orbit is symmetric under the family's
+//!   involution `R` and the critical eigenvector `v` is antisymmetric, i.e. the half-period map
+//!   `R ∂φ(x₀, T/2)/∂x₀` sends `v` to `−v`.
+//!
+//! At a period doubling the branch of the doubled orbit (period `2T`) is started from
+//! `x₀ + εv`; at a symmetry-breaking pitchfork the asymmetric branch is started the same way
+//! and its mirror image `R x` is reported as a second branch.
+
+#![allow(non_snake_case)]
+
+use faer::Mat;
+use henon::PiecewiseAffine;
+use num_complex::Complex64;
+
+use crate::error::{invalid, OrbitError};
+use crate::flow::{dot, FlowMap};
+use crate::shooting::{
+    evaluate, fill_shooting_rows, lu_solve, newton, orbit_from, scaled_residual, spread,
+    state_scale, Eval, Orbit, Phase, ShootingSettings,
+};
+
+/// A one-parameter family of piecewise-affine systems.
+pub trait Family: Sync {
+    /// The system at one parameter value.
+    type System: PiecewiseAffine + Send + Sync;
+    /// The system at parameter `p` (an error for a value outside the family's domain).
+    fn system(&self, p: f64) -> Result<Self::System, Box<dyn std::error::Error + Send + Sync>>;
+    /// A linear involution `R` (`R² = I`) with `f_p(R x) = R f_p(x)` for every `p`, if the
+    /// family has one (`x → −x` for a symmetric freeplay without preload).
+    fn symmetry(&self) -> Option<Mat<f64>> {
+        None
+    }
+}
+
+/// Where a continuation starts: an orbit's state, its period and the parameter value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Start {
+    /// Parameter value.
+    pub parameter: f64,
+    /// A state on (or near) the orbit.
+    pub state: Vec<f64>,
+    /// The period (or an estimate).
+    pub period: f64,
+}
+
+/// Settings of a continuation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContinuationSettings {
+    shooting: ShootingSettings,
+    from: f64,
+    to: f64,
+    max_points: usize,
+    ds: (f64, f64, f64),
+    max_branches: usize,
+    locate_tol: f64,
+    switch_branches: bool,
+    parallel: bool,
+}
+
+impl ContinuationSettings {
+    /// Continuation between the parameter values `from` and `to` (the branch is followed
+    /// both ways from its start, inside `[min, max]` of the two), at most `max_points` points
+    /// per branch. Defaults: scaled arclength steps from 1e-6 to 0.05, first 0.01; at most 8
+    /// branches; bifurcations located to 1e-10 of the parameter range; branch switching on;
+    /// branches in parallel.
+    pub fn new(from: f64, to: f64, max_points: usize) -> Result<Self, OrbitError> {
+        if !from.is_finite() {
+            return Err(invalid("from", from, "finite"));
+        }
+        if !(to.is_finite() && to != from) {
+            return Err(invalid("to", to, "finite and != from"));
+        }
+        if !(2..=100_000).contains(&max_points) {
+            return Err(OrbitError::InvalidIndex {
+                field: "max_points",
+                value: max_points,
+                allowed: "2..=100000".into(),
+            });
+        }
+        Ok(Self {
+            shooting: ShootingSettings::default(),
+            from,
+            to,
+            max_points,
+            ds: (1e-6, 0.01, 0.05),
+            max_branches: 8,
+            locate_tol: 1e-10,
+            switch_branches: true,
+            parallel: true,
+        })
+    }
+    /// Shooting settings of every Newton solve.
+    pub fn with_shooting(mut self, s: ShootingSettings) -> Self {
+        self.shooting = s;
+        self
+    }
+    /// Scaled arclength steps: smallest, first, largest (`0 < min ≤ first ≤ max ≤ 1`).
+    pub fn with_steps(mut self, min: f64, first: f64, max: f64) -> Result<Self, OrbitError> {
+        if !(min > 0.0 && min <= first && first <= max && max <= 1.0) {
+            return Err(invalid("ds", first, "0 < ds_min <= ds <= ds_max <= 1"));
+        }
+        self.ds = (min, first, max);
+        Ok(self)
+    }
+    /// Largest number of branches (`1..=64`).
+    pub fn with_max_branches(mut self, n: usize) -> Result<Self, OrbitError> {
+        if !(1..=64).contains(&n) {
+            return Err(OrbitError::InvalidIndex {
+                field: "max_branches",
+                value: n,
+                allowed: "1..=64".into(),
+            });
+        }
+        self.max_branches = n;
+        Ok(self)
+    }
+    /// Location tolerance of bifurcations, relative to the parameter range (`1e-14..1e-3`).
+    pub fn with_locate_tolerance(mut self, tol: f64) -> Result<Self, OrbitError> {
+        if !(1e-14..=1e-3).contains(&tol) {
+            return Err(invalid("locate_tolerance", tol, "1e-14 <= tol <= 1e-3"));
+        }
+        self.locate_tol = tol;
+        Ok(self)
+    }
+    /// Whether new branches are started at period doublings and symmetry-breaking pitchforks.
+    pub fn with_branch_switching(mut self, on: bool) -> Self {
+        self.switch_branches = on;
+        self
+    }
+    /// Whether independent branches (and the two directions of the first) run in parallel;
+    /// the results are identical either way.
+    pub fn with_parallel(mut self, on: bool) -> Self {
+        self.parallel = on;
+        self
+    }
+    fn range(&self) -> f64 {
+        (self.to - self.from).abs()
+    }
+    fn lo(&self) -> f64 {
+        self.from.min(self.to)
+    }
+    fn hi(&self) -> f64 {
+        self.from.max(self.to)
+    }
+}
+
+/// Why a branch (in one direction) ended. None of these is an error.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EndReason {
+    /// The parameter reached `from` or `to` (the last point is solved there).
+    ParameterBound,
+    /// The point budget was used.
+    MaxPoints,
+    /// The branch came back to its first point (a closed loop, an isola).
+    ClosedLoop,
+    /// No step, down to the smallest, converged (the branch ends in a singular point, grows
+    /// without bound, or collapses); the reason of the last failure.
+    StepFailed(String),
+}
+
+/// How a branch began.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BranchOrigin {
+    /// From the start orbit.
+    Start,
+    /// The doubled orbit born at a period doubling of branch `parent`.
+    PeriodDoubling {
+        /// Parent branch id.
+        parent: usize,
+        /// Parameter value of the bifurcation.
+        value: f64,
+    },
+    /// The asymmetric orbit born at a symmetry-breaking pitchfork of branch `parent`.
+    SymmetryBreaking {
+        /// Parent branch id.
+        parent: usize,
+        /// Parameter value.
+        value: f64,
+    },
+    /// The mirror image `R x` of branch `of`.
+    Mirror {
+        /// The mirrored branch.
+        of: usize,
+    },
+}
+
+/// One point of a branch.
+#[derive(Debug, Clone)]
+pub struct BranchPoint {
+    /// Parameter value.
+    pub value: f64,
+    /// The orbit.
+    pub orbit: Orbit,
+    /// Whether the orbit is its own image under the family's involution (`x(t + T/2) = R
+    /// x(t)`); `false` without one.
+    pub symmetric: bool,
+    /// `dp/ds` of the unit (scaled) tangent.
+    pub tangent_dp: f64,
+}
+
+/// A branch of periodic orbits.
+#[derive(Debug, Clone)]
+pub struct Branch {
+    /// Id (index into [`Exploration::branches`]).
+    pub id: usize,
+    /// How it began.
+    pub origin: BranchOrigin,
+    /// Points in arclength order.
+    pub points: Vec<BranchPoint>,
+    /// Why each end stopped (the first entry is the end at `points[0]` for a start branch).
+    pub ends: Vec<EndReason>,
+}
+
+/// Kinds of bifurcation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BifurcationKind {
+    /// Saddle-node of cycles (a fold of the branch).
+    Fold,
+    /// A multiplier through −1.
+    PeriodDoubling,
+    /// A complex pair through the unit circle.
+    NeimarkSacker,
+    /// A multiplier through +1 of a symmetric orbit with an antisymmetric eigenvector.
+    SymmetryBreaking,
+    /// A multiplier through +1 without a fold, not a symmetry breaking (transcritical or
+    /// pitchfork of an asymmetric orbit).
+    BranchPoint,
+    /// The number or order of switchings per period changed (discontinuity-induced).
+    Grazing,
+    /// The end of a branch.
+    BranchEnd,
+}
+
+impl BifurcationKind {
+    /// The name used in results (`fold`, `period-doubling`, `neimark-sacker`,
+    /// `symmetry-breaking`, `branch-point`, `grazing`, `branch-end`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Fold => "fold",
+            Self::PeriodDoubling => "period-doubling",
+            Self::NeimarkSacker => "neimark-sacker",
+            Self::SymmetryBreaking => "symmetry-breaking",
+            Self::BranchPoint => "branch-point",
+            Self::Grazing => "grazing",
+            Self::BranchEnd => "branch-end",
+        }
+    }
+}
+
+/// A located bifurcation.
+#[derive(Debug, Clone)]
+pub struct Bifurcation {
+    /// Kind.
+    pub kind: BifurcationKind,
+    /// Parameter value.
+    pub value: f64,
+    /// Branch id.
+    pub branch: usize,
+    /// The orbit at the located point (on the side of the branch reached first).
+    pub orbit: Orbit,
+    /// The critical multiplier (for multiplier crossings).
+    pub multiplier: Option<Complex64>,
+    /// Width of the final bracket in the parameter.
+    pub uncertainty: f64,
+    /// Switchings per period before and after (grazing), or other detail.
+    pub detail: String,
+    /// Id of the branch started here, if any.
+    pub started: Option<usize>,
+}
+
+/// Every branch and bifurcation found from one start.
+#[derive(Debug, Clone)]
+pub struct Exploration {
+    /// Branches; `branches[0]` is the start branch.
+    pub branches: Vec<Branch>,
+    /// Bifurcations in order of discovery (branch by branch, along each branch).
+    pub bifurcations: Vec<Bifurcation>,
+}
+
+/// A converged continuation point with what the step checks need.
+#[derive(Debug, Clone)]
+struct Solved {
+    y: Y,
+    orbit: Orbit,
+    /// Unit tangent (scaled norm), unscaled components.
+    tangent: Vec<f64>,
+    symmetric: bool,
+    signature: Vec<(usize, usize, usize)>,
+    iterations: usize,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Y {
+    states: Vec<Vec<f64>>,
+    period: f64,
+    p: f64,
+}
+
+impl Y {
+    fn flat(&self) -> Vec<f64> {
+        let mut v: Vec<f64> = self.states.iter().flatten().copied().collect();
+        v.push(self.period);
+        v.push(self.p);
+        v
+    }
+    fn from_flat(v: &[f64], m: usize, n: usize) -> Self {
+        Self {
+            states: (0..m).map(|i| v[i * n..(i + 1) * n].to_vec()).collect(),
+            period: v[m * n],
+            p: v[m * n + 1],
+        }
+    }
+    fn axpy(&self, a: f64, t: &[f64]) -> Self {
+        let m = self.states.len();
+        let n = self.states[0].len();
+        let v: Vec<f64> = self.flat().iter().zip(t).map(|(y, d)| y + a * d).collect();
+        Self::from_flat(&v, m, n)
+    }
+}
+
+struct Ctx<'a, F: Family> {
+    family: &'a F,
+    s: &'a ContinuationSettings,
+    sym: Option<Mat<f64>>,
+}
+
+fn family_err(value: f64) -> impl Fn(Box<dyn std::error::Error + Send + Sync>) -> OrbitError {
+    move |source| OrbitError::Family { value, source }
+}
+
+fn signature(e: &Eval) -> Vec<(usize, usize, usize)> {
+    e.crossings
+        .iter()
+        .filter(|c| c.from != c.to)
+        .map(|c| (c.surface, c.from, c.to))
+        .collect()
+}
+
+/// Equal up to a cyclic shift (the phase point may move across a switching).
+fn same_cycle(a: &[(usize, usize, usize)], b: &[(usize, usize, usize)]) -> bool {
+    if a.len() != b.len() {
+        return false;
+    }
+    if a.is_empty() {
+        return true;
+    }
+    (0..a.len()).any(|s| (0..a.len()).all(|i| a[(i + s) % a.len()] == b[i]))
+}
+
+fn mat_vec(A: &Mat<f64>, x: &[f64]) -> Vec<f64> {
+    (0..A.nrows())
+        .map(|i| (0..A.ncols()).map(|j| A[(i, j)] * x[j]).sum())
+        .collect()
+}
+
+impl<F: Family> Ctx<'_, F> {
+    fn weights(&self, y: &Y, scale: &[f64]) -> Vec<f64> {
+        let m = y.states.len();
+        let n = scale.len();
+        let root = ((m * n) as f64).sqrt();
+        let mut w: Vec<f64> = (0..m * n).map(|i| scale[i % n] * root).collect();
+        w.push(y.period);
+        w.push(self.s.range());
+        w
+    }
+
+    fn symmetric(&self, fm: &mut FlowMap<'_, F::System>, y: &Y, scale: &[f64]) -> bool {
+        let Some(R) = &self.sym else {
+            return false;
+        };
+        let x0 = &y.states[0];
+        let Ok(half) = fm.flow(x0, y.period / 2.0, false) else {
+            return false;
+        };
+        let rx = mat_vec(R, x0);
+        half.x
+            .iter()
+            .zip(&rx)
+            .enumerate()
+            .all(|(k, (a, b))| ((a - b) / scale[k]).abs() < 1e-6)
+    }
+
+    /// `∂H/∂p` (shooting rows) by central differences.
+    fn dp_column(&self, y: &Y) -> Result<Vec<f64>, OrbitError> {
+        let h = 1e-6 * self.s.range();
+        let eval = |p: f64| -> Result<Vec<f64>, OrbitError> {
+            let sys = self.family.system(p).map_err(family_err(p))?;
+            let mut fm = FlowMap::new(
+                &sys,
+                self.s.shooting.dt(y.period),
+                self.s.shooting.divergence_bound(),
+            )?;
+            Ok(evaluate(&mut fm, &y.states, y.period, false)?.residual)
+        };
+        match (eval(y.p + h), eval(y.p - h)) {
+            (Ok(a), Ok(b)) => Ok(a.iter().zip(&b).map(|(a, b)| (a - b) / (2.0 * h)).collect()),
+            (Ok(a), Err(_)) => {
+                let c = eval(y.p)?;
+                Ok(a.iter().zip(&c).map(|(a, c)| (a - c) / h).collect())
+            }
+            (Err(_), Ok(b)) => {
+                let c = eval(y.p)?;
+                Ok(c.iter().zip(&b).map(|(c, b)| (c - b) / h).collect())
+            }
+            (Err(e), Err(_)) => Err(e),
+        }
+    }
+
+    /// The full Jacobian `DH` (`mN + 1` rows: shooting, phase) with the `p` column.
+    fn dh(&self, e: &Eval, dp: &[f64], phase: &Phase, extra_rows: usize) -> Mat<f64> {
+        let m = e.ends.len();
+        let n = e.ends[0].len();
+        let mut A = Mat::<f64>::zeros(m * n + 1 + extra_rows, m * n + 2);
+        fill_shooting_rows(&mut A, e);
+        for r in 0..m * n {
+            A[(r, m * n + 1)] = dp[r];
+        }
+        for c in 0..n {
+            A[(m * n, c)] = phase.f_ref[c];
+        }
+        A
+    }
+
+    /// Newton from `pred` on the shooting equations, the phase condition and
+    /// `⟨t, y − pred⟩_w = 0`; the tangent of the result is oriented along `t`.
+    fn correct(&self, pred: &Y, t: &[f64], w: &[f64], phase: &Phase) -> Result<Solved, OrbitError> {
+        let m = pred.states.len();
+        let n = pred.states[0].len();
+        let dim = m * n + 2;
+        let arc_row: Vec<f64> = (0..dim).map(|i| t[i] / (w[i] * w[i])).collect();
+        let mut y = pred.clone();
+        let mut dp: Option<Vec<f64>> = None;
+        let (t_lo, t_hi) = (pred.period / 2.0, pred.period * 2.0);
+        let mut res = f64::INFINITY;
+        let mut step = f64::INFINITY;
+        let max_it = self.s.shooting.max_iterations().min(12);
+        for it in 0..=max_it {
+            if !(y.period > t_lo && y.period < t_hi) {
+                return Err(OrbitError::PeriodOutOfRange {
+                    period: y.period,
+                    allowed: format!("({t_lo}, {t_hi})"),
+                });
+            }
+            if !(y.p >= self.s.lo() - 0.5 * self.s.range()
+                && y.p <= self.s.hi() + 0.5 * self.s.range())
+            {
+                return Err(invalid("parameter", y.p, "near [from, to]"));
+            }
+            let sys = self.family.system(y.p).map_err(family_err(y.p))?;
+            let mut fm = FlowMap::new(
+                &sys,
+                self.s.shooting.dt(y.period),
+                self.s.shooting.divergence_bound(),
+            )?;
+            let e = evaluate(&mut fm, &y.states, y.period, true)?;
+            let scale = state_scale(&y.states, &e.crossings);
+            res = scaled_residual(&e, phase.value(&y.states[0]), &scale);
+            if dp.is_none() {
+                dp = Some(self.dp_column(&y)?);
+            }
+            let dpc = dp.as_ref().expect("set above");
+            let mut A = self.dh(&e, dpc, phase, 1);
+            for c in 0..dim {
+                A[(m * n + 1, c)] = arc_row[c];
+            }
+            if res < self.s.shooting.tolerance() && it > 0 {
+                let mut rhs = vec![0.0; dim];
+                rhs[dim - 1] = 1.0;
+                let mut tan = lu_solve(&A, &rhs, "tangent system")?;
+                let norm = tan
+                    .iter()
+                    .zip(w)
+                    .map(|(v, w)| (v / w) * (v / w))
+                    .sum::<f64>()
+                    .sqrt();
+                tan.iter_mut().for_each(|v| *v /= norm);
+                let symmetric = self.symmetric(&mut fm, &y, &scale);
+                let sig = signature(&e);
+                let orbit = orbit_from(&fm, y.states.clone(), y.period, e, it, res)?;
+                return Ok(Solved {
+                    y,
+                    orbit,
+                    tangent: tan,
+                    symmetric,
+                    signature: sig,
+                    iterations: it,
+                });
+            }
+            if it == max_it {
+                break;
+            }
+            let flat = y.flat();
+            let pflat = pred.flat();
+            let mut rhs: Vec<f64> = e.residual.iter().map(|v| -v).collect();
+            rhs.push(-phase.value(&y.states[0]));
+            rhs.push(
+                -(0..dim)
+                    .map(|i| arc_row[i] * (flat[i] - pflat[i]))
+                    .sum::<f64>(),
+            );
+            let d = lu_solve(&A, &rhs, "continuation Newton matrix")?;
+            step = d
+                .iter()
+                .zip(w)
+                .map(|(d, w)| (d / w).abs())
+                .fold(0.0, f64::max);
+            let next: Vec<f64> = flat.iter().zip(&d).map(|(a, b)| a + b).collect();
+            y = Y::from_flat(&next, m, n);
+        }
+        Err(OrbitError::NoConvergence {
+            iterations: max_it,
+            residual: res,
+            step,
+        })
+    }
+
+    fn phase_of(&self, y: &Y) -> Result<Phase, OrbitError> {
+        let sys = self.family.system(y.p).map_err(family_err(y.p))?;
+        let fm = FlowMap::new(
+            &sys,
+            self.s.shooting.dt(y.period),
+            self.s.shooting.divergence_bound(),
+        )?;
+        let x0 = &y.states[0];
+        Phase::new(x0.clone(), fm.rate(fm.region_of(x0), x0))
+    }
+
+    fn scale_of(&self, s: &Solved) -> Vec<f64> {
+        state_scale(&s.y.states, &s.orbit.crossings)
+    }
+
+    /// The point at arclength `σ` from `prev` along its tangent.
+    fn at(&self, prev: &Solved, sigma: f64) -> Result<Solved, OrbitError> {
+        let w = self.weights(&prev.y, &self.scale_of(prev));
+        let phase = self.phase_of(&prev.y)?;
+        self.correct(
+            &prev.y.axpy(sigma, &prev.tangent),
+            &prev.tangent,
+            &w,
+            &phase,
+        )
+    }
+
+    /// Bisection in `σ ∈ (0, ds)` for the change of `same` (true at `prev`, false at `next`):
+    /// the last point where it holds and the first where it does not.
+    fn bisect(
+        &self,
+        prev: &Solved,
+        next: &Solved,
+        ds: f64,
+        same: &dyn Fn(&Solved) -> bool,
+    ) -> (Solved, Solved) {
+        let (mut lo, mut hi) = (0.0, ds);
+        let (mut p_lo, mut p_hi) = (prev.clone(), next.clone());
+        for _ in 0..80 {
+            if hi - lo < self.s.locate_tol {
+                break;
+            }
+            let mid = 0.5 * (lo + hi);
+            match self.at(prev, mid) {
+                Ok(s) if same(&s) => {
+                    lo = mid;
+                    p_lo = s;
+                }
+                Ok(s) => {
+                    hi = mid;
+                    p_hi = s;
+                }
+                Err(_) => break,
+            }
+        }
+        (p_lo, p_hi)
+    }
+
+    fn point(&self, s: &Solved) -> BranchPoint {
+        BranchPoint {
+            value: s.y.p,
+            orbit: s.orbit.clone(),
+            symmetric: s.symmetric,
+            tangent_dp: s.tangent[s.tangent.len() - 1],
+        }
+    }
+
+    /// Follows the branch from `start` along its tangent until it ends.
+    fn walk(&self, start: Solved, branch: usize) -> Walk {
+        let mut out = Walk {
+            points: vec![self.point(&start)],
+            found: Vec::new(),
+            end: EndReason::MaxPoints,
+        };
+        let (ds_min, ds0, ds_max) = self.s.ds;
+        let mut ds = ds0;
+        let mut prev = start.clone();
+        let first = start;
+        loop {
+            if out.points.len() >= self.s.max_points {
+                out.end = EndReason::MaxPoints;
+                return out;
+            }
+            let t = &prev.tangent;
+            let p_pred = prev.y.p + ds * t[t.len() - 1];
+            if p_pred > self.s.hi() || p_pred < self.s.lo() {
+                // Land on the bound: a step of exactly the remaining parameter distance.
+                let bound = if p_pred > self.s.hi() {
+                    self.s.hi()
+                } else {
+                    self.s.lo()
+                };
+                if (prev.y.p - bound).abs() <= 1e-12 * self.s.range() {
+                    out.end = EndReason::ParameterBound;
+                    return out;
+                }
+                match self.fixed(&prev, bound) {
+                    Ok(last) => {
+                        self.check_step(&prev, &last, None, branch, &mut out.found);
+                        out.points.push(self.point(&last));
+                        out.end = EndReason::ParameterBound;
+                        return out;
+                    }
+                    Err(e) => {
+                        ds *= 0.5;
+                        if ds < ds_min {
+                            out.end = EndReason::StepFailed(e.to_string());
+                            return out;
+                        }
+                        continue;
+                    }
+                }
+            }
+            match self.at(&prev, ds) {
+                Err(e) => {
+                    ds *= 0.5;
+                    if ds < ds_min {
+                        out.end = EndReason::StepFailed(e.to_string());
+                        return out;
+                    }
+                }
+                Ok(next) => {
+                    let w = self.weights(&prev.y, &self.scale_of(&prev));
+                    let dist = dist_w(&next.y, &prev.y, &w);
+                    if dist > 3.0 * ds || dot(&next.tangent, &weighted(&prev.tangent, &w)) < 0.0 {
+                        // Jumped to another branch, or turned back: shorter step.
+                        ds *= 0.5;
+                        if ds < ds_min {
+                            out.end = EndReason::StepFailed("the corrector left the branch".into());
+                            return out;
+                        }
+                        continue;
+                    }
+                    self.check_step(&prev, &next, Some(ds), branch, &mut out.found);
+                    out.points.push(self.point(&next));
+                    if out.points.len() > 3 {
+                        let wf = self.weights(&first.y, &self.scale_of(&first));
+                        if dist_w(&next.y, &first.y, &wf) < 0.5 * ds
+                            && dot(&next.tangent, &weighted(&first.tangent, &wf)) > 0.0
+                        {
+                            out.end = EndReason::ClosedLoop;
+                            return out;
+                        }
+                    }
+                    ds = match next.iterations {
+                        0..=2 => (ds * 1.5).min(ds_max),
+                        3 => ds,
+                        _ => (ds * 0.6).max(ds_min),
+                    };
+                    prev = next;
+                }
+            }
+        }
+    }
+
+    /// The orbit at parameter `bound` near `prev` (Newton at fixed parameter).
+    fn fixed(&self, prev: &Solved, bound: f64) -> Result<Solved, OrbitError> {
+        let t = &prev.tangent;
+        let dp = t[t.len() - 1];
+        let guess = if dp != 0.0 {
+            prev.y.axpy((bound - prev.y.p) / dp, t)
+        } else {
+            prev.y.clone()
+        };
+        let sys = self.family.system(bound).map_err(family_err(bound))?;
+        let mut fm = FlowMap::new(
+            &sys,
+            self.s.shooting.dt(guess.period),
+            self.s.shooting.divergence_bound(),
+        )?;
+        let phase = self.phase_of(&prev.y)?;
+        let orbit = newton(
+            &mut fm,
+            guess.states.clone(),
+            guess.period,
+            &phase,
+            &self.s.shooting,
+        )?;
+        let y = Y {
+            states: orbit.states.clone(),
+            period: orbit.period,
+            p: bound,
+        };
+        let e = evaluate(&mut fm, &y.states, y.period, false)?;
+        let scale = state_scale(&y.states, &e.crossings);
+        let symmetric = self.symmetric(&mut fm, &y, &scale);
+        Ok(Solved {
+            signature: signature(&e),
+            y,
+            iterations: orbit.iterations,
+            orbit,
+            tangent: prev.tangent.clone(),
+            symmetric,
+        })
+    }
+
+    /// Detects and locates what happened between `prev` and `next` (`ds`: the step, `None`
+    /// for a landing on the parameter bound, which is not bisected).
+    fn check_step(
+        &self,
+        prev: &Solved,
+        next: &Solved,
+        ds: Option<f64>,
+        branch: usize,
+        found: &mut Vec<Found>,
+    ) {
+        let grazing = !same_cycle(&prev.signature, &next.signature);
+        let sgn = |s: &Solved| s.tangent[s.tangent.len() - 1] > 0.0;
+        let fold = sgn(prev) != sgn(next);
+        let crossed = prev.orbit.n_unstable() != next.orbit.n_unstable();
+        let Some(ds) = ds else {
+            if grazing {
+                found.push(self.found(
+                    BifurcationKind::Grazing,
+                    prev,
+                    next,
+                    None,
+                    branch,
+                    detail_grazing(prev, next),
+                ));
+            }
+            return;
+        };
+        if grazing {
+            let sig = prev.signature.clone();
+            let (lo, hi) = self.bisect(prev, next, ds, &|s| same_cycle(&s.signature, &sig));
+            let mut d = detail_grazing(&lo, &hi);
+            if lo.orbit.is_stable() != hi.orbit.is_stable() {
+                d.push_str("; stability changes here");
+            }
+            if fold {
+                d.push_str("; the branch turns back here (non-smooth fold)");
+            }
+            found.push(self.found(BifurcationKind::Grazing, &lo, &hi, None, branch, d));
+            return;
+        }
+        if fold {
+            let s0 = sgn(prev);
+            let (lo, hi) = self.bisect(prev, next, ds, &|s| sgn(s) == s0);
+            found.push(self.found(BifurcationKind::Fold, &lo, &hi, None, branch, String::new()));
+        }
+        if crossed && !fold {
+            let n0 = prev.orbit.n_unstable();
+            let (lo, hi) = self.bisect(prev, next, ds, &|s| s.orbit.n_unstable() == n0);
+            let mu = critical(&hi.orbit).or_else(|| critical(&lo.orbit));
+            let kind = match mu {
+                Some(z) if z.im.abs() > 1e-6 * z.norm().max(1.0) => BifurcationKind::NeimarkSacker,
+                Some(z) if z.re < 0.0 => BifurcationKind::PeriodDoubling,
+                _ => {
+                    if lo.symmetric && self.antisymmetric(&lo).unwrap_or(false) {
+                        BifurcationKind::SymmetryBreaking
+                    } else {
+                        BifurcationKind::BranchPoint
+                    }
+                }
+            };
+            found.push(self.found(kind, &lo, &hi, mu, branch, String::new()));
+        }
+    }
+
+    fn found(
+        &self,
+        kind: BifurcationKind,
+        lo: &Solved,
+        hi: &Solved,
+        mu: Option<Complex64>,
+        branch: usize,
+        detail: String,
+    ) -> Found {
+        Found {
+            bif: Bifurcation {
+                kind,
+                value: 0.5 * (lo.y.p + hi.y.p),
+                branch,
+                orbit: lo.orbit.clone(),
+                multiplier: mu,
+                uncertainty: (hi.y.p - lo.y.p).abs(),
+                detail,
+                started: None,
+            },
+            at: lo.clone(),
+        }
+    }
+
+    /// Whether the critical +1 eigenvector of a symmetric orbit is antisymmetric: the
+    /// half-period map `R ∂φ(x₀, T/2)/∂x₀` sends it to about `−v`.
+    fn antisymmetric(&self, s: &Solved) -> Result<bool, OrbitError> {
+        let Some(R) = &self.sym else {
+            return Ok(false);
+        };
+        let Some(v) = critical_vector(&s.orbit, |z| z.re > 0.0) else {
+            return Ok(false);
+        };
+        let sys = self.family.system(s.y.p).map_err(family_err(s.y.p))?;
+        let mut fm = FlowMap::new(
+            &sys,
+            self.s.shooting.dt(s.y.period),
+            self.s.shooting.divergence_bound(),
+        )?;
+        let half = fm.flow(&s.y.states[0], s.y.period / 2.0, true)?;
+        let J = half.jacobian.expect("requested");
+        let hv = mat_vec(R, &mat_vec(&J, &v));
+        let r = dot(&hv, &v) / dot(&v, &v);
+        Ok(r < 0.0)
+    }
+
+    /// The first point of the branch born at `at` (period doubling: doubled period).
+    fn switch(&self, at: &Solved, kind: BifurcationKind) -> Result<Solved, OrbitError> {
+        let want = |z: Complex64| {
+            if kind == BifurcationKind::PeriodDoubling {
+                z.re < 0.0
+            } else {
+                z.re > 0.0
+            }
+        };
+        let v = critical_vector(&at.orbit, want).ok_or(OrbitError::Eigen)?;
+        let scale = self.scale_of(at);
+        let vmax = v
+            .iter()
+            .zip(&scale)
+            .map(|(v, s)| (v / s).abs())
+            .fold(0.0, f64::max);
+        let double = kind == BifurcationKind::PeriodDoubling;
+        let m = at.y.states.len();
+        let sys = self.family.system(at.y.p).map_err(family_err(at.y.p))?;
+        let (period, mm) = if double {
+            (2.0 * at.y.period, 2 * m)
+        } else {
+            (at.y.period, m)
+        };
+        let mut fm = FlowMap::new(
+            &sys,
+            self.s.shooting.dt(period),
+            self.s.shooting.divergence_bound(),
+        )?;
+        let base_states = spread(&mut fm, &at.y.states[0], period, mm)?;
+        let base = Y {
+            states: base_states,
+            period,
+            p: at.y.p,
+        };
+        let phase = self.phase_of(&at.y)?;
+        let mut last = OrbitError::Eigen;
+        for eps in [1e-2, 3e-2, 1e-1] {
+            let x0: Vec<f64> = at.y.states[0]
+                .iter()
+                .zip(&v)
+                .map(|(x, v)| x + eps * v / vmax)
+                .collect();
+            let pert = Y {
+                states: spread(&mut fm, &x0, period, mm)?,
+                period,
+                p: at.y.p,
+            };
+            let bs = state_scale(&base.states, &[]);
+            let w = self.weights(&base, &bs);
+            let mut t: Vec<f64> = pert
+                .flat()
+                .iter()
+                .zip(base.flat())
+                .map(|(a, b)| a - b)
+                .collect();
+            let norm = t
+                .iter()
+                .zip(&w)
+                .map(|(v, w)| (v / w) * (v / w))
+                .sum::<f64>()
+                .sqrt();
+            t.iter_mut().for_each(|v| *v /= norm);
+            match self.correct(&pert, &t, &w, &phase) {
+                Ok(s) => {
+                    if self.is_new(&s, double)? {
+                        return Ok(s);
+                    }
+                    last = OrbitError::NoConvergence {
+                        iterations: 0,
+                        residual: 0.0,
+                        step: eps,
+                    };
+                }
+                Err(e) => last = e,
+            }
+        }
+        Err(last)
+    }
+
+    /// A switched branch's first point is not the parent orbit again: for a doubled orbit
+    /// `x(T/2) ≠ x₀`, for a symmetry breaking the orbit is not symmetric.
+    fn is_new(&self, s: &Solved, double: bool) -> Result<bool, OrbitError> {
+        if !double {
+            return Ok(!s.symmetric);
+        }
+        let sys = self.family.system(s.y.p).map_err(family_err(s.y.p))?;
+        let mut fm = FlowMap::new(
+            &sys,
+            self.s.shooting.dt(s.y.period),
+            self.s.shooting.divergence_bound(),
+        )?;
+        let half = fm.flow(&s.y.states[0], s.y.period / 2.0, false)?;
+        let scale = self.scale_of(s);
+        Ok(half
+            .x
+            .iter()
+            .zip(&s.y.states[0])
+            .enumerate()
+            .any(|(k, (a, b))| ((a - b) / scale[k]).abs() > 1e-5))
+    }
+}
+
+struct Found {
+    bif: Bifurcation,
+    at: Solved,
+}
+
+struct Walk {
+    points: Vec<BranchPoint>,
+    found: Vec<Found>,
+    end: EndReason,
+}
+
+fn detail_grazing(lo: &Solved, hi: &Solved) -> String {
+    format!(
+        "switchings per period {} -> {}",
+        lo.signature.len(),
+        hi.signature.len()
+    )
+}
+
+fn weighted(t: &[f64], w: &[f64]) -> Vec<f64> {
+    t.iter().zip(w).map(|(t, w)| t / (w * w)).collect()
+}
+
+fn dist_w(a: &Y, b: &Y, w: &[f64]) -> f64 {
+    a.flat()
+        .iter()
+        .zip(b.flat())
+        .zip(w)
+        .map(|((a, b), w)| ((a - b) / w).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// The nontrivial multiplier closest to the unit circle.
+fn critical(o: &Orbit) -> Option<Complex64> {
+    o.multipliers
+        .iter()
+        .filter(|m| !m.trivial)
+        .min_by(|a, b| {
+            (a.value.norm() - 1.0)
+                .abs()
+                .total_cmp(&(b.value.norm() - 1.0).abs())
+        })
+        .map(|m| m.value)
+}
+
+/// A real eigenvector of the monodromy for the nontrivial real multiplier closest to the unit
+/// circle among those with `want(μ)`.
+fn critical_vector(o: &Orbit, want: impl Fn(Complex64) -> bool) -> Option<Vec<f64>> {
+    let M = &o.monodromy;
+    let evd = M.eigen().ok()?;
+    let s = evd.S().column_vector();
+    let u = evd.U();
+    let n = M.nrows();
+    let trivial = o.multipliers.iter().find(|m| m.trivial)?.value;
+    let k = (0..n)
+        .filter(|&k| want(s[k]) && (s[k] - trivial).norm() > 1e-12)
+        .filter(|&k| s[k].im.abs() <= 1e-6 * s[k].norm().max(1.0))
+        .min_by(|&a, &b| {
+            (s[a].norm() - 1.0)
+                .abs()
+                .total_cmp(&(s[b].norm() - 1.0).abs())
+        })?;
+    // A real eigenvalue's eigenvector is real up to a complex factor: rotate it real.
+    let big = (0..n).max_by(|&a, &b| u[(a, k)].norm().total_cmp(&u[(b, k)].norm()))?;
+    let phase = u[(big, k)].conj() / u[(big, k)].norm();
+    let v: Vec<f64> = (0..n).map(|i| (u[(i, k)] * phase).re).collect();
+    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    (norm > 0.0).then(|| v.iter().map(|x| x / norm).collect())
+}
+
+/// Continues the branch through `start` both ways between `from` and `to`, without branch
+/// switching; one [`Branch`] and its bifurcations.
+pub fn continue_branch<F: Family>(
+    family: &F,
+    start: &Start,
+    settings: &ContinuationSettings,
+) -> Result<Exploration, OrbitError> {
+    let s = settings.clone().with_branch_switching(false);
+    explore(family, start, &s)
+}
+
+/// Continues the branch through `start` both ways between `from` and `to`, then (with branch
+/// switching on) every branch started at its period doublings and symmetry-breaking
+/// pitchforks, up to the branch budget.
+pub fn explore<F: Family>(
+    family: &F,
+    start: &Start,
+    settings: &ContinuationSettings,
+) -> Result<Exploration, OrbitError> {
+    let ctx = Ctx {
+        family,
+        s: settings,
+        sym: family.symmetry(),
+    };
+    let p0 = start.parameter;
+    if !(p0 >= settings.lo() && p0 <= settings.hi()) {
+        return Err(invalid("start parameter", p0, "between from and to"));
+    }
+    // The start orbit at fixed parameter.
+    let sys = family.system(p0).map_err(family_err(p0))?;
+    let orbit = crate::shooting::solve(&sys, &start.state, start.period, &settings.shooting)?;
+    let y0 = Y {
+        states: orbit.states.clone(),
+        period: orbit.period,
+        p: p0,
+    };
+    // Its tangent: ∂H/∂p and the null vector with dp = 1 (oriented towards `to`).
+    let mut fm = FlowMap::new(
+        &sys,
+        settings.shooting.dt(y0.period),
+        settings.shooting.divergence_bound(),
+    )?;
+    let e = evaluate(&mut fm, &y0.states, y0.period, true)?;
+    let scale = state_scale(&y0.states, &e.crossings);
+    let phase = Phase::new(
+        y0.states[0].clone(),
+        fm.rate(fm.region_of(&y0.states[0]), &y0.states[0]),
+    )?;
+    let dp = ctx.dp_column(&y0)?;
+    let m = y0.states.len();
+    let n = y0.states[0].len();
+    let dim = m * n + 2;
+    let mut A = ctx.dh(&e, &dp, &phase, 1);
+    A[(m * n + 1, dim - 1)] = 1.0;
+    let mut rhs = vec![0.0; dim];
+    rhs[dim - 1] = 1.0;
+    let mut tan = lu_solve(&A, &rhs, "start tangent system")?;
+    let w = ctx.weights(&y0, &scale);
+    let norm = tan
+        .iter()
+        .zip(&w)
+        .map(|(v, w)| (v / w) * (v / w))
+        .sum::<f64>()
+        .sqrt();
+    let toward = if settings.to > settings.from {
+        1.0
+    } else {
+        -1.0
+    };
+    tan.iter_mut().for_each(|v| *v *= toward / norm);
+    let symmetric = ctx.symmetric(&mut fm, &y0, &scale);
+    let first = Solved {
+        signature: signature(&e),
+        y: y0,
+        orbit,
+        tangent: tan.clone(),
+        symmetric,
+        iterations: 0,
+    };
+    let mut back = first.clone();
+    back.tangent.iter_mut().for_each(|v| *v = -*v);
+    let (fwd, bwd) = if settings.parallel {
+        rayon::join(|| ctx.walk(first, 0), || ctx.walk(back, 0))
+    } else {
+        (ctx.walk(first, 0), ctx.walk(back, 0))
+    };
+    // One branch in parameter order from `from`: the backward walk reversed, then forward.
+    let mut points: Vec<BranchPoint> = bwd.points.into_iter().skip(1).rev().collect();
+    let closed = fwd.end == EndReason::ClosedLoop;
+    points.extend(fwd.points);
+    let mut found: Vec<Found> = bwd.found.into_iter().rev().collect();
+    found.extend(fwd.found);
+    let mut branches = vec![Branch {
+        id: 0,
+        origin: BranchOrigin::Start,
+        points,
+        ends: if closed {
+            vec![EndReason::ClosedLoop]
+        } else {
+            vec![bwd.end, fwd.end]
+        },
+    }];
+    let mut bifurcations = Vec::new();
+    let mut queue: Vec<(usize, Found)> = vec![];
+    record(&mut branches, 0, found, &mut bifurcations, &mut queue);
+
+    // Branch switching, wave by wave (deterministic ids whatever the thread count).
+    while !queue.is_empty() && settings.switch_branches {
+        let wave: Vec<(usize, Found)> = std::mem::take(&mut queue);
+        let run = |(bif_index, f): &(usize, Found)| -> Option<(usize, Walk, BranchOrigin, BifurcationKind)> {
+            let kind = f.bif.kind;
+            let first = ctx.switch(&f.at, kind).ok()?;
+            let origin = match kind {
+                BifurcationKind::PeriodDoubling => BranchOrigin::PeriodDoubling {
+                    parent: f.bif.branch,
+                    value: f.bif.value,
+                },
+                _ => BranchOrigin::SymmetryBreaking {
+                    parent: f.bif.branch,
+                    value: f.bif.value,
+                },
+            };
+            Some((*bif_index, ctx.walk(first, usize::MAX), origin, kind))
+        };
+        let results: Vec<Option<(usize, Walk, BranchOrigin, BifurcationKind)>> =
+            if settings.parallel {
+                use rayon::prelude::*;
+                wave.par_iter().map(run).collect()
+            } else {
+                wave.iter().map(run).collect()
+            };
+        for (bif_index, walk, origin, kind) in results.into_iter().flatten() {
+            if branches.len() >= settings.max_branches {
+                break;
+            }
+            let id = branches.len();
+            bifurcations[bif_index].started = Some(id);
+            branches.push(Branch {
+                id,
+                origin,
+                points: walk.points,
+                ends: vec![walk.end],
+            });
+            let found: Vec<Found> = walk
+                .found
+                .into_iter()
+                .map(|mut f| {
+                    f.bif.branch = id;
+                    f
+                })
+                .collect();
+            record(&mut branches, id, found, &mut bifurcations, &mut queue);
+            if kind == BifurcationKind::SymmetryBreaking && branches.len() < settings.max_branches {
+                if let Some(R) = &ctx.sym {
+                    let mirror = mirror_branch(&branches[id], R, branches.len());
+                    let mid = mirror.id;
+                    let copies: Vec<Bifurcation> = bifurcations
+                        .iter()
+                        .filter(|b| b.branch == id)
+                        .map(|b| Bifurcation {
+                            branch: mid,
+                            orbit: mirror_orbit(&b.orbit, R),
+                            started: None,
+                            ..b.clone()
+                        })
+                        .collect();
+                    branches.push(mirror);
+                    bifurcations.extend(copies);
+                }
+            }
+        }
+        if branches.len() >= settings.max_branches {
+            break;
+        }
+    }
+    Ok(Exploration {
+        branches,
+        bifurcations,
+    })
+}
+
+/// Adds a branch's bifurcations and its end records; queues the switchable ones.
+fn record(
+    branches: &mut [Branch],
+    id: usize,
+    found: Vec<Found>,
+    bifurcations: &mut Vec<Bifurcation>,
+    queue: &mut Vec<(usize, Found)>,
+) {
+    for f in found {
+        let idx = bifurcations.len();
+        bifurcations.push(f.bif.clone());
+        if matches!(
+            f.bif.kind,
+            BifurcationKind::PeriodDoubling | BifurcationKind::SymmetryBreaking
+        ) {
+            queue.push((idx, f));
+        }
+    }
+    let b = &branches[id];
+    let ends: Vec<(usize, &EndReason)> = match b.ends.len() {
+        2 => vec![(0, &b.ends[0]), (b.points.len() - 1, &b.ends[1])],
+        _ => b.ends.iter().map(|e| (b.points.len() - 1, e)).collect(),
+    };
+    for (i, e) in ends {
+        if *e == EndReason::ClosedLoop {
+            continue;
+        }
+        let p = &b.points[i];
+        bifurcations.push(Bifurcation {
+            kind: BifurcationKind::BranchEnd,
+            value: p.value,
+            branch: id,
+            orbit: p.orbit.clone(),
+            multiplier: None,
+            uncertainty: 0.0,
+            detail: match e {
+                EndReason::ParameterBound => "parameter bound".into(),
+                EndReason::MaxPoints => "max_points reached".into(),
+                EndReason::ClosedLoop => "closed loop".into(),
+                EndReason::StepFailed(why) => format!("no step converged: {why}"),
+            },
+            started: None,
+        });
+    }
+}
+
+fn mirror_orbit(o: &Orbit, R: &Mat<f64>) -> Orbit {
+    let mut out = o.clone();
+    out.states = o.states.iter().map(|x| mat_vec(R, x)).collect();
+    for c in &mut out.crossings {
+        c.x = mat_vec(R, &c.x);
+    }
+    // M' = R M R (R = R⁻¹): same multipliers.
+    let n = R.nrows();
+    let mut RM = Mat::<f64>::zeros(n, n);
+    for i in 0..n {
+        for j in 0..n {
+            RM[(i, j)] = (0..n).map(|k| R[(i, k)] * o.monodromy[(k, j)]).sum();
+        }
+    }
+    let mut M = Mat::<f64>::zeros(n, n);
+    for i in 0..n {
+        for j in 0..n {
+            M[(i, j)] = (0..n).map(|k| RM[(i, k)] * R[(k, j)]).sum();
+        }
+    }
+    out.monodromy = M;
+    out
+}
+
+fn mirror_branch(b: &Branch, R: &Mat<f64>, id: usize) -> Branch {
+    Branch {
+        id,
+        origin: BranchOrigin::Mirror { of: b.id },
+        points: b
+            .points
+            .iter()
+            .map(|p| BranchPoint {
+                orbit: mirror_orbit(&p.orbit, R),
+                ..p.clone()
+            })
+            .collect(),
+        ends: b.ends.clone(),
+    }
+}

@@ -1,0 +1,26 @@
+//! Periodic orbits of piecewise-affine systems: shooting, Floquet multipliers, continuation
+//! and bifurcations (beyond the thesis: the LCO branches behind its time-domain sweeps).
+//!
+//! - [`FlowMap`]: the flow `φ(x₀, t)` with its exact Jacobian — matrix exponentials inside the
+//!   regions, saltation matrices `S = I + (f⁺ − f⁻)wᵀ/(wᵀf⁻)` at the crossings.
+//! - [`solve`]: a periodic orbit by (multiple) shooting with Newton on the exact Jacobian;
+//!   [`Orbit`] carries its monodromy and [`floquet`] multipliers, the trivial one marked.
+//! - [`Family`], [`continue_branch`]: pseudo-arclength continuation in one parameter with step
+//!   control, detection and location of folds, period doublings, Neimark–Sacker points,
+//!   symmetry-breaking pitchforks and grazing, and branch switching.
+//!
+//! **Architecture invariant:** this crate is generic piecewise-affine mathematics over
+//! `henon`; it knows nothing about aeroelasticity and depends on no other workspace crate.
+
+mod continuation;
+mod error;
+mod flow;
+mod shooting;
+
+pub use continuation::{
+    continue_branch, explore, Bifurcation, BifurcationKind, Branch, BranchOrigin, BranchPoint,
+    ContinuationSettings, EndReason, Exploration, Family, Start,
+};
+pub use error::OrbitError;
+pub use flow::{Crossing, Flow, FlowMap};
+pub use shooting::{floquet, solve, Multiplier, Orbit, ShootingSettings};

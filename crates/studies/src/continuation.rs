@@ -1,0 +1,184 @@
+//! LCO branches of the aeroelastic system with freeplay and friction: the `orbits` crate's
+//! shooting, Floquet multipliers and continuation over a sweep [`Case`] in one
+//! [`Parameter`] (beyond the thesis, which follows only the LCO a time run lands on).
+//!
+//! [`AeroFamily`] builds the piecewise-affine system of Fig. 5 / Table 4 at each parameter
+//! value and declares the symmetry `x → −x` when every freeplay is symmetric (no preload: the
+//! model has none, and Coulomb friction is odd). A branch starts from a time run that settled
+//! on an LCO ([`start_from_time_run`]) or from a point of the describing-function (ELT)
+//! solution ([`start_from_linear_mode`]), which also reaches unstable LCOs.
+
+use faer::Mat;
+use henon::{LcoSettings, Observer, Settings, StopReason};
+use num_complex::Complex64;
+use orbits::{Family, Orbit, Start};
+
+use dynsys::AeroPiecewise;
+
+use crate::sweep::{Case, Method, Parameter, SweepError};
+
+/// The aeroelastic system as a one-parameter family.
+#[derive(Debug, Clone)]
+pub struct AeroFamily {
+    /// The case at its nominal values.
+    pub case: Case,
+    /// The varied parameter.
+    pub parameter: Parameter,
+}
+
+impl AeroFamily {
+    /// The case at parameter value `p`.
+    pub fn case_at(&self, p: f64) -> Result<Case, SweepError> {
+        self.case.with(self.parameter, p)
+    }
+    /// Whether `f(−x) = −f(x)` for every parameter value: every freeplay symmetric
+    /// (`δ_L = δ_R`) and staying so (not an asymmetry-ratio family).
+    pub fn is_symmetric(&self) -> bool {
+        !matches!(self.parameter, Parameter::AsymmetryRatio { .. })
+            && self
+                .case
+                .nonlinearities
+                .freeplays
+                .iter()
+                .all(|f| f.delta_left == f.delta_right)
+    }
+}
+
+impl Family for AeroFamily {
+    type System = AeroPiecewise;
+    fn system(&self, p: f64) -> Result<AeroPiecewise, Box<dyn std::error::Error + Send + Sync>> {
+        let c = self.case_at(p)?;
+        Ok(AeroPiecewise::new(&c.model, c.speed, &c.nonlinearities)?)
+    }
+    fn symmetry(&self) -> Option<Mat<f64>> {
+        let n = self.case.model.n_states();
+        self.is_symmetric()
+            .then(|| Mat::from_fn(n, n, |i, j| if i == j { -1.0 } else { 0.0 }))
+    }
+}
+
+fn bad(field: &str, value: f64, allowed: &str) -> SweepError {
+    SweepError::OutOfRange {
+        field: field.into(),
+        value,
+        allowed: allowed.into(),
+    }
+}
+
+/// `(state index, velocity index)` of each observed DOF.
+fn observed(case: &Case) -> Result<Vec<(usize, usize)>, SweepError> {
+    case.observe
+        .iter()
+        .map(|&l| {
+            match (
+                case.model.displacement_index(l),
+                case.model.velocity_index(l),
+            ) {
+                (Some(k), Some(v)) => Ok((k, v)),
+                _ => Err(bad("observed DOF", l as f64, "a physical DOF of the model")),
+            }
+        })
+        .collect()
+}
+
+/// The smallest and largest value of each observed DOF over one period of `orbit` (at
+/// parameter `p`), located as extremes (`u̇ = 0`) by the exact propagator.
+pub fn orbit_extremes(
+    family: &AeroFamily,
+    p: f64,
+    orbit: &Orbit,
+) -> Result<Vec<(f64, f64)>, SweepError> {
+    let case = family.case_at(p)?;
+    let sys = AeroPiecewise::new(&case.model, case.speed, &case.nonlinearities)?;
+    let idx = observed(&case)?;
+    let obs: Vec<Observer> = idx.iter().map(|&(k, v)| Observer::extremes(k, v)).collect();
+    let x0 = &orbit.states[0];
+    let settings = Settings::new(orbit.period / 256.0, orbit.period)
+        .map_err(|e| SweepError::Integration(e.to_string()))?;
+    let out = crate::sweep::integrate(&sys, Method::Exact, x0, &settings, &obs)?;
+    let mut ext: Vec<(f64, f64)> = idx.iter().map(|&(k, _)| (x0[k], x0[k])).collect();
+    for e in &out.events {
+        if let henon::EventKind::Observed { observer, .. } = e.kind {
+            let k = idx[observer].0;
+            let (lo, hi) = &mut ext[observer];
+            *lo = lo.min(e.x[k]);
+            *hi = hi.max(e.x[k]);
+        }
+    }
+    for (i, &(k, _)) in idx.iter().enumerate() {
+        ext[i].0 = ext[i].0.min(out.x[k]);
+        ext[i].1 = ext[i].1.max(out.x[k]);
+    }
+    Ok(ext)
+}
+
+/// A start from a time run at parameter `p`: integrate from `x0` for at most `t_settle` s
+/// with the LCO detector of §3.3 (Eq. 15) on the first observed DOF; its final state and
+/// measured period start the Newton solve. An error when no LCO is detected.
+pub fn start_from_time_run(
+    family: &AeroFamily,
+    p: f64,
+    x0: &[f64],
+    t_settle: f64,
+    dt: f64,
+) -> Result<Start, SweepError> {
+    if !(t_settle > 0.0 && t_settle.is_finite()) {
+        return Err(bad("t_settle_s", t_settle, "finite and > 0"));
+    }
+    let case = family.case_at(p)?;
+    let sys = AeroPiecewise::new(&case.model, case.speed, &case.nonlinearities)?;
+    let idx = observed(&case)?;
+    let (k, v) = idx[0];
+    let settings = Settings::new(dt, t_settle)
+        .and_then(|s| s.with_divergence_bound(1e6))
+        .map_err(|e| SweepError::Integration(e.to_string()))?
+        .with_event_recording(false)
+        .with_lco(LcoSettings::new(0, k));
+    let out = crate::sweep::integrate(
+        &sys,
+        Method::Exact,
+        x0,
+        &settings,
+        &[Observer::extremes(k, v)],
+    )?;
+    match out.stop {
+        StopReason::Lco(lco) => Ok(Start {
+            parameter: p,
+            state: out.x,
+            period: lco.period,
+        }),
+        other => Err(bad(
+            "start.t_settle_s",
+            t_settle,
+            &format!("long enough for the time run to settle on an LCO (it stopped: {other:?})"),
+        )),
+    }
+}
+
+/// A start from the equivalent linear system of a describing-function (ELT) root at
+/// parameter `p`: the LCO is approximated by the oscillatory eigenvector `v` of the system
+/// whose hinge stiffness is the describing function (Eq. 16) at amplitude `amplitude` of the
+/// hinge DOF `dof`, `x(t) = Re(c v e^{iωt})` with `c` such that the hinge amplitude is
+/// `amplitude`; the period is `2π/ω`.
+pub fn start_from_linear_mode(
+    p: f64,
+    vector: &[Complex64],
+    omega: f64,
+    hinge_state: usize,
+    amplitude: f64,
+) -> Result<Start, SweepError> {
+    if !(omega > 0.0 && omega.is_finite()) {
+        return Err(bad("omega", omega, "finite and > 0"));
+    }
+    let a = vector[hinge_state].norm();
+    if a == 0.0 {
+        return Err(bad("mode amplitude at the hinge", 0.0, "> 0"));
+    }
+    // Phase so that the hinge is at its maximum at t = 0.
+    let c = amplitude * vector[hinge_state].conj() / (a * a);
+    Ok(Start {
+        parameter: p,
+        state: vector.iter().map(|z| (c * z).re).collect(),
+        period: 2.0 * std::f64::consts::PI / omega,
+    })
+}

@@ -1282,3 +1282,57 @@ fn mirror_branch(b: &Branch, R: &Mat<f64>, id: usize) -> Branch {
         ends: b.ends.clone(),
     }
 }
+
+/// Every orbit of `branch` at parameter `value`, solved exactly there (Newton at fixed
+/// parameter from the linear interpolation of the two branch points around it): one per
+/// passage of the branch through `value` (several after folds), in branch order.
+pub fn solve_on_branch<F: Family>(
+    family: &F,
+    branch: &Branch,
+    value: f64,
+    settings: &ShootingSettings,
+) -> Result<Vec<Orbit>, OrbitError> {
+    let mut out: Vec<Orbit> = Vec::new();
+    let sys = family.system(value).map_err(family_err(value))?;
+    for pair in branch.points.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        let (lo, hi) = (a.value.min(b.value), a.value.max(b.value));
+        if !(value >= lo && value <= hi) || a.orbit.states.len() != b.orbit.states.len() {
+            continue;
+        }
+        let u = if hi > lo {
+            (value - a.value) / (b.value - a.value)
+        } else {
+            0.0
+        };
+        let states: Vec<Vec<f64>> = a
+            .orbit
+            .states
+            .iter()
+            .zip(&b.orbit.states)
+            .map(|(x, y)| x.iter().zip(y).map(|(x, y)| x + u * (y - x)).collect())
+            .collect();
+        let period = a.orbit.period + u * (b.orbit.period - a.orbit.period);
+        let mut fm = FlowMap::new(&sys, settings.dt(period), settings.divergence_bound())?;
+        let phase = Phase::new(
+            states[0].clone(),
+            fm.rate(fm.region_of(&states[0]), &states[0]),
+        )?;
+        let orbit = newton(&mut fm, states, period, &phase, settings)?;
+        // The same orbit reached from two neighbouring pairs (value at a point) counts once.
+        let scale = state_scale(&orbit.states, &orbit.crossings);
+        let dup = out.iter().any(|o| {
+            (o.period - orbit.period).abs() < 1e-8 * orbit.period
+                && o.crossings.len() == orbit.crossings.len()
+                && o.states[0]
+                    .iter()
+                    .zip(&orbit.states[0])
+                    .enumerate()
+                    .all(|(k, (p, q))| ((p - q) / scale[k]).abs() < 1e-6)
+        });
+        if !dup {
+            out.push(orbit);
+        }
+    }
+    Ok(out)
+}

@@ -149,7 +149,10 @@ impl<'s, S: PiecewiseAffine + ?Sized> FlowMap<'s, S> {
         let settings = Settings::new(self.dt, t)?
             .with_divergence_bound(self.divergence_bound)?
             .with_event_recording(true)
-            .with_switch_recording(true);
+            .with_switch_recording(true)
+            // The start sample carries the region the driver chose, which for a state on a
+            // surface follows the rate (or the system's logic), not the raw sign.
+            .with_sampling(usize::MAX);
         let out = self.exact.integrate(0.0, x0, &settings, &[])?;
         match &out.stop {
             StopReason::EndTime => {}
@@ -170,7 +173,10 @@ impl<'s, S: PiecewiseAffine + ?Sized> FlowMap<'s, S> {
             }
         }
         let n = self.n;
-        let start_region = self.region_of(x0);
+        let start_region = out
+            .samples
+            .first()
+            .map_or_else(|| self.region_of(x0), |s| s.region);
         let mut crossings = Vec::new();
         for e in &out.events {
             if let EventKind::Switch {

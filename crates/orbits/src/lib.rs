@@ -18,8 +18,8 @@ mod flow;
 mod shooting;
 
 pub use continuation::{
-    continue_branch, explore, Bifurcation, BifurcationKind, Branch, BranchOrigin, BranchPoint,
-    ContinuationSettings, EndReason, Exploration, Family, Start,
+    continue_branch, explore, solve_on_branch, Bifurcation, BifurcationKind, Branch, BranchOrigin,
+    BranchPoint, ContinuationSettings, EndReason, Exploration, Family, Start,
 };
 pub use error::OrbitError;
 pub use flow::{Crossing, Flow, FlowMap};

@@ -1,0 +1,263 @@
+//! LCO orbits of the aeroelastic sections (A1, A3) by shooting: agreement with the time
+//! domain, the trivial multiplier, the δ-scaling of a symmetric freeplay, and the monodromy
+//! through stick phases against finite differences.
+
+use aeromodel::{AeroConfig, Preset, TypicalSection};
+use dynsys::{AeroPiecewise, AeroelasticModel, Freeplay, Friction, Nonlinearities};
+use faer::Mat;
+use henon::{ExactAffine, Integrator, LcoSettings, Observer, Settings, StopReason};
+use orbits::{explore, solve, ContinuationSettings, Family, FlowMap, ShootingSettings};
+use studies::continuation::{orbit_extremes, start_from_time_run, AeroFamily};
+use studies::sweep::{Case, Parameter};
+
+fn deg(d: f64) -> f64 {
+    d.to_radians()
+}
+
+fn model(p: Preset) -> AeroelasticModel {
+    AeroelasticModel::from_section(
+        &TypicalSection::new(p.params()).unwrap(),
+        &AeroConfig::default(),
+    )
+    .unwrap()
+}
+
+fn a1(delta_deg: f64, speed: f64) -> Case {
+    Case {
+        model: model(Preset::A1),
+        speed,
+        nonlinearities: Nonlinearities {
+            freeplays: vec![Freeplay::symmetric(2, deg(delta_deg))],
+            ..Default::default()
+        },
+        observe: vec![2],
+    }
+}
+
+fn beta0(case: &Case, d: f64) -> Vec<f64> {
+    let mut x0 = vec![0.0; case.model.n_states()];
+    x0[case.model.displacement_index(2).unwrap()] = deg(d);
+    x0
+}
+
+/// [`beta0`] with a hinge rate, so that the start is off the friction surface `β̇ = 0`.
+fn beta0_moving(case: &Case, d: f64, rate: f64) -> Vec<f64> {
+    let mut x0 = beta0(case, d);
+    x0[case.model.velocity_index(2).unwrap()] = rate;
+    x0
+}
+
+/// A long time run to the LCO detector (Eq. 15, tolerance 1e-12): its extremes of β and its
+/// frequency.
+fn time_domain_lco(case: &Case, x0: &[f64]) -> (f64, f64, f64, Vec<f64>) {
+    let sys = AeroPiecewise::new(&case.model, case.speed, &case.nonlinearities).unwrap();
+    let (k, v) = (
+        case.model.displacement_index(2).unwrap(),
+        case.model.velocity_index(2).unwrap(),
+    );
+    let settings = Settings::new(1e-3, 400.0)
+        .unwrap()
+        .with_event_recording(false)
+        .with_lco(LcoSettings::new(0, k).with_tolerance(1e-12).unwrap());
+    let out = ExactAffine::new(&sys)
+        .unwrap()
+        .integrate(0.0, x0, &settings, &[Observer::extremes(k, v)])
+        .unwrap();
+    let StopReason::Lco(l) = out.stop else {
+        panic!("no LCO: {:?}", out.stop)
+    };
+    (l.min, l.max, l.frequency, out.x)
+}
+
+#[test]
+fn a1_orbit_is_the_time_domain_lco() {
+    let case = a1(0.5, 30.0);
+    let (lo, hi, f, _) = time_domain_lco(&case, &beta0(&case, 1.0));
+    let fam = AeroFamily {
+        case: case.clone(),
+        parameter: Parameter::Airspeed,
+    };
+    let start = start_from_time_run(&fam, 30.0, &beta0(&case, 1.0), 60.0, 1e-3).unwrap();
+    let sys = fam.system(30.0).unwrap();
+    let o = solve(
+        &sys,
+        &start.state,
+        start.period,
+        &ShootingSettings::default(),
+    )
+    .unwrap();
+    assert!(
+        o.trivial_multiplier_error() < 1e-9,
+        "{:e}",
+        o.trivial_multiplier_error()
+    );
+    assert!(o.is_stable(), "a time run lands on it");
+    let ext = orbit_extremes(&fam, 30.0, &o).unwrap();
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    assert!(rel(ext[0].1, hi) < 1e-8, "max {} vs {}", ext[0].1, hi);
+    assert!(rel(ext[0].0, lo) < 1e-8, "min {} vs {}", ext[0].0, lo);
+    assert!(rel(o.frequency(), f) < 1e-8, "f {} vs {}", o.frequency(), f);
+}
+
+#[test]
+fn symmetric_freeplay_orbits_scale_with_delta() {
+    // Every region is linear with offsets ∝ δ: x → (δ'/δ) x maps orbits onto orbits.
+    let base = a1(0.5, 30.0);
+    let fam = AeroFamily {
+        case: base.clone(),
+        parameter: Parameter::FreeplaySize { index: 0 },
+    };
+    let start = start_from_time_run(&fam, deg(0.5), &beta0(&base, 1.0), 60.0, 1e-3).unwrap();
+    let o1 = solve(
+        &fam.system(deg(0.5)).unwrap(),
+        &start.state,
+        start.period,
+        &ShootingSettings::default(),
+    )
+    .unwrap();
+    let x2: Vec<f64> = start.state.iter().map(|v| v * 3.0).collect();
+    let o2 = solve(
+        &fam.system(deg(1.5)).unwrap(),
+        &x2,
+        start.period,
+        &ShootingSettings::default(),
+    )
+    .unwrap();
+    assert!((o2.period / o1.period - 1.0).abs() < 1e-10);
+    let a1_ = orbit_extremes(&fam, deg(0.5), &o1).unwrap()[0].1 / deg(0.5);
+    let a2_ = orbit_extremes(&fam, deg(1.5), &o2).unwrap()[0].1 / deg(1.5);
+    assert!((a1_ / a2_ - 1.0).abs() < 1e-9, "{a1_} vs {a2_}");
+    for (m1, m2) in o1.multipliers.iter().zip(&o2.multipliers) {
+        assert!(
+            (m1.value - m2.value).norm() < 1e-9,
+            "{} vs {}",
+            m1.value,
+            m2.value
+        );
+    }
+}
+
+#[test]
+fn a3_two_freeplay_orbit_has_a_unit_trivial_multiplier() {
+    // Chapter 5 scenario iii (freeplay in CS and tab) at 52.6 % of V_F.
+    let case = Case {
+        model: model(Preset::A3),
+        speed: 13.05,
+        nonlinearities: Nonlinearities {
+            freeplays: vec![
+                Freeplay::symmetric(2, deg(0.2)),
+                Freeplay::symmetric(3, deg(0.4)),
+            ],
+            ..Default::default()
+        },
+        observe: vec![2, 3],
+    };
+    let mut x0 = vec![0.0; case.model.n_states()];
+    x0[case.model.displacement_index(3).unwrap()] = deg(0.5);
+    let fam = AeroFamily {
+        case,
+        parameter: Parameter::Airspeed,
+    };
+    let start = start_from_time_run(&fam, 13.05, &x0, 200.0, 1e-3).unwrap();
+    let o = solve(
+        &fam.system(13.05).unwrap(),
+        &start.state,
+        start.period,
+        &ShootingSettings::default(),
+    )
+    .unwrap();
+    assert!(
+        o.trivial_multiplier_error() < 1e-9,
+        "{:e}",
+        o.trivial_multiplier_error()
+    );
+    assert!(o.switchings() >= 4);
+}
+
+#[test]
+fn monodromy_through_stick_phases_matches_finite_differences() {
+    // A1 with freeplay and Coulomb friction (stick phase model): the flow from a large
+    // deflection passes slip sign changes and stick phases; the Jacobian (with the saltation
+    // matrices of entering and leaving stick) against central differences.
+    // The first friction level (from 5e-3 N m/m, doubling) whose flow sticks.
+    let mut c = 5e-3;
+    let (case, flow, t) = loop {
+        let mut case = a1(0.5, 20.0);
+        case.nonlinearities.frictions = vec![Friction { dof: 2, torque: c }];
+        let sys = AeroPiecewise::new(&case.model, case.speed, &case.nonlinearities).unwrap();
+        let t = 1.5;
+        let flow = FlowMap::new(&sys, 1e-3, 1e6)
+            .unwrap()
+            .flow(&beta0_moving(&case, 2.0, 0.3), t, true)
+            .unwrap();
+        let sticks = flow
+            .crossings
+            .iter()
+            .any(|cr| format!("{:?}", sys.key(cr.to).friction).contains("Stick"));
+        if sticks {
+            break (case, flow, t);
+        }
+        c *= 2.0;
+        assert!(c < 1.0, "no stick phase up to C = {c}");
+    };
+    let sys = AeroPiecewise::new(&case.model, case.speed, &case.nonlinearities).unwrap();
+    let mut fm = FlowMap::new(&sys, 1e-3, 1e6).unwrap();
+    let x0 = beta0_moving(&case, 2.0, 0.3);
+    #[allow(non_snake_case)]
+    let J = flow.jacobian.unwrap();
+    let n = x0.len();
+    let mut worst = 0.0f64;
+    let mut scale = 0.0f64;
+    for j in 0..n {
+        let h = 1e-7 * (1.0 + x0[j].abs());
+        let mut xp = x0.clone();
+        let mut xm = x0.clone();
+        xp[j] += h;
+        xm[j] -= h;
+        let (fp, fmn) = (
+            fm.flow(&xp, t, false).unwrap(),
+            fm.flow(&xm, t, false).unwrap(),
+        );
+        for i in 0..n {
+            let fd = (fp.x[i] - fmn.x[i]) / (2.0 * h);
+            worst = worst.max((fd - J[(i, j)]).abs());
+            scale = scale.max(J[(i, j)].abs());
+        }
+    }
+    eprintln!("stick FD: worst {worst:e} of {scale:e}");
+    assert!(worst < 1e-6 * scale, "worst {worst:e} of {scale:e}");
+}
+
+#[test]
+fn a1_branch_passes_through_the_time_domain_lco_at_other_speeds() {
+    let case = a1(0.5, 30.0);
+    let fam = AeroFamily {
+        case: case.clone(),
+        parameter: Parameter::Airspeed,
+    };
+    let start = start_from_time_run(&fam, 30.0, &beta0(&case, 1.0), 60.0, 1e-3).unwrap();
+    let settings = ContinuationSettings::new(20.0, 40.0, 300).unwrap();
+    let ex = explore(&fam, &start, &settings).unwrap();
+    let b = &ex.branches[0];
+    for v in [20.0, 25.0, 35.0, 40.0] {
+        let (lo, hi, f, _) = time_domain_lco(&a1(0.5, v), &beta0(&case, 1.0));
+        let sols = orbits::solve_on_branch(&fam, b, v, &ShootingSettings::default()).unwrap();
+        let o = sols
+            .iter()
+            .find(|o| o.is_stable())
+            .unwrap_or_else(|| panic!("no stable orbit at {v} among {}", sols.len()));
+        let ext = orbit_extremes(&fam, v, o).unwrap();
+        let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+        assert!(
+            rel(ext[0].1, hi) < 1e-8 && rel(ext[0].0, lo) < 1e-8,
+            "{v}: {:?} vs {lo} {hi}",
+            ext[0]
+        );
+        assert!(
+            rel(o.frequency(), f) < 1e-8,
+            "{v}: {} vs {f}",
+            o.frequency()
+        );
+    }
+    let _ = Mat::<f64>::zeros(1, 1);
+}

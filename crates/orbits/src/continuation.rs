@@ -63,6 +63,11 @@ pub struct Start {
     pub state: Vec<f64>,
     /// The period (or an estimate).
     pub period: f64,
+    /// Optional guesses of the multiple-shooting segment starts `x(iT/m)`, `i = 0 … m−1`
+    /// (`segments[0]` replaces `state`); empty: `state` is spread by the flow. A guess from a
+    /// linear mode is better sampled at its own phases than flowed (the flow from a poor
+    /// guess of an unstable orbit runs away from it).
+    pub segments: Vec<Vec<f64>>,
 }
 
 /// Settings of a continuation.
@@ -1046,7 +1051,11 @@ pub fn explore<F: Family>(
     }
     // The start orbit at fixed parameter.
     let sys = family.system(p0).map_err(family_err(p0))?;
-    let orbit = crate::shooting::solve(&sys, &start.state, start.period, &settings.shooting)?;
+    let orbit = if start.segments.is_empty() {
+        crate::shooting::solve(&sys, &start.state, start.period, &settings.shooting)?
+    } else {
+        crate::shooting::solve_segments(&sys, &start.segments, start.period, &settings.shooting)?
+    };
     let y0 = Y {
         states: orbit.states.clone(),
         period: orbit.period,

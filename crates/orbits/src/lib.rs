@@ -23,4 +23,4 @@ pub use continuation::{
 };
 pub use error::OrbitError;
 pub use flow::{Crossing, Flow, FlowMap};
-pub use shooting::{floquet, solve, Multiplier, Orbit, ShootingSettings};
+pub use shooting::{floquet, solve, solve_segments, Multiplier, Orbit, ShootingSettings};

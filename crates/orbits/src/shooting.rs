@@ -485,6 +485,41 @@ pub fn solve<S: PiecewiseAffine + ?Sized>(
     newton(&mut fm, states, period, &phase, settings)
 }
 
+/// [`solve`] from guesses of every segment start (`states.len()` segments; the settings'
+/// segment count is ignored).
+pub fn solve_segments<S: PiecewiseAffine + ?Sized>(
+    sys: &S,
+    states: &[Vec<f64>],
+    period: f64,
+    settings: &ShootingSettings,
+) -> Result<Orbit, OrbitError> {
+    let Some(x0) = states.first() else {
+        return Err(OrbitError::InvalidIndex {
+            field: "segments",
+            value: 0,
+            allowed: ">= 1".into(),
+        });
+    };
+    for x in states {
+        if x.len() != sys.n_states() {
+            return Err(OrbitError::InvalidIndex {
+                field: "segment state length",
+                value: x.len(),
+                allowed: format!("{} (the system's state dimension)", sys.n_states()),
+            });
+        }
+        if let Some(v) = x.iter().find(|v| !v.is_finite()) {
+            return Err(invalid("segment state", *v, "finite"));
+        }
+    }
+    if !(period > 0.0 && period.is_finite()) {
+        return Err(invalid("period", period, "finite and > 0"));
+    }
+    let mut fm = FlowMap::new(sys, settings.dt(period), settings.divergence_bound)?;
+    let phase = Phase::new(x0.clone(), fm.rate(fm.region_of(x0), x0))?;
+    newton(&mut fm, states.to_vec(), period, &phase, settings)
+}
+
 /// Newton on the shooting equations at a fixed parameter.
 pub(crate) fn newton<S: PiecewiseAffine + ?Sized>(
     fm: &mut FlowMap<'_, S>,

@@ -115,6 +115,7 @@ fn grazing_is_located_where_the_orbit_touches_the_stop() {
         parameter: 1.5 * r.x_max,
         state: vec![1.0, r.v_exit],
         period: r.period,
+        segments: vec![],
     };
     let ex = explore(&Stop, &start, &settings).unwrap();
     let g: Vec<_> = ex
@@ -176,6 +177,7 @@ fn zones_start() -> Start {
         parameter: 0.3,
         state: out.x,
         period: 2.0 * std::f64::consts::PI,
+        segments: vec![],
     }
 }
 

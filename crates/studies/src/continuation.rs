@@ -146,6 +146,7 @@ pub fn start_from_time_run(
             parameter: p,
             state: out.x,
             period: lco.period,
+            segments: vec![],
         }),
         other => Err(bad(
             "start.t_settle_s",
@@ -159,13 +160,15 @@ pub fn start_from_time_run(
 /// parameter `p`: the LCO is approximated by the oscillatory eigenvector `v` of the system
 /// whose hinge stiffness is the describing function (Eq. 16) at amplitude `amplitude` of the
 /// hinge DOF `dof`, `x(t) = Re(c v e^{iωt})` with `c` such that the hinge amplitude is
-/// `amplitude`; the period is `2π/ω`.
+/// `amplitude`; the period is `2π/ω`. With `segments > 1` the mode is also sampled at `m`
+/// equally spaced phases as multiple-shooting guesses.
 pub fn start_from_linear_mode(
     p: f64,
     vector: &[Complex64],
     omega: f64,
     hinge_state: usize,
     amplitude: f64,
+    segments: usize,
 ) -> Result<Start, SweepError> {
     if !(omega > 0.0 && omega.is_finite()) {
         return Err(bad("omega", omega, "finite and > 0"));
@@ -174,11 +177,92 @@ pub fn start_from_linear_mode(
     if a == 0.0 {
         return Err(bad("mode amplitude at the hinge", 0.0, "> 0"));
     }
-    // Phase so that the hinge is at its maximum at t = 0.
+    // Phase so that the hinge is at its maximum at t = 0; `segments` samples the mode at
+    // its own phases for multiple shooting.
     let c = amplitude * vector[hinge_state].conj() / (a * a);
+    let at = |phase: f64| -> Vec<f64> {
+        let e = Complex64::from_polar(1.0, phase);
+        vector.iter().map(|z| (c * z * e).re).collect()
+    };
+    let state = at(0.0);
     Ok(Start {
         parameter: p,
-        state: vector.iter().map(|z| (c * z).re).collect(),
+        segments: (0..segments)
+            .map(|i| at(2.0 * std::f64::consts::PI * i as f64 / segments as f64))
+            .collect(),
+        state,
         period: 2.0 * std::f64::consts::PI / omega,
     })
+}
+
+/// Shooting segments of a describing-function start ([`start_from_describing_function`]).
+pub const DF_SEGMENTS: usize = 8;
+
+/// A start from branch `branch` (in order of increasing `p = k̂/k`) of the classic
+/// describing-function solution (Eq. 16, ELT) at airspeed `speed`, for the single symmetric
+/// freeplay of the case: the ELT root's oscillatory eigenvector of `Â(V, p)`, scaled to the
+/// first-harmonic amplitude `U₁ = δ Ū₁(p)` on the hinge ([`start_from_linear_mode`]). Stable and
+/// unstable DF branches alike, so the shooting reaches LCOs no time run lands on. Returns the
+/// start and the ELT root.
+pub fn start_from_describing_function(
+    family: &AeroFamily,
+    p: f64,
+    speed: f64,
+    branch: usize,
+) -> Result<(Start, freqdomain::SpeedRoot), SweepError> {
+    let case = family.case_at(p)?;
+    let [fp] = case.nonlinearities.freeplays.as_slice() else {
+        return Err(bad(
+            "freeplays",
+            case.nonlinearities.freeplays.len() as f64,
+            "exactly one freeplay for a describing-function start",
+        ));
+    };
+    if fp.delta_left != fp.delta_right || !case.nonlinearities.frictions.is_empty() {
+        return Err(bad(
+            "freeplay",
+            fp.delta_left,
+            "a symmetric freeplay without friction for a describing-function start",
+        ));
+    }
+    let dof = fp.dof;
+    let fq = |e: freqdomain::FreqError| SweepError::Integration(e.to_string());
+    let roots =
+        freqdomain::roots_at_speed(&case.model, dof, speed, 0.0, 0.999, 400, 1e-12).map_err(fq)?;
+    let Some(root) = roots.get(branch).cloned() else {
+        return Err(bad(
+            "start.describing_function.branch",
+            branch as f64,
+            &format!("0..{} (DF roots at {speed} m/s)", roots.len()),
+        ));
+    };
+    let k = case.model.hinge_stiffness()[dof];
+    let a = case
+        .model
+        .with_hinge_stiffness(dof, root.p * k)?
+        .dynamic_matrix(speed)?;
+    let modes = dynsys::eigenpairs(&a, speed)?;
+    let omega = 2.0 * std::f64::consts::PI * root.freq_hz;
+    let mode = modes
+        .iter()
+        .filter(|m| m.lambda.im > 0.0)
+        .min_by(|x, y| {
+            (x.lambda - Complex64::new(0.0, omega))
+                .norm()
+                .total_cmp(&(y.lambda - Complex64::new(0.0, omega)).norm())
+        })
+        .ok_or_else(|| bad("ELT eigenvector", root.freq_hz, "an oscillatory mode"))?;
+    let hinge = case
+        .model
+        .displacement_index(dof)
+        .ok_or_else(|| bad("freeplay dof", dof as f64, "a physical DOF"))?;
+    let start = start_from_linear_mode(
+        p,
+        &mode.vector,
+        mode.lambda.im,
+        hinge,
+        fp.delta_right * root.u1_over_delta,
+        DF_SEGMENTS,
+    )?;
+    Ok((start, root))
 }

@@ -261,3 +261,42 @@ fn a1_branch_passes_through_the_time_domain_lco_at_other_speeds() {
     }
     let _ = Mat::<f64>::zeros(1, 1);
 }
+
+#[test]
+fn describing_function_starts_converge_to_orbits_of_the_same_stability() {
+    // A1, δ = 0.5°, 30 m/s: every DF root (Eq. 16) seeds a shooting solve; the exact orbits
+    // are stable exactly where the DF point is observable (Fig. 21) and its frequency to a
+    // few per cent (the DF keeps only the first harmonic).
+    let case = a1(0.5, 30.0);
+    let fam = AeroFamily {
+        case: case.clone(),
+        parameter: Parameter::Airspeed,
+    };
+    let mut n = 0;
+    while let Ok((start, root)) =
+        studies::continuation::start_from_describing_function(&fam, 30.0, 30.0, n)
+    {
+        let o = orbits::solve_segments(
+            &fam.system(30.0).unwrap(),
+            &start.segments,
+            start.period,
+            &ShootingSettings::default(),
+        )
+        .unwrap_or_else(|e| panic!("DF root {n} (p = {}): {e}", root.p));
+        assert!(o.trivial_multiplier_error() < 1e-9);
+        assert!(
+            (o.frequency() / root.freq_hz - 1.0).abs() < 0.05,
+            "root {n}"
+        );
+        // Observable in the DF sense (the branch stable and every other mode stable) is
+        // stable in the Floquet sense.
+        assert_eq!(
+            o.is_stable(),
+            root.observable(),
+            "root {n}: max |mu| {}",
+            o.max_abs_multiplier()
+        );
+        n += 1;
+    }
+    assert!(n >= 2, "{n} DF roots");
+}

@@ -47,11 +47,23 @@ const ALLOWED: &[(&str, &[&str])] = &[
     // reproduction).
     ("svgcheck", &[]),
     ("dynsys", &["aeromodel", "henon"]),
+    // Generic periodic-orbit mathematics over the integrator (no aeroelastic knowledge).
+    ("orbits", &["henon"]),
     ("freqdomain", &["aeromodel", "dynsys", "henon"]),
-    ("studies", &["aeromodel", "dynsys", "henon", "freqdomain"]),
+    (
+        "studies",
+        &["aeromodel", "dynsys", "henon", "orbits", "freqdomain"],
+    ),
     (
         "scenario",
-        &["aeromodel", "dynsys", "henon", "freqdomain", "studies"],
+        &[
+            "aeromodel",
+            "dynsys",
+            "henon",
+            "orbits",
+            "freqdomain",
+            "studies",
+        ],
     ),
     (
         "reproduce",
@@ -59,6 +71,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "aeromodel",
             "dynsys",
             "henon",
+            "orbits",
             "freqdomain",
             "studies",
             "svgcheck",
@@ -70,6 +83,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "aeromodel",
             "dynsys",
             "henon",
+            "orbits",
             "freqdomain",
             "studies",
             "scenario",

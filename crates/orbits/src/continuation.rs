@@ -619,6 +619,7 @@ impl<F: Family> Ctx<'_, F> {
         let mut ds = ds0;
         let mut prev = start.clone();
         let first = start;
+        let mut stalled = 0usize;
         loop {
             if out.points.len() >= self.s.max_points {
                 out.end = EndReason::MaxPoints;
@@ -674,8 +675,40 @@ impl<F: Family> Ctx<'_, F> {
                         }
                         continue;
                     }
+                    let before = out.found.len();
                     self.check_step(&prev, &next, Some(ds), branch, &mut out.found);
+                    // A bifurcation located again at the value of one already found on this
+                    // walk is the same point seen twice (multipliers flickering about the
+                    // unit circle at a degenerate point): drop it, and stop a walk that
+                    // keeps finding it.
+                    let tol = 1e-7 * self.s.range();
+                    let mut repeats = 0;
+                    let mut k = before;
+                    while k < out.found.len() {
+                        let f = &out.found[k].bif;
+                        let seen = out.found[..before].iter().any(|g| {
+                            g.bif.kind == f.kind && (g.bif.value - f.bif_value()).abs() <= tol
+                        });
+                        if seen {
+                            out.found.remove(k);
+                            repeats += 1;
+                        } else {
+                            k += 1;
+                        }
+                    }
+                    stalled = if repeats > 0 || ds <= 1e3 * ds_min {
+                        stalled + 1
+                    } else {
+                        0
+                    };
                     out.points.push(self.point(&next));
+                    if stalled >= 8 {
+                        out.end = EndReason::StepFailed(format!(
+                            "stalled at a degenerate point near {} (steps at the smallest size, or the same bifurcation found again)",
+                            next.y.p
+                        ));
+                        return out;
+                    }
                     if out.points.len() > 3 {
                         let wf = self.weights(&first.y, &self.scale_of(&first));
                         if dist_w(&next.y, &first.y, &wf) < 0.5 * ds
@@ -955,6 +988,12 @@ struct Found {
     at: Solved,
 }
 
+impl Bifurcation {
+    fn bif_value(&self) -> f64 {
+        self.value
+    }
+}
+
 struct Walk {
     points: Vec<BranchPoint>,
     found: Vec<Found>,
@@ -1160,6 +1199,28 @@ pub fn explore<F: Family>(
             if branches.len() >= settings.max_branches {
                 break;
             }
+            // A branch already known is not added twice: the loop joining two pitchforks is
+            // reached from both, and a branch switched to earlier already met this
+            // bifurcation (a located point of it at the same value).
+            let value = bifurcations[bif_index].value;
+            let parent = bifurcations[bif_index].branch;
+            let tol = 1e-6 * settings.range();
+            let sym = ctx.sym.as_ref();
+            let met = bifurcations
+                .iter()
+                .any(|b| b.branch != parent && (b.value - value).abs() <= tol);
+            let first = &walk.points[0];
+            if met
+                || branches
+                    .iter()
+                    .skip(1)
+                    .any(|b| b.points.iter().any(|q| same_orbit(first, q, sym)))
+            {
+                bifurcations[bif_index]
+                    .detail
+                    .push_str("; its branch is already known");
+                continue;
+            }
             let id = branches.len();
             bifurcations[bif_index].started = Some(id);
             branches.push(Branch {
@@ -1250,6 +1311,36 @@ fn record(
             started: None,
         });
     }
+}
+
+/// Two branch points are the same orbit, or mirror images under `R`: same parameter value
+/// (1e-9 relative), period (1e-7 relative), and a state of one within 1e-4 (scaled) of the
+/// other's closed curve — tested on its segment starts and crossings.
+fn same_orbit(a: &BranchPoint, b: &BranchPoint, sym: Option<&Mat<f64>>) -> bool {
+    let scale_v = a.value.abs().max(1.0);
+    if (a.value - b.value).abs() > 1e-9 * scale_v
+        || (a.orbit.period - b.orbit.period).abs() > 1e-7 * a.orbit.period
+    {
+        return false;
+    }
+    let scale = state_scale(&a.orbit.states, &a.orbit.crossings);
+    let near = |x: &[f64], y: &[f64]| {
+        x.iter()
+            .zip(y)
+            .enumerate()
+            .all(|(k, (p, q))| ((p - q) / scale[k]).abs() < 1e-4)
+    };
+    let pts = |o: &Orbit| -> Vec<Vec<f64>> {
+        o.states
+            .iter()
+            .cloned()
+            .chain(o.crossings.iter().map(|c| c.x.clone()))
+            .collect()
+    };
+    let pa = pts(&a.orbit);
+    let pb = pts(&b.orbit);
+    let hit = |pb: &[Vec<f64>]| pa.iter().any(|x| pb.iter().any(|y| near(x, y)));
+    hit(&pb) || sym.is_some_and(|R| hit(&pb.iter().map(|y| mat_vec(R, y)).collect::<Vec<_>>()))
 }
 
 fn mirror_orbit(o: &Orbit, R: &Mat<f64>) -> Orbit {

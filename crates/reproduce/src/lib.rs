@@ -8,6 +8,7 @@ pub mod ch3;
 pub mod ch4;
 
 pub mod ch5;
+pub mod continuation;
 
 pub mod integration;
 pub mod linear;
@@ -178,7 +179,7 @@ pub(crate) fn hinge_history(
 }
 
 /// Every target, in the order `all` runs them.
-pub const ALL_TARGETS: &[&str] = &["linear", "integration", "ch3", "ch4", "ch5"];
+pub const ALL_TARGETS: &[&str] = &["linear", "integration", "ch3", "ch4", "ch5", "continuation"];
 
 /// Output of one target: records plus named files (relative path → contents).
 #[derive(Debug, Default)]
@@ -197,6 +198,7 @@ pub fn run_target(name: &str, progress: &Progress) -> Result<Output, ReproError>
         "ch4" => ch4::run(progress),
         "ch3" => ch3::run(progress),
         "ch5" => ch5::run(progress),
+        "continuation" => continuation::run(progress),
         other => Err(ReproError::UnknownTarget(other.to_string())),
     }
 }

@@ -112,6 +112,29 @@ pub fn orbit_extremes(
     Ok(ext)
 }
 
+/// The number of inversion points (extremes) of each observed DOF over one period of
+/// `orbit` at parameter `p` (2: a simple LCO on that DOF, §5.3).
+pub fn orbit_inversions(
+    family: &AeroFamily,
+    p: f64,
+    orbit: &Orbit,
+) -> Result<Vec<usize>, SweepError> {
+    let case = family.case_at(p)?;
+    let sys = AeroPiecewise::new(&case.model, case.speed, &case.nonlinearities)?;
+    let idx = observed(&case)?;
+    let obs: Vec<Observer> = idx.iter().map(|&(k, v)| Observer::extremes(k, v)).collect();
+    let settings = Settings::new(orbit.period / 256.0, orbit.period)
+        .map_err(|e| SweepError::Integration(e.to_string()))?;
+    let out = crate::sweep::integrate(&sys, Method::Exact, &orbit.states[0], &settings, &obs)?;
+    let mut n = vec![0usize; idx.len()];
+    for e in &out.events {
+        if let henon::EventKind::Observed { observer, .. } = e.kind {
+            n[observer] += 1;
+        }
+    }
+    Ok(n)
+}
+
 /// A start from a time run at parameter `p`: integrate from `x0` for at most `t_settle` s
 /// with the LCO detector of §3.3 (Eq. 15) on the first observed DOF; its final state and
 /// measured period start the Newton solve. An error when no LCO is detected.
@@ -265,4 +288,126 @@ pub fn start_from_describing_function(
         DF_SEGMENTS,
     )?;
     Ok((start, root))
+}
+
+/// One point of a branch in physical terms.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurvePoint {
+    /// Parameter value.
+    pub value: f64,
+    /// `(min, max)` of each observed DOF over one period [rad or m].
+    pub extremes: Vec<(f64, f64)>,
+    /// Floquet-stable.
+    pub stable: bool,
+    /// `1/T` \[Hz\].
+    pub frequency: f64,
+    /// Largest nontrivial multiplier modulus.
+    pub max_abs_multiplier: f64,
+}
+
+/// The points of every branch of `ex` in physical terms (extremes per observed DOF).
+pub fn branch_curves(
+    family: &AeroFamily,
+    ex: &orbits::Exploration,
+) -> Result<Vec<Vec<CurvePoint>>, SweepError> {
+    ex.branches
+        .iter()
+        .map(|b| {
+            b.points
+                .iter()
+                .map(|p| {
+                    Ok(CurvePoint {
+                        value: p.value,
+                        extremes: orbit_extremes(family, p.value, &p.orbit)?,
+                        stable: p.orbit.is_stable(),
+                        frequency: p.orbit.frequency(),
+                        max_abs_multiplier: p.orbit.max_abs_multiplier(),
+                    })
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Plot series of the largest value of observed DOF `dof` along each branch (`x_scale ·
+/// value`, `y_scale · max`), split where the stability changes: stable solid, unstable
+/// dashed, each (branch, stability) labelled once.
+pub fn amplitude_series(
+    curves: &[Vec<CurvePoint>],
+    dof: usize,
+    x_scale: f64,
+    y_scale: f64,
+) -> Vec<crate::plot::Series> {
+    let mut out = Vec::new();
+    for (id, c) in curves.iter().enumerate() {
+        let mut labelled = [false, false];
+        let mut i = 0;
+        while i < c.len() {
+            let stable = c[i].stable;
+            let mut j = i;
+            while j + 1 < c.len() && c[j + 1].stable == stable {
+                j += 1;
+            }
+            // Overlap one point so the segments join.
+            let end = (j + 1).min(c.len() - 1);
+            let pts: Vec<(f64, f64)> = c[i..=end]
+                .iter()
+                .map(|p| (x_scale * p.value, y_scale * p.extremes[dof].1))
+                .collect();
+            let slot = usize::from(stable);
+            let label = if labelled[slot] {
+                String::new()
+            } else {
+                labelled[slot] = true;
+                format!(
+                    "branch {id} ({})",
+                    if stable { "stable" } else { "unstable" }
+                )
+            };
+            out.push(
+                crate::plot::Series::new(label, pts)
+                    .mark(crate::plot::Mark::Line)
+                    .unstable(!stable),
+            );
+            i = j + 1;
+        }
+    }
+    out
+}
+
+/// Marker series of the bifurcations of `ex` by kind (branch ends left out), at the largest
+/// value of observed DOF `dof` of the located orbit.
+pub fn bifurcation_series(
+    family: &AeroFamily,
+    ex: &orbits::Exploration,
+    dof: usize,
+    x_scale: f64,
+    y_scale: f64,
+) -> Result<Vec<crate::plot::Series>, SweepError> {
+    use orbits::BifurcationKind as K;
+    let mut out = Vec::new();
+    for kind in [
+        K::Fold,
+        K::PeriodDoubling,
+        K::NeimarkSacker,
+        K::SymmetryBreaking,
+        K::BranchPoint,
+        K::Grazing,
+    ] {
+        let pts: Vec<(f64, f64)> = ex
+            .bifurcations
+            .iter()
+            .filter(|b| b.kind == kind)
+            .map(|b| {
+                Ok((
+                    x_scale * b.value,
+                    y_scale * orbit_extremes(family, b.value, &b.orbit)?[dof].1,
+                ))
+            })
+            .collect::<Result<_, SweepError>>()?;
+        if !pts.is_empty() {
+            out.push(crate::plot::Series::new(kind.name(), pts).mark(crate::plot::Mark::Markers));
+        }
+    }
+    Ok(out)
 }

@@ -29,17 +29,25 @@ pub(super) fn complex(p: &Point) -> bool {
     p.class == Classification::Lco && p.extremes.first().is_some_and(|e| e.len() > 2)
 }
 
-/// Both directions reach the same LCO: same sorted inversion points to 1e-6 rad on every hinge.
+/// Both directions reach the same LCO when they reach the same orbit: on every observed
+/// hinge the smallest and largest inversion points agree to [`DISTINCT_TOL`] rad, and the
+/// frequencies to [`FREQ_TOL`] (relative). The *number* of inversion points is not compared:
+/// a small secondary extreme that one run resolves and the other does not (it appears and
+/// disappears as the orbit grazes a zero of the rate) would otherwise split one orbit in two
+/// (§5.4, scenario iii).
 pub(super) fn same(a: &Point, b: &Point) -> bool {
     a.class == Classification::Lco
         && b.class == Classification::Lco
-        && a.extremes.iter().zip(&b.extremes).all(|(x, y)| {
-            let mut x = x.clone();
-            let mut y = y.clone();
-            x.sort_by(f64::total_cmp);
-            y.sort_by(f64::total_cmp);
-            x.len() == y.len() && x.iter().zip(&y).all(|(u, v)| (u - v).abs() < 1e-6)
-        })
+        && same_signature(&signature(a), &signature(b))
+}
+
+/// Relative tolerance on the frequency of two runs of one LCO (the detector's frequencies of
+/// one orbit agree to ~1e-8; distinct LCOs of chapter 5 differ by per cents).
+pub(super) const FREQ_TOL: f64 = 1e-4;
+
+/// The LCO's frequency: the detector's (events), else the spectrum's.
+fn frequency(p: &Point) -> f64 {
+    p.lco_frequency_hz.unwrap_or(p.f1_hz)
 }
 
 /// Per grid speed, whether both directions reach the same LCO.
@@ -52,23 +60,29 @@ pub(super) fn not_simple(p: &Point) -> bool {
     p.class == Classification::Lco && !simple(p)
 }
 
-/// Inversion points of every observed DOF, each sorted: an LCO's identity, independent of
-/// where its period starts.
+/// An LCO's identity, independent of where its period starts: per observed DOF the smallest
+/// and largest inversion point `[min, max]`, then `[f]`, the frequency.
 pub(super) fn signature(p: &Point) -> Vec<Vec<f64>> {
-    p.extremes
+    let mut sig: Vec<Vec<f64>> = p
+        .extremes
         .iter()
         .map(|e| {
-            let mut e = e.clone();
-            e.sort_by(f64::total_cmp);
-            e
+            let lo = e.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = e.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            vec![lo, hi]
         })
-        .collect()
+        .collect();
+    sig.push(vec![frequency(p)]);
+    sig
 }
 
-/// The mirror image of an LCO (every extreme negated).
+/// The mirror image of an LCO (every extreme negated; the frequency kept).
 pub(super) fn mirror(sig: &[Vec<f64>]) -> Vec<Vec<f64>> {
     sig.iter()
         .map(|e| {
+            if e.len() == 1 {
+                return e.clone();
+            }
             let mut e: Vec<f64> = e.iter().map(|v| -v).collect();
             e.sort_by(f64::total_cmp);
             e
@@ -76,9 +90,54 @@ pub(super) fn mirror(sig: &[Vec<f64>]) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// Same orbit: extremes to [`DISTINCT_TOL`] rad, frequency to [`FREQ_TOL`] (see [`same`]).
 pub(super) fn same_signature(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
     a.len() == b.len()
-        && a.iter().zip(b).all(|(x, y)| {
-            x.len() == y.len() && x.iter().zip(y).all(|(u, v)| (u - v).abs() < DISTINCT_TOL)
-        })
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| match (x.as_slice(), y.as_slice()) {
+                ([f], [g]) => (f - g).abs() <= FREQ_TOL * f.abs().max(g.abs()),
+                _ => {
+                    x.len() == y.len() && x.iter().zip(y).all(|(u, v)| (u - v).abs() < DISTINCT_TOL)
+                }
+            })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(extremes: Vec<Vec<f64>>, f: f64) -> Point {
+        Point {
+            value: 10.0,
+            class: Classification::Lco,
+            extremes,
+            f1_hz: f,
+            harmonics: vec![],
+            mean: 0.0,
+            lco_frequency_hz: Some(f),
+            t_stop: 1.0,
+            periodicity: None,
+            spectrum_dt: 1e-3,
+            chattered: false,
+            still_decaying: false,
+            x_end: vec![],
+        }
+    }
+
+    /// One orbit whose small secondary extreme one run resolves and the other does not is
+    /// one LCO (the §5.4 read-out); a different amplitude or frequency is not.
+    #[test]
+    fn same_lco_ignores_the_count_of_inversion_points() {
+        let a = point(vec![vec![0.01, -0.008], vec![0.003, -0.003]], 12.0);
+        let b = point(
+            vec![vec![0.01, 0.0041, 0.00409, -0.008], vec![0.003, -0.003]],
+            12.0 * (1.0 + 1e-7),
+        );
+        assert!(same(&a, &b) && same(&b, &a));
+        let c = point(vec![vec![0.0101, -0.008], vec![0.003, -0.003]], 12.0);
+        assert!(!same(&a, &c));
+        let d = point(vec![vec![0.01, -0.008], vec![0.003, -0.003]], 12.1);
+        assert!(!same(&a, &d));
+    }
 }

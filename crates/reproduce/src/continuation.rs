@@ -1,0 +1,540 @@
+//! `continuation`: the LCO branches behind the thesis' time-domain sweeps (beyond the thesis):
+//! shooting, Floquet multipliers and pseudo-arclength continuation (`orbits`, over the
+//! aeroelastic family of `studies::continuation`), started from the time-domain LCO and from
+//! every describing-function root, to settle what the sweeps leave open — which LCOs exist,
+//! which are stable, where they are born and lose stability.
+
+use dynsys::{AeroelasticModel, Freeplay, Nonlinearities};
+use orbits::{explore, BifurcationKind, ContinuationSettings, Exploration, ShootingSettings};
+use studies::continuation::{
+    amplitude_series, bifurcation_series, branch_curves, start_from_describing_function,
+    start_from_time_run, AeroFamily, CurvePoint,
+};
+use studies::plot::{Mark, Plot, Series};
+use studies::progress::Progress;
+use studies::sweep::{Case, Parameter};
+
+use crate::{flutter_speed, push_figure, record, Output, ReproError};
+
+fn deg(d: f64) -> f64 {
+    d.to_radians()
+}
+
+fn sweep_err(e: studies::sweep::SweepError) -> ReproError {
+    ReproError::Integration(e.to_string())
+}
+
+fn orbit_err(e: orbits::OrbitError) -> ReproError {
+    ReproError::Integration(e.to_string())
+}
+
+fn model(p: aeromodel::Preset) -> Result<AeroelasticModel, ReproError> {
+    Ok(AeroelasticModel::from_section(
+        &aeromodel::TypicalSection::new(p.params()).map_err(dynsys::DynError::from)?,
+        &aeromodel::AeroConfig::default(),
+    )?)
+}
+
+/// Explorations from several starts, with the branches found twice dropped (a branch is
+/// known when its middle point lies on a known branch).
+struct Picture {
+    family: AeroFamily,
+    explorations: Vec<Exploration>,
+    curves: Vec<Vec<Vec<CurvePoint>>>,
+}
+
+impl Picture {
+    fn new(family: AeroFamily) -> Self {
+        Self {
+            family,
+            explorations: Vec::new(),
+            curves: Vec::new(),
+        }
+    }
+
+    /// Whether a point (value, max of DOF 0, frequency) lies on a known branch.
+    fn known(&self, p: &CurvePoint) -> bool {
+        self.curves.iter().flatten().any(|c| {
+            c.windows(2).any(|w| {
+                let (a, b) = (&w[0], &w[1]);
+                let (lo, hi) = (a.value.min(b.value), a.value.max(b.value));
+                if !(p.value >= lo && p.value <= hi) || hi == lo {
+                    return false;
+                }
+                let u = (p.value - a.value) / (b.value - a.value);
+                let hi_ = a.extremes[0].1 + u * (b.extremes[0].1 - a.extremes[0].1);
+                let lo_ = a.extremes[0].0 + u * (b.extremes[0].0 - a.extremes[0].0);
+                let f = a.frequency + u * (b.frequency - a.frequency);
+                let close = |x: f64, y: f64| (x - y).abs() < 1e-3 * y.abs().max(x.abs());
+                // The branch itself or its mirror image (x → −x).
+                (close(hi_, p.extremes[0].1) && close(lo_, p.extremes[0].0)
+                    || close(-lo_, p.extremes[0].1) && close(-hi_, p.extremes[0].0))
+                    && close(f, p.frequency)
+            })
+        })
+    }
+
+    /// Adds the exploration from `start` if its first branch is new.
+    fn add(
+        &mut self,
+        start: &orbits::Start,
+        settings: &ContinuationSettings,
+    ) -> Result<bool, ReproError> {
+        let ex = explore(&self.family, start, settings).map_err(orbit_err)?;
+        let curves = branch_curves(&self.family, &ex).map_err(sweep_err)?;
+        let first = &curves[0];
+        if first.is_empty() || self.known(&first[first.len() / 2]) {
+            return Ok(false);
+        }
+        self.explorations.push(ex);
+        self.curves.push(curves);
+        Ok(true)
+    }
+
+    fn n_branches(&self) -> usize {
+        self.explorations.iter().map(|e| e.branches.len()).sum()
+    }
+
+    fn bifurcations(&self) -> impl Iterator<Item = &orbits::Bifurcation> {
+        self.explorations.iter().flat_map(|e| e.bifurcations.iter())
+    }
+}
+
+/// A1 with δ = 0.5° on β, 5–50 m/s.
+fn a1(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
+    let m = model(aeromodel::Preset::A1)?;
+    let kb = m.displacement_index(2).expect("beta is a state");
+    let case = Case {
+        model: m.clone(),
+        speed: 30.0,
+        nonlinearities: Nonlinearities {
+            freeplays: vec![Freeplay::symmetric(2, deg(0.5))],
+            ..Default::default()
+        },
+        observe: vec![2],
+    };
+    let family = AeroFamily {
+        case: case.clone(),
+        parameter: Parameter::Airspeed,
+    };
+    let settings = ContinuationSettings::new(5.0, 50.0, 400).map_err(orbit_err)?;
+    let mut pic = Picture::new(family.clone());
+    let mut x0 = vec![0.0; m.n_states()];
+    x0[kb] = deg(1.0);
+    let start = start_from_time_run(&family, 30.0, &x0, 60.0, 1e-3).map_err(sweep_err)?;
+    pic.add(&start, &settings)?;
+    for v in [10.0, 20.0, 30.0, 40.0] {
+        let mut n = 0;
+        while let Ok((start, root)) = start_from_describing_function(&family, v, v, n) {
+            let _ = root;
+            // A DF root whose shooting does not converge adds nothing (reported in the
+            // docs); a converged one adds its branches when they are new.
+            let _ = pic.add(&start, &settings);
+            n += 1;
+        }
+    }
+    progress.stage("A1 branches done");
+    out.records.push(record("A1.cont.n_branches", "Fig. 21 (ours: distinct LCO branches from the time-domain LCO and every DF root at 10-40 m/s)", None, pic.n_branches() as f64, "-")?);
+    let mut folds: Vec<f64> = pic
+        .bifurcations()
+        .filter(|b| b.kind == BifurcationKind::Fold)
+        .map(|b| b.value)
+        .collect();
+    folds.sort_by(f64::total_cmp);
+    // One record per distinct fold (the same fold is met by several starts, and by a branch
+    // and its mirror image).
+    folds.dedup_by(|a, b| (*a - *b).abs() < 1e-6 * b.abs());
+    for (i, f) in folds.iter().enumerate() {
+        out.records.push(record(
+            &format!("A1.cont.fold_speed.{}", i + 1),
+            "Fig. 21 (ours: folds of the exact LCO branches)",
+            None,
+            *f,
+            "m/s",
+        )?);
+    }
+    // At 30 m/s: the time-domain LCO solved exactly.
+    let sys = orbits::Family::system(&family, 30.0)
+        .map_err(|e| ReproError::Integration(e.to_string()))?;
+    let o = orbits::solve(
+        &sys,
+        &start.state,
+        start.period,
+        &ShootingSettings::default(),
+    )
+    .map_err(orbit_err)?;
+    let ext = studies::continuation::orbit_extremes(&family, 30.0, &o).map_err(sweep_err)?;
+    out.records.push(record(
+        "A1.cont.mu_max_V30",
+        "ours: largest nontrivial Floquet multiplier of the time-domain LCO at 30 m/s",
+        None,
+        o.max_abs_multiplier(),
+        "-",
+    )?);
+    out.records.push(record(
+        "A1.cont.amp_V30_deg",
+        "ours: max beta of the LCO at 30 m/s by shooting",
+        None,
+        ext[0].1.to_degrees(),
+        "deg",
+    )?);
+    // Figure.
+    let mut plot = Plot::new(
+        "A1: LCO branches by shooting and continuation",
+        "V [m/s]",
+        "max beta [deg]",
+    )
+    .subtitle("A1, delta = 0.5 deg on beta; DF = describing function (first harmonic U1)");
+    for (ex, curves) in pic.explorations.iter().zip(&pic.curves) {
+        for s in amplitude_series(curves, 0, 1.0, 180.0 / std::f64::consts::PI) {
+            plot = plot.with(s);
+        }
+        for s in bifurcation_series(&pic.family, ex, 0, 1.0, 180.0 / std::f64::consts::PI)
+            .map_err(sweep_err)?
+        {
+            plot = plot.with(s);
+        }
+    }
+    let elt = freqdomain::classic_elt(
+        &m,
+        &freqdomain::EltSettings::new(2, dynsys::SweepSettings::new(5.0, 50.0, 200)),
+    )
+    .map_err(|e| ReproError::Integration(e.to_string()))?;
+    for b in &elt.branches {
+        let pts: Vec<(f64, f64)> = b.curve(0.5).iter().map(|q| (q.speed, q.u1)).collect();
+        plot = plot.with(
+            Series::new(format!("DF branch {}", b.id), pts)
+                .mark(Mark::Markers)
+                .hollow(true)
+                .may_diverge(),
+        );
+    }
+    push_figure(out, "continuation_a1.svg", plot.svg())?;
+    Ok(())
+}
+
+/// The code of a bifurcation kind in the `…_kind` records: 1 fold, 2 period doubling,
+/// 3 Neimark–Sacker, 4 symmetry breaking, 5 branch point, 6 grazing, 7 branch end.
+fn kind_code(k: BifurcationKind) -> f64 {
+    match k {
+        BifurcationKind::Fold => 1.0,
+        BifurcationKind::PeriodDoubling => 2.0,
+        BifurcationKind::NeimarkSacker => 3.0,
+        BifurcationKind::SymmetryBreaking => 4.0,
+        BifurcationKind::BranchPoint => 5.0,
+        BifurcationKind::Grazing => 6.0,
+        BifurcationKind::BranchEnd => 7.0,
+    }
+}
+
+const KIND_CODES: &str = "kind code: 1 fold, 2 period doubling, 3 Neimark-Sacker, 4 symmetry breaking, 5 branch point, 6 grazing, 7 branch end";
+
+/// The bifurcation of branch `b` of `ex` located between branch points `i` and `j`.
+fn between(ex: &Exploration, b: usize, lo: f64, hi: f64) -> Option<&orbits::Bifurcation> {
+    let (lo, hi) = (lo.min(hi), lo.max(hi));
+    ex.bifurcations
+        .iter()
+        .filter(|x| x.branch == b && x.kind != BifurcationKind::BranchEnd)
+        .find(|x| x.value >= lo - 1e-9 && x.value <= hi + 1e-9)
+}
+
+/// From the start point of branch 0, the first point along `dir` (+1: increasing index) at
+/// which `keep` fails, and the bifurcation located before it.
+fn first_loss<'a>(
+    ex: &'a Exploration,
+    v0: f64,
+    dir: isize,
+    keep: &dyn Fn(usize) -> bool,
+) -> Option<(usize, Option<&'a orbits::Bifurcation>)> {
+    let pts = &ex.branches[0].points;
+    let i0 = pts.iter().position(|p| (p.value - v0).abs() < 1e-12)?;
+    let mut i = i0 as isize;
+    loop {
+        let j = i + dir;
+        if j < 0 || j as usize >= pts.len() {
+            return None;
+        }
+        if !keep(j as usize) {
+            let (a, b) = (&pts[i as usize], &pts[j as usize]);
+            return Some((i as usize, between(ex, 0, a.value, b.value)));
+        }
+        i = j;
+    }
+}
+
+fn a3_model() -> Result<AeroelasticModel, ReproError> {
+    model(aeromodel::Preset::A3)
+}
+
+/// A2 with δ = 0.5° on β: where the symmetric LCO loses stability, and to what.
+fn a2(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
+    progress.stage("A2 branches");
+    let m = model(aeromodel::Preset::A2)?;
+    let vf = flutter_speed(&m, "A2.V_F")?;
+    let kb = m.displacement_index(2).expect("beta is a state");
+    let case = Case {
+        model: m.clone(),
+        speed: 0.5 * vf,
+        nonlinearities: Nonlinearities {
+            freeplays: vec![Freeplay::symmetric(2, deg(0.5))],
+            ..Default::default()
+        },
+        observe: vec![2],
+    };
+    let family = AeroFamily {
+        case,
+        parameter: Parameter::Airspeed,
+    };
+    let mut x0 = vec![0.0; m.n_states()];
+    x0[kb] = deg(1.0);
+    let v0 = 0.5 * vf;
+    let start = start_from_time_run(&family, v0, &x0, 70.0, 1e-3).map_err(sweep_err)?;
+    let settings = ContinuationSettings::new(0.3 * vf, 0.99 * vf, 500)
+        .and_then(|s| s.with_max_branches(6))
+        .map_err(orbit_err)?;
+    let ex = explore(&family, &start, &settings).map_err(orbit_err)?;
+    let pts = &ex.branches[0].points;
+    let keep = |j: usize| pts[j].symmetric && pts[j].orbit.is_stable();
+    let src = "Fig. 30/32 (\"V/V_F = 0.77, even harmonics appear\"; ours: the stable symmetric LCO, continued up from the time-domain LCO at 0.5 V_F, loses stability; our sweep's even harmonics: 0.93)";
+    match first_loss(&ex, v0, 1, &keep) {
+        Some((i, bif)) => {
+            let value = bif.map_or(pts[i].value, |b| b.value);
+            out.records.push(record(
+                "A2.cont.symmetric_lco_loses_stability_V_over_VF",
+                src,
+                Some(0.77),
+                value / vf,
+                "V/V_F",
+            )?);
+            out.records.push(record(
+                "A2.cont.symmetric_lco_loses_stability_kind",
+                &format!("ours: the bifurcation where it does ({KIND_CODES}; 0: none located)"),
+                None,
+                bif.map_or(0.0, |b| kind_code(b.kind)),
+                "-",
+            )?);
+        }
+        None => {
+            return Err(ReproError::Missing {
+                id: "A2.cont.symmetric_lco_loses_stability_V_over_VF".into(),
+                why: "the symmetric LCO stays stable up to 0.99 V_F".into(),
+            })
+        }
+    }
+    let asym: Vec<f64> = ex
+        .branches
+        .iter()
+        .flat_map(|b| b.points.iter())
+        .filter(|p| !p.symmetric)
+        .map(|p| p.value / vf)
+        .collect();
+    if !asym.is_empty() {
+        let lo = asym.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = asym.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let stable = ex
+            .branches
+            .iter()
+            .flat_map(|b| b.points.iter())
+            .filter(|p| !p.symmetric && p.orbit.is_stable())
+            .count();
+        let n = ex
+            .branches
+            .iter()
+            .flat_map(|b| b.points.iter())
+            .filter(|p| !p.symmetric)
+            .count();
+        let src = format!("ours: asymmetric LCOs found ({stable} of {n} points stable)");
+        out.records.push(record(
+            "A2.cont.asymmetric_lco_range_lo",
+            &src,
+            None,
+            lo,
+            "V/V_F",
+        )?);
+        out.records.push(record(
+            "A2.cont.asymmetric_lco_range_hi",
+            &src,
+            None,
+            hi,
+            "V/V_F",
+        )?);
+    }
+    let curves = branch_curves(&family, &ex).map_err(sweep_err)?;
+    let k = 1.0 / vf;
+    let mut plot = Plot::new(
+        "A2: LCO branches by shooting and continuation",
+        "V/V_F [-]",
+        "max beta [deg]",
+    )
+    .subtitle("A2, delta = 0.5 deg on beta; start: time-domain LCO at 0.5 V_F");
+    for s in amplitude_series(&curves, 0, k, 180.0 / std::f64::consts::PI) {
+        plot = plot.with(s);
+    }
+    for s in
+        bifurcation_series(&family, &ex, 0, k, 180.0 / std::f64::consts::PI).map_err(sweep_err)?
+    {
+        plot = plot.with(s);
+    }
+    push_figure(out, "continuation_a2.svg", plot.svg())?;
+    Ok(())
+}
+
+/// A3 (chapter 5): scenario ii at 52.6 % V_F, scenario iii's simple LCO.
+fn a3(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
+    progress.stage("A3 branches");
+    let m = a3_model()?;
+    let vf = flutter_speed(&m, "A3.V_F")?;
+    let kb = m.displacement_index(2).expect("beta is a state");
+    let kg = m.displacement_index(3).expect("gamma is a state");
+    let v526 = 13.05;
+    // Scenario ii: freeplay in the tab only.
+    let ii = AeroFamily {
+        case: Case {
+            model: m.clone(),
+            speed: v526,
+            nonlinearities: Nonlinearities {
+                freeplays: vec![Freeplay::symmetric(3, deg(0.4))],
+                ..Default::default()
+            },
+            observe: vec![3, 2],
+        },
+        parameter: Parameter::Airspeed,
+    };
+    let settings = ContinuationSettings::new(0.2 * vf, 0.99 * vf, 500)
+        .and_then(|s| s.with_max_branches(6))
+        .map_err(orbit_err)?;
+    let mut pic = Picture::new(ii.clone());
+    // Time runs from several tab and CS deflections at 52.6 % V_F (the sweeps arrive with
+    // different states; both of their LCOs are among these).
+    for (dof, d) in [(kg, 0.5), (kg, 2.0), (kg, 5.0), (kb, 1.0), (kb, 3.0)] {
+        let mut x0 = vec![0.0; m.n_states()];
+        x0[dof] = deg(d);
+        if let Ok(start) = start_from_time_run(&ii, v526, &x0, 70.0, 1e-3) {
+            let _ = pic.add(&start, &settings);
+        }
+    }
+    // Every orbit on every branch at 52.6 % V_F.
+    let mut found: Vec<(orbits::Orbit, Vec<(f64, f64)>)> = Vec::new();
+    for ex in &pic.explorations {
+        for b in &ex.branches {
+            for o in orbits::solve_on_branch(&ii, b, v526, &ShootingSettings::default())
+                .unwrap_or_default()
+            {
+                let ext =
+                    studies::continuation::orbit_extremes(&ii, v526, &o).map_err(sweep_err)?;
+                let dup = found.iter().any(|(p, e)| {
+                    (p.period / o.period - 1.0).abs() < 1e-6
+                        && ((e[0].1 - ext[0].1).abs() < 1e-7 && (e[0].0 - ext[0].0).abs() < 1e-7
+                            || (e[0].1 + ext[0].0).abs() < 1e-7 && (e[0].0 + ext[0].1).abs() < 1e-7)
+                });
+                if !dup {
+                    found.push((o, ext));
+                }
+            }
+        }
+    }
+    let n_stable = found.iter().filter(|(o, _)| o.is_stable()).count();
+    let list: Vec<String> = found
+        .iter()
+        .map(|(o, e)| {
+            format!(
+                "{:.3} deg {:.2} Hz {}",
+                e[0].1.to_degrees(),
+                o.frequency(),
+                if o.is_stable() { "stable" } else { "unstable" }
+            )
+        })
+        .collect();
+    out.records.push(record(
+        "A3.ch5.ii.cont.n_lco_at_52.6",
+        &format!("§5.4 (two coexisting LCOs reached by the sweeps at 52.6 % V_F; ours, every LCO on the branches through the time-domain LCOs, mirror images once: {}; {n_stable} stable)", list.join("; ")),
+        Some(2.0),
+        found.len() as f64,
+        "-",
+    )?);
+    // Scenario iii: both freeplays; the simple LCO branch through the time-domain LCO at
+    // 0.7 V_F, and what ends it.
+    let iii = AeroFamily {
+        case: Case {
+            model: m.clone(),
+            speed: 0.7 * vf,
+            nonlinearities: Nonlinearities {
+                freeplays: vec![
+                    Freeplay::symmetric(2, deg(0.2)),
+                    Freeplay::symmetric(3, deg(0.4)),
+                ],
+                ..Default::default()
+            },
+            observe: vec![2, 3],
+        },
+        parameter: Parameter::Airspeed,
+    };
+    let mut x0 = vec![0.0; m.n_states()];
+    x0[kg] = deg(0.5);
+    let v0 = 0.7 * vf;
+    let start = start_from_time_run(&iii, v0, &x0, 70.0, 1e-3).map_err(sweep_err)?;
+    let ex =
+        explore(&iii, &start, &settings.clone().with_branch_switching(false)).map_err(orbit_err)?;
+    let pts = &ex.branches[0].points;
+    let simple: Vec<bool> = pts
+        .iter()
+        .map(|p| {
+            studies::continuation::orbit_inversions(&iii, p.value, &p.orbit)
+                .map(|n| n.iter().all(|&k| k == 2) && p.orbit.is_stable())
+        })
+        .collect::<Result<_, _>>()
+        .map_err(sweep_err)?;
+    let keep = |j: usize| simple[j];
+    for (tag, dir, thesis) in [("lo", -1isize, 0.47), ("hi", 1, 0.89)] {
+        let id = format!("A3.ch5.iii.cont.simple_lco_{tag}");
+        let src = "§5.4 (\"the same LCO in both directions from 47 % to 89 % V_F\"; ours: the stable simple LCO continued from the time-domain LCO at 0.7 V_F)";
+        let (value, kind) = match first_loss(&ex, v0, dir, &keep) {
+            Some((i, bif)) => (
+                bif.map_or(pts[i].value, |b| b.value),
+                bif.map_or(0.0, |b| kind_code(b.kind)),
+            ),
+            None => {
+                let end = if dir < 0 {
+                    &pts[0]
+                } else {
+                    &pts[pts.len() - 1]
+                };
+                (end.value, kind_code(BifurcationKind::BranchEnd))
+            }
+        };
+        out.records
+            .push(record(&id, src, Some(thesis), value / vf, "V/V_F")?);
+        out.records.push(record(
+            &format!("{id}_kind"),
+            &format!("ours: what ends it there ({KIND_CODES}; 0: none located)"),
+            None,
+            kind,
+            "-",
+        )?);
+    }
+    let curves = branch_curves(&iii, &ex).map_err(sweep_err)?;
+    let k = 1.0 / vf;
+    let mut plot = Plot::new(
+        "A3 scenario iii: the LCO branch by shooting and continuation",
+        "V/V_F [-]",
+        "max gamma [deg]",
+    )
+    .subtitle("A3, delta_beta = 0.2 deg, delta_gamma = 0.4 deg; start: time-domain LCO at 0.7 V_F");
+    for s in amplitude_series(&curves, 1, k, 180.0 / std::f64::consts::PI) {
+        plot = plot.with(s);
+    }
+    for s in bifurcation_series(&iii, &ex, 1, k, 180.0 / std::f64::consts::PI).map_err(sweep_err)? {
+        plot = plot.with(s);
+    }
+    push_figure(out, "continuation_a3_iii.svg", plot.svg())?;
+    Ok(())
+}
+
+/// Runs the target.
+pub fn run(progress: &Progress) -> Result<Output, ReproError> {
+    let mut out = Output::default();
+    a1(&mut out, progress)?;
+    a2(&mut out, progress)?;
+    a3(&mut out, progress)?;
+    Ok(out)
+}

@@ -1043,9 +1043,14 @@ fn critical_vector(o: &Orbit, want: impl Fn(Complex64) -> bool) -> Option<Vec<f6
     let s = evd.S().column_vector();
     let u = evd.U();
     let n = M.nrows();
+    // The trivial multiplier is the eigenvalue nearest the recorded one (recomputed with the
+    // eigenvectors it differs by round-off, which can exceed the distance of a critical
+    // multiplier from 1 at the located point).
     let trivial = o.multipliers.iter().find(|m| m.trivial)?.value;
+    let k_trivial =
+        (0..n).min_by(|&a, &b| (s[a] - trivial).norm().total_cmp(&(s[b] - trivial).norm()))?;
     let k = (0..n)
-        .filter(|&k| want(s[k]) && (s[k] - trivial).norm() > 1e-12)
+        .filter(|&k| want(s[k]) && k != k_trivial)
         .filter(|&k| s[k].im.abs() <= 1e-6 * s[k].norm().max(1.0))
         .min_by(|&a, &b| {
             (s[a].norm() - 1.0)

@@ -7,8 +7,8 @@
 use dynsys::{AeroelasticModel, Freeplay, Nonlinearities};
 use orbits::{explore, BifurcationKind, ContinuationSettings, Exploration, ShootingSettings};
 use studies::continuation::{
-    amplitude_series, bifurcation_series, branch_curves, start_from_describing_function,
-    start_from_time_run, AeroFamily, CurvePoint,
+    amplitude_series, bifurcation_points, bifurcation_series, branch_curves,
+    start_from_describing_function, start_from_time_run, AeroFamily, CurvePoint,
 };
 use studies::plot::{Mark, Plot, Series};
 use studies::progress::Progress;
@@ -185,15 +185,19 @@ fn a1(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
         "max beta [deg]",
     )
     .subtitle("A1, delta = 0.5 deg on beta; DF = describing function (first harmonic U1)");
-    for (ex, curves) in pic.explorations.iter().zip(&pic.curves) {
-        for s in amplitude_series(curves, 0, 1.0, 180.0 / std::f64::consts::PI) {
+    let mut marks = Vec::new();
+    for (i, (ex, curves)) in pic.explorations.iter().zip(&pic.curves).enumerate() {
+        let prefix = format!("start {i}, ");
+        for s in amplitude_series(curves, 0, 1.0, 180.0 / std::f64::consts::PI, &prefix) {
             plot = plot.with(s);
         }
-        for s in bifurcation_series(&pic.family, ex, 0, 1.0, 180.0 / std::f64::consts::PI)
-            .map_err(sweep_err)?
-        {
-            plot = plot.with(s);
-        }
+        marks.extend(
+            bifurcation_points(&pic.family, ex, 0, 1.0, 180.0 / std::f64::consts::PI)
+                .map_err(sweep_err)?,
+        );
+    }
+    for s in bifurcation_series(&marks) {
+        plot = plot.with(s);
     }
     let elt = freqdomain::classic_elt(
         &m,
@@ -367,12 +371,12 @@ fn a2(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
         "max beta [deg]",
     )
     .subtitle("A2, delta = 0.5 deg on beta; start: time-domain LCO at 0.5 V_F");
-    for s in amplitude_series(&curves, 0, k, 180.0 / std::f64::consts::PI) {
+    for s in amplitude_series(&curves, 0, k, 180.0 / std::f64::consts::PI, "") {
         plot = plot.with(s);
     }
-    for s in
-        bifurcation_series(&family, &ex, 0, k, 180.0 / std::f64::consts::PI).map_err(sweep_err)?
-    {
+    let marks =
+        bifurcation_points(&family, &ex, 0, k, 180.0 / std::f64::consts::PI).map_err(sweep_err)?;
+    for s in bifurcation_series(&marks) {
         plot = plot.with(s);
     }
     push_figure(out, "continuation_a2.svg", plot.svg())?;
@@ -520,10 +524,12 @@ fn a3(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
         "max gamma [deg]",
     )
     .subtitle("A3, delta_beta = 0.2 deg, delta_gamma = 0.4 deg; start: time-domain LCO at 0.7 V_F");
-    for s in amplitude_series(&curves, 1, k, 180.0 / std::f64::consts::PI) {
+    for s in amplitude_series(&curves, 1, k, 180.0 / std::f64::consts::PI, "") {
         plot = plot.with(s);
     }
-    for s in bifurcation_series(&iii, &ex, 1, k, 180.0 / std::f64::consts::PI).map_err(sweep_err)? {
+    for s in bifurcation_series(
+        &bifurcation_points(&iii, &ex, 1, k, 180.0 / std::f64::consts::PI).map_err(sweep_err)?,
+    ) {
         plot = plot.with(s);
     }
     push_figure(out, "continuation_a3_iii.svg", plot.svg())?;

@@ -226,6 +226,11 @@ pub fn method_note(target: &str) -> &'static str {
             "three scenarios × 100 speeds × both directions (parallel), Poincaré sections \
              from exact event states, modal-IC runs in parallel; exact propagator Δt = 2e-3 s"
         }
+        "continuation" => {
+            "shooting with exact monodromy (matrix exponentials, saltation matrices), Floquet \
+             multipliers, pseudo-arclength continuation with bifurcation location and branch \
+             switching; starts from time-domain LCOs and every DF root (A1, A2, A3 ii/iii)"
+        }
         _ => "",
     }
 }

@@ -330,60 +330,58 @@ pub fn branch_curves(
 }
 
 /// Plot series of the largest value of observed DOF `dof` along each branch (`x_scale ·
-/// value`, `y_scale · max`), split where the stability changes: stable solid, unstable
-/// dashed, each (branch, stability) labelled once.
+/// value`, `y_scale · max`): per branch one stable series (solid) and one unstable (dashed),
+/// each interrupted (a non-finite point) where the other takes over, labelled
+/// `"{prefix}branch {id} (stable)"` and `"… (unstable)"`.
 pub fn amplitude_series(
     curves: &[Vec<CurvePoint>],
     dof: usize,
     x_scale: f64,
     y_scale: f64,
+    prefix: &str,
 ) -> Vec<crate::plot::Series> {
+    let gap = (f64::NAN, f64::NAN);
     let mut out = Vec::new();
     for (id, c) in curves.iter().enumerate() {
-        let mut labelled = [false, false];
-        let mut i = 0;
-        while i < c.len() {
-            let stable = c[i].stable;
-            let mut j = i;
-            while j + 1 < c.len() && c[j + 1].stable == stable {
-                j += 1;
+        for stable in [true, false] {
+            let mut pts: Vec<(f64, f64)> = Vec::new();
+            for (i, p) in c.iter().enumerate() {
+                // A point of this class, or the neighbour that joins a segment to the next.
+                let joins = p.stable != stable && (i > 0 && c[i - 1].stable == stable);
+                if p.stable == stable || joins {
+                    pts.push((x_scale * p.value, y_scale * p.extremes[dof].1));
+                    if joins {
+                        pts.push(gap);
+                    }
+                } else if pts.last().is_some_and(|q| q.0.is_finite()) {
+                    pts.push(gap);
+                }
             }
-            // Overlap one point so the segments join.
-            let end = (j + 1).min(c.len() - 1);
-            let pts: Vec<(f64, f64)> = c[i..=end]
-                .iter()
-                .map(|p| (x_scale * p.value, y_scale * p.extremes[dof].1))
-                .collect();
-            let slot = usize::from(stable);
-            let label = if labelled[slot] {
-                String::new()
-            } else {
-                labelled[slot] = true;
-                format!(
-                    "branch {id} ({})",
+            if pts.iter().any(|q| q.0.is_finite()) {
+                let label = format!(
+                    "{prefix}branch {id} ({})",
                     if stable { "stable" } else { "unstable" }
-                )
-            };
-            out.push(
-                crate::plot::Series::new(label, pts)
-                    .mark(crate::plot::Mark::Line)
-                    .unstable(!stable),
-            );
-            i = j + 1;
+                );
+                out.push(
+                    crate::plot::Series::new(label, pts)
+                        .mark(crate::plot::Mark::Line)
+                        .unstable(!stable),
+                );
+            }
         }
     }
     out
 }
 
-/// Marker series of the bifurcations of `ex` by kind (branch ends left out), at the largest
-/// value of observed DOF `dof` of the located orbit.
-pub fn bifurcation_series(
+/// The located bifurcations of `ex` (branch ends left out) by kind, as `(kind, points)` at the
+/// largest value of observed DOF `dof` of the located orbit; [`bifurcation_series`] draws them.
+pub fn bifurcation_points(
     family: &AeroFamily,
     ex: &orbits::Exploration,
     dof: usize,
     x_scale: f64,
     y_scale: f64,
-) -> Result<Vec<crate::plot::Series>, SweepError> {
+) -> Result<Vec<(orbits::BifurcationKind, Vec<(f64, f64)>)>, SweepError> {
     use orbits::BifurcationKind as K;
     let mut out = Vec::new();
     for kind in [
@@ -405,9 +403,31 @@ pub fn bifurcation_series(
                 ))
             })
             .collect::<Result<_, SweepError>>()?;
-        if !pts.is_empty() {
-            out.push(crate::plot::Series::new(kind.name(), pts).mark(crate::plot::Mark::Markers));
-        }
+        out.push((kind, pts));
     }
     Ok(out)
+}
+
+/// One marker series per bifurcation kind present in `points` (several explorations merged).
+pub fn bifurcation_series(
+    points: &[(orbits::BifurcationKind, Vec<(f64, f64)>)],
+) -> Vec<crate::plot::Series> {
+    let mut kinds: Vec<orbits::BifurcationKind> = Vec::new();
+    for (k, _) in points {
+        if !kinds.contains(k) {
+            kinds.push(*k);
+        }
+    }
+    kinds
+        .into_iter()
+        .filter_map(|k| {
+            let pts: Vec<(f64, f64)> = points
+                .iter()
+                .filter(|(q, _)| *q == k)
+                .flat_map(|(_, p)| p.iter().copied())
+                .collect();
+            (!pts.is_empty())
+                .then(|| crate::plot::Series::new(k.name(), pts).mark(crate::plot::Mark::Markers))
+        })
+        .collect()
 }

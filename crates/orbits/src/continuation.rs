@@ -877,6 +877,7 @@ impl<F: Family> Ctx<'_, F> {
         let J = half.jacobian.expect("requested");
         let hv = mat_vec(R, &mat_vec(&J, &v));
         let r = dot(&hv, &v) / dot(&v, &v);
+
         Ok(r < 0.0)
     }
 

@@ -6,7 +6,7 @@
 //! completed and its results were written, but at least one analysis failed (see its
 //! `error` in the results).
 
-use std::io::Write as _;
+use std::io::{IsTerminal as _, Write as _};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Mutex;
@@ -93,6 +93,45 @@ enum Command {
     },
     /// Print the JSON Schema of scenario files.
     Schema,
+    /// Split a scenario's map cases into N shard scenarios with a Slurm job-array script.
+    Shard {
+        /// The scenario file (JSON) with at least one `map` analysis.
+        scenario: PathBuf,
+        /// Number of shards (Slurm array tasks).
+        #[arg(long)]
+        shards: usize,
+        /// The shard directory: shard-K.json, manifest.json, submit.sbatch (new or empty).
+        #[arg(long)]
+        out: PathBuf,
+        /// Cores per array task (#SBATCH --cpus-per-task; rayon uses as many threads).
+        #[arg(long, default_value_t = 1)]
+        cpus_per_task: usize,
+        /// The freeplay program the tasks run: an absolute path, or a name looked up on PATH
+        /// (e.g. after `module load`); default this program's absolute path.
+        #[arg(long)]
+        freeplay: Option<String>,
+        /// Re-create only the shards of OUT without a complete result (prints their indices,
+        /// comma-separated, on stdout: `sbatch --array=$(…) submit.sbatch`).
+        #[arg(long)]
+        only_missing: bool,
+        /// No messages on stderr.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Merge the shards' results into the output one `freeplay run` of the scenario writes.
+    Merge {
+        /// The shard directory written by `freeplay shard`.
+        dir: PathBuf,
+        /// Output directory (as `freeplay run --out`).
+        #[arg(long)]
+        out: PathBuf,
+        /// Print the results JSON on stdout.
+        #[arg(long)]
+        json: bool,
+        /// No messages on stderr.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Flutter speed of a built-in airfoil (the `flutter` analysis with its defaults).
     Flutter {
         /// Airfoil preset: A1, A2 or A3.
@@ -123,6 +162,8 @@ enum Command {
 /// elapsed time, indicatif's ETA from the steps done, and the estimate of `scenario::cost`.
 struct Bars {
     quiet: bool,
+    /// Whether stderr is a terminal: progress lines go above the bar, else one per line.
+    terminal: bool,
     bar: Mutex<Option<ProgressBar>>,
     /// `(analysis name, estimated seconds)` from `scenario::cost::estimate`.
     estimates: Vec<(String, f64)>,
@@ -167,6 +208,21 @@ impl Progress for Bars {
                 b.finish_and_clear();
             }
         }
+    }
+
+    fn note(&self, line: &str) {
+        if self.quiet {
+            return;
+        }
+        if self.terminal {
+            if let Ok(g) = self.bar.lock() {
+                if let Some(b) = g.as_ref() {
+                    b.println(line);
+                    return;
+                }
+            }
+        }
+        note!("{line}");
     }
 }
 
@@ -226,6 +282,12 @@ fn summary(out: &RunOutput) -> Vec<String> {
                         .and_then(|v| v.as_u64())
                         .unwrap_or(0)
                 ),
+                "map" => format!(
+                    "{} of {} cases run, {} failed",
+                    r.get("n_run").and_then(|v| v.as_u64()).unwrap_or(0),
+                    r.get("n_cases").and_then(|v| v.as_u64()).unwrap_or(0),
+                    r.get("n_failed").and_then(|v| v.as_u64()).unwrap_or(0)
+                ),
                 "bifurcation" => format!(
                     "{} branch(es)",
                     r.get("branches")
@@ -256,6 +318,7 @@ fn execute(
     label: &Path,
     scenario_file: Option<&Path>,
     summary_on_stdout: bool,
+    supplied: Option<&scenario::run::map::CaseRecords>,
 ) -> ExitCode {
     let built = match scenario::build::build(s) {
         Ok(b) => b,
@@ -286,17 +349,38 @@ fn execute(
     }
     let bars = Bars {
         quiet,
+        terminal: std::io::stderr().is_terminal(),
         bar: Mutex::new(None),
         estimates: estimates
             .iter()
             .map(|e| (e.name.clone(), e.seconds))
             .collect(),
     };
-    let out = scenario::run::run(s, &built, &bars);
+    // A map keeps every finished case next to the output until it is written, so that an
+    // interrupted run resumes where it stopped (merges supply the cases instead).
+    let store = match (out_dir, supplied) {
+        (Some(dir), None) if has_map(s) => match output::case_store(dir) {
+            Ok(p) => Some(p),
+            Err(e) => {
+                note!("error: {e}");
+                return ExitCode::from(1);
+            }
+        },
+        _ => None,
+    };
+    let options = scenario::RunOptions {
+        case_store: store.as_deref(),
+        supplied,
+    };
+    let out = scenario::run::run_with(s, &built, &bars, &options);
     if let Some(dir) = out_dir {
         if let Err(e) = output::write(dir, &out, &keep) {
             note!("error: {e}");
             return ExitCode::from(1);
+        }
+        if let Some(p) = &store {
+            // Everything is in the output now.
+            let _ = std::fs::remove_dir_all(p);
         }
     }
     if json {
@@ -325,6 +409,128 @@ fn execute(
     } else {
         ExitCode::SUCCESS
     }
+}
+
+fn has_map(s: &Scenario) -> bool {
+    s.analyses
+        .iter()
+        .any(|a| matches!(a.spec, AnalysisSpec::Map(_)))
+}
+
+fn shard_error(e: &scenario::shard::ShardError) -> ExitCode {
+    use scenario::shard::ShardError;
+    match e {
+        ShardError::Io { .. } => {
+            note!("error: {e}");
+            ExitCode::from(1)
+        }
+        ShardError::Invalid(_) => {
+            note!("error: {e}");
+            ExitCode::from(2)
+        }
+        ShardError::Incomplete(p) => {
+            note!(
+                "error: the shards cannot be merged ({} problem(s)):",
+                p.len()
+            );
+            for line in p {
+                note!("  {line}");
+            }
+            note!("re-create the missing shards with `freeplay shard SCENARIO --shards N --out DIR --only-missing` and run them (sbatch --array=LIST submit.sbatch)");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// `freeplay shard`.
+#[allow(clippy::too_many_arguments)]
+fn shard(
+    path: &Path,
+    n: usize,
+    out: &Path,
+    cpus: usize,
+    freeplay: Option<String>,
+    only_missing: bool,
+    quiet: bool,
+) -> ExitCode {
+    let text = match read(path) {
+        Ok(t) => t,
+        Err(c) => return c,
+    };
+    let s = match scenario::check(&text) {
+        Ok((s, _)) => s,
+        Err(p) => return report_problems(path, &p),
+    };
+    let exe = match freeplay {
+        Some(f) => f,
+        None => match std::env::current_exe().and_then(std::fs::canonicalize) {
+            Ok(p) => p.to_string_lossy().into_owned(),
+            Err(e) => {
+                note!("error: locating this program: {e} (give --freeplay)");
+                return ExitCode::from(1);
+            }
+        },
+    };
+    let req = scenario::shard::ShardRequest {
+        scenario: &s,
+        n_shards: n,
+        cpus_per_task: cpus,
+        freeplay: exe,
+        only_missing,
+    };
+    match scenario::shard::write(out, &req) {
+        Ok(w) => {
+            let list: Vec<String> = w.shards.iter().map(ToString::to_string).collect();
+            if only_missing {
+                if !quiet {
+                    if list.is_empty() {
+                        note!("every shard of {} is complete", out.display());
+                    } else {
+                        note!(
+                            "re-created {} of {} shards: {}; run them with: cd {} && sbatch --array={} {}",
+                            list.len(),
+                            w.n_shards,
+                            list.join(","),
+                            out.display(),
+                            list.join(","),
+                            scenario::shard::SBATCH
+                        );
+                    }
+                }
+                say!("{}", list.join(","));
+            } else if !quiet {
+                note!(
+                    "wrote {} shards of {} cases to {}; run them with: cd {} && sbatch {}",
+                    w.n_shards,
+                    w.n_cases,
+                    out.display(),
+                    out.display(),
+                    scenario::shard::SBATCH
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => shard_error(&e),
+    }
+}
+
+/// `freeplay merge`.
+fn merge(dir: &Path, out: &Path, json: bool, quiet: bool) -> ExitCode {
+    let (s, records) = match scenario::shard::collect(dir) {
+        Ok(x) => x,
+        Err(e) => return shard_error(&e),
+    };
+    let label = dir.join(scenario::shard::MANIFEST);
+    execute(
+        &s,
+        Some(out),
+        json,
+        quiet,
+        &label,
+        None,
+        false,
+        Some(&records),
+    )
 }
 
 fn presets(json: bool) -> ExitCode {
@@ -419,7 +625,7 @@ fn main() -> ExitCode {
                 .file_stem()
                 .map_or("scenario".into(), |s| s.to_string_lossy().into_owned());
             let dir = out.unwrap_or_else(|| PathBuf::from("freeplay-out").join(stem));
-            execute(&s, Some(&dir), json, quiet, &path, Some(&path), false)
+            execute(&s, Some(&dir), json, quiet, &path, Some(&path), false, None)
         }
         Command::Check {
             scenario: path,
@@ -480,6 +686,29 @@ fn main() -> ExitCode {
             }
         }
         Command::Presets { json } => presets(json),
+        Command::Shard {
+            scenario: path,
+            shards,
+            out,
+            cpus_per_task,
+            freeplay,
+            only_missing,
+            quiet,
+        } => shard(
+            &path,
+            shards,
+            &out,
+            cpus_per_task,
+            freeplay,
+            only_missing,
+            quiet,
+        ),
+        Command::Merge {
+            dir,
+            out,
+            json,
+            quiet,
+        } => merge(&dir, &out, json, quiet),
         Command::Schema => {
             say!(
                 "{}",
@@ -522,7 +751,7 @@ fn main() -> ExitCode {
             if !problems.is_empty() {
                 return report_problems(&label, &problems);
             }
-            execute(&s, out.as_deref(), json, quiet, &label, None, true)
+            execute(&s, out.as_deref(), json, quiet, &label, None, true, None)
         }
     }
 }

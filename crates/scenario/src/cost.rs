@@ -198,6 +198,30 @@ pub fn estimate_analysis(a: &Analysis, n: usize, n_modes: usize) -> Estimate {
                 b.integration.method != MethodSpec::Exact,
             )
         }
+        AnalysisSpec::Map(m) => {
+            // The inner analysis' estimate, once per selected case.
+            let inner = estimate_analysis(
+                &Analysis {
+                    name: a.name.clone(),
+                    spec: (*m.inner).clone(),
+                },
+                n,
+                n_modes,
+            );
+            let cases = m.selected().len() as u64;
+            let runs = cases.saturating_mul(inner.runs);
+            return Estimate {
+                name: a.name.clone(),
+                kind: a.spec.kind(),
+                runs,
+                count: inner.count * cases as f64,
+                work: inner.work * cases as f64,
+                seconds: inner.seconds * cases as f64,
+                what: format!("{cases} cases × ({})", inner.what),
+                over_threshold: inner.seconds * cases as f64 > WARN_SECONDS,
+                ..inner
+            };
+        }
         AnalysisSpec::Poincare(p) => {
             let k = steps(p.t_end_s, p.integration.dt_s);
             (

@@ -15,11 +15,12 @@ pub mod output;
 pub mod parse;
 pub mod run;
 pub mod schema;
+pub mod shard;
 pub mod spec;
 pub mod validate;
 
 pub use build::Built;
-pub use run::{NoProgress, Progress, Results, RunOutput};
+pub use run::{NoProgress, Progress, Results, RunOptions, RunOutput};
 pub use spec::Scenario;
 
 /// One problem with a scenario: where (a JSON path such as `nonlinearities[1].delta_left_deg`,

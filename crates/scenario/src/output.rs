@@ -247,6 +247,24 @@ pub fn resolve_target(target: &Path, keep: &[&Path]) -> Result<PathBuf, OutputEr
     Ok(dir)
 }
 
+/// The case store of a target (`.NAME.cases` next to it): where a run's `map` analyses keep
+/// each finished case until the target is written, so that an interrupted run resumes
+/// (scenario::run::RunOptions::case_store). The program removes it once the target is
+/// written.
+///
+/// # Errors
+/// As [`resolve_target`] for a target without a directory name.
+pub fn case_store(target: &Path) -> Result<PathBuf, OutputError> {
+    let dir = resolve(target)?;
+    match (dir.parent(), dir.file_name()) {
+        (Some(p), Some(n)) => Ok(p.join(format!(".{}.cases", n.to_string_lossy()))),
+        _ => Err(OutputError::Refused {
+            dir,
+            why: "it has no directory name".into(),
+        }),
+    }
+}
+
 /// Writes `files` (relative path → contents) and the manifest as the directory `target`,
 /// replacing a previous output only once every file is on disk.
 ///

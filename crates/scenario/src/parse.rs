@@ -11,8 +11,8 @@ use serde_json::Value;
 
 use super::spec::{
     Aerodynamics, Airfoil, Analysis, AnalysisSpec, BifurcationSpec, EltSpec, FlutterSpec,
-    FreeplaySpec, FrictionModelSpec, FrictionSpec, IterativeSpec, Nonlinearity, PoincareSpec,
-    Scenario, SimulateSpec, ANALYSIS_KINDS, VERSION,
+    FreeplaySpec, FrictionModelSpec, FrictionSpec, IterativeSpec, MapFields, MapSpec, Nonlinearity,
+    PoincareSpec, Scenario, SimulateSpec, ANALYSIS_KINDS, MAP_INNER_KINDS, VERSION,
 };
 use super::Problem;
 
@@ -194,6 +194,7 @@ fn allowed_forms(path: &str) -> Option<&'static str> {
         "airfoil" => "an object with one of `preset`, `table1`, `parts`",
         "friction_model" => "\"stick\" or \"slip-only\"",
         "method" => "\"exact\", \"rk4-henon\" or \"rk5-henon\"",
+        "parameter" if path.contains(".axes[") => "\"freeplay-size\", \"asymmetry-ratio\", \"friction-torque\", \"freeplay-ratio\", \"hinge-stiffness\", \"structural-damping\" or \"air-density\"",
         "parameter" => "\"airspeed\", \"freeplay-size\", \"asymmetry-ratio\", \"friction-torque\" or \"freeplay-ratio\"",
         "direction" if path.contains(".section.") => "\"increasing\", \"decreasing\" or \"both\"",
         "direction" => "\"up\", \"down\" or \"both\"",
@@ -411,7 +412,43 @@ fn nonlinearity(i: usize, v: Value) -> Result<Nonlinearity, Problem> {
 fn analysis(i: usize, v: Value) -> Result<(Option<String>, AnalysisSpec), Problem> {
     let prefix = format!("analyses[{i}]");
     let (kind, name, rest) = tagged(&prefix, v, ANALYSIS_KINDS, true)?;
-    let spec = match kind.as_str() {
+    Ok((name, analysis_spec(&prefix, &kind, rest)?))
+}
+
+/// A `map`: its own fields, and `inner` parsed as an analysis of one of
+/// [`MAP_INNER_KINDS`] (without a name: the cases are named after the map).
+fn map_spec(prefix: &str, v: Value) -> Result<MapSpec, Problem> {
+    let Value::Object(mut m) = v else {
+        return Err(Problem::new(prefix, "invalid type: expected an object"));
+    };
+    let inner_path = format!("{prefix}.inner");
+    let inner = match m.remove("inner") {
+        Some(Value::Null) | None => {
+            return Err(Problem::new(
+                &inner_path,
+                format!(
+                    "missing field `inner`: the analysis run in every case, one of {}",
+                    MAP_INNER_KINDS.join(", ")
+                ),
+            ))
+        }
+        Some(x) => x,
+    };
+    let (kind, _, rest) = tagged(&inner_path, inner, MAP_INNER_KINDS, false)?;
+    let inner = analysis_spec(&inner_path, &kind, rest)?;
+    let f = section::<MapFields>(prefix, Value::Object(m))?;
+    Ok(MapSpec {
+        axes: f.axes,
+        inner: Box::new(inner),
+        speed_limit_m_s: f.speed_limit_m_s,
+        case_files: f.case_files,
+        cases: f.cases,
+    })
+}
+
+fn analysis_spec(prefix: &str, kind: &str, rest: Value) -> Result<AnalysisSpec, Problem> {
+    let prefix = prefix.to_string();
+    let spec = match kind {
         "flutter" => AnalysisSpec::Flutter(section::<FlutterSpec>(&prefix, rest)?),
         "simulate" => AnalysisSpec::Simulate(section::<SimulateSpec>(&prefix, rest)?),
         "bifurcation" => AnalysisSpec::Bifurcation(section::<BifurcationSpec>(&prefix, rest)?),
@@ -420,9 +457,10 @@ fn analysis(i: usize, v: Value) -> Result<(Option<String>, AnalysisSpec), Proble
             AnalysisSpec::DescribingFunction(section::<EltSpec>(&prefix, rest)?)
         }
         "hb3" => AnalysisSpec::Hb3(section::<EltSpec>(&prefix, rest)?),
+        "map" => AnalysisSpec::Map(map_spec(&prefix, rest)?),
         _ => AnalysisSpec::IterativeElt(section::<IterativeSpec>(&prefix, rest)?),
     };
-    Ok((name, spec))
+    Ok(spec)
 }
 
 fn keep<T>(r: Result<T, Problem>, problems: &mut Vec<Problem>) -> Option<T> {

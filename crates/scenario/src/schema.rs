@@ -296,8 +296,45 @@ fn analyses() -> Value {
         &["kind", "v_max_m_s"],
         "iterative ELT with friction",
     );
+    // A map's inner analysis: one of these kinds, without a name (cases are named after the
+    // map).
+    let unnamed = |v: &Value| {
+        let mut v = v.clone();
+        if let Some(p) = v.get_mut("properties").and_then(Value::as_object_mut) {
+            p.remove("name");
+        }
+        v
+    };
+    let axis = obj(
+        json!({
+            "parameter": strs(&["freeplay-size", "asymmetry-ratio", "friction-torque", "freeplay-ratio", "hinge-stiffness", "structural-damping", "air-density"], "outer quantity", None),
+            "nonlinearity": int("index in nonlinearities (freeplay/friction axes)", 0),
+            "reference": int("reference freeplay index (freeplay-ratio)", 0),
+            "total_deg": pos("total gap delta_L + delta_R [deg] (asymmetry-ratio on a rotation)"),
+            "total_m": pos("total gap delta_L + delta_R [m] (asymmetry-ratio on the plunge)"),
+            "dof": dof(),
+            "values": arr(num("value"), "explicit values"),
+            "from": num("first value"),
+            "to": num("last value"),
+            "n_points": int("number of values", 1),
+        }),
+        &["parameter"],
+        "one outer axis of a map",
+    );
+    let map = obj(
+        json!({
+            "kind": kind("map"), "name": name(),
+            "axes": arr(axis, "outer axes (1 to 8); cases are their Cartesian product, the last axis fastest"),
+            "inner": {"oneOf": [unnamed(&bifurcation), unnamed(&simulate), unnamed(&df), unnamed(&hb)], "description": "the analysis run in every case"},
+            "speed_limit_m_s": nonneg("envelope: largest amplitude at or below this speed [m/s] (default: every speed)"),
+            "case_files": {"type": "boolean", "default": false, "description": "also write every case's own CSV and SVG files"},
+            "cases": arr(int("case index", 0), "only these cases (global indices; freeplay shard writes them)"),
+        }),
+        &["kind", "axes", "inner"],
+        "parameter map: an inner analysis in every case of an outer grid",
+    );
     arr(
-        json!({"oneOf": [flutter, simulate, bifurcation, poincare, df, hb, it]}),
+        json!({"oneOf": [flutter, simulate, bifurcation, poincare, df, hb, it, map]}),
         "analyses, run in order",
     )
 }

@@ -210,6 +210,8 @@ pub enum AnalysisSpec {
     Hb3(EltSpec),
     /// Iterative ELT with friction.
     IterativeElt(IterativeSpec),
+    /// A parameter map: an inner analysis in every case of an outer grid.
+    Map(MapSpec),
 }
 
 impl AnalysisSpec {
@@ -223,6 +225,7 @@ impl AnalysisSpec {
             AnalysisSpec::DescribingFunction(_) => "describing-function",
             AnalysisSpec::Hb3(_) => "hb3",
             AnalysisSpec::IterativeElt(_) => "iterative-elt",
+            AnalysisSpec::Map(_) => "map",
         }
     }
 }
@@ -236,7 +239,11 @@ pub const ANALYSIS_KINDS: &[&str] = &[
     "describing-function",
     "hb3",
     "iterative-elt",
+    "map",
 ];
+
+/// The kinds a `map` runs in each of its cases (`bifurcation` only in the airspeed).
+pub const MAP_INNER_KINDS: &[&str] = &["bifurcation", "simulate", "describing-function", "hb3"];
 
 /// Default speed step of V-g-f sweeps [m/s] (the reproduction's `linear::SPEED_STEP`).
 pub const DEFAULT_FLUTTER_STEP: f64 = 0.1;
@@ -683,4 +690,149 @@ fn default_omega_tol() -> f64 {
 }
 fn default_max_iter() -> usize {
     50
+}
+
+/// An outer axis quantity of a `map`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MapParameter {
+    /// Symmetric gap of freeplay `nonlinearity` [deg, or m on the plunge].
+    FreeplaySize,
+    /// `p_R = δ_R/(δ_L + δ_R)` of freeplay `nonlinearity` at fixed `total_deg` / `total_m`.
+    AsymmetryRatio,
+    /// Friction torque of friction `nonlinearity` [N m/m, or N/m on the plunge].
+    FrictionTorque,
+    /// `R = δ_varied/δ_reference`: freeplay `nonlinearity` gets the symmetric gap `R·δ_R` of
+    /// freeplay `reference`.
+    FreeplayRatio,
+    /// Hinge stiffness of DOF `dof` [N m/rad/m, or N/m/m on the plunge].
+    HingeStiffness,
+    /// Structural viscous damping of DOF `dof` [N m s/rad/m, or N s/m/m on the plunge].
+    StructuralDamping,
+    /// Air density [kg/m³].
+    AirDensity,
+}
+
+/// One outer axis of a `map`: the quantity and its values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapAxis {
+    /// The quantity.
+    pub parameter: MapParameter,
+    /// Index in `nonlinearities` the quantity acts on (freeplay/friction axes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nonlinearity: Option<usize>,
+    /// Reference freeplay of `freeplay-ratio`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<usize>,
+    /// Total gap of `asymmetry-ratio` on a rotation \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub total_deg: Option<f64>,
+    /// Total gap of `asymmetry-ratio` on the plunge \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub total_m: Option<f64>,
+    /// Physical DOF of `hinge-stiffness` and `structural-damping`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dof: Option<usize>,
+    /// Explicit values (instead of `from`/`to`/`n_points`), in this order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<Vec<f64>>,
+    /// First value of a uniform grid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from: Option<f64>,
+    /// Last value of a uniform grid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<f64>,
+    /// Number of grid values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub n_points: Option<usize>,
+}
+
+impl MapAxis {
+    /// The axis' values: `values` as given, or the uniform grid `from … to` (one value when
+    /// `n_points` is 1).
+    pub fn grid(&self) -> Vec<f64> {
+        match (&self.values, self.from, self.to, self.n_points) {
+            (Some(v), ..) => v.clone(),
+            (None, Some(f), Some(t), Some(n)) if n > 1 => (0..n)
+                .map(|i| f + (t - f) * i as f64 / (n - 1) as f64)
+                .collect(),
+            (None, Some(f), ..) => vec![f],
+            _ => Vec::new(),
+        }
+    }
+}
+
+/// `map`: an outer grid of independent cases (the Cartesian product of its axes, the last
+/// axis varying fastest) and, in each case, the inner analysis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapSpec {
+    /// The outer axes (1 to 8).
+    pub axes: Vec<MapAxis>,
+    /// The analysis run in every case: `bifurcation` in the airspeed, `simulate`,
+    /// `describing-function` or `hb3`.
+    pub inner: Box<AnalysisSpec>,
+    /// The envelope's largest amplitude is taken over LCOs at or below this speed [m/s]
+    /// (default: every speed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_limit_m_s: Option<f64>,
+    /// Also write every case's own files (CSV, SVG) into the output directory.
+    #[serde(default)]
+    pub case_files: bool,
+    /// Only these cases (global indices, as `freeplay shard` writes them); default every case.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cases: Option<Vec<usize>>,
+}
+
+/// The fields of a `map` other than `inner` (which is parsed as an analysis of its own).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapFields {
+    /// As [`MapSpec::axes`].
+    pub axes: Vec<MapAxis>,
+    /// As [`MapSpec::speed_limit_m_s`].
+    #[serde(default)]
+    pub speed_limit_m_s: Option<f64>,
+    /// As [`MapSpec::case_files`].
+    #[serde(default)]
+    pub case_files: bool,
+    /// As [`MapSpec::cases`].
+    #[serde(default)]
+    pub cases: Option<Vec<usize>>,
+}
+
+impl MapSpec {
+    /// Number of cases of the whole grid (the product of the axes' lengths).
+    pub fn n_cases(&self) -> usize {
+        self.axes
+            .iter()
+            .map(|a| a.grid().len())
+            .fold(1usize, usize::saturating_mul)
+    }
+
+    /// The values of case `index` on every axis (the last axis varies fastest).
+    pub fn case_values(&self, index: usize) -> Vec<f64> {
+        let grids: Vec<Vec<f64>> = self.axes.iter().map(MapAxis::grid).collect();
+        let mut rest = index;
+        let mut out = vec![0.0; grids.len()];
+        for (k, g) in grids.iter().enumerate().rev() {
+            let n = g.len().max(1);
+            out[k] = g.get(rest % n).copied().unwrap_or(f64::NAN);
+            rest /= n;
+        }
+        out
+    }
+
+    /// The cases this analysis runs, ascending: `cases`, or every case.
+    pub fn selected(&self) -> Vec<usize> {
+        match &self.cases {
+            Some(c) => {
+                let mut c = c.clone();
+                c.sort_unstable();
+                c.dedup();
+                c
+            }
+            None => (0..self.n_cases()).collect(),
+        }
+    }
 }

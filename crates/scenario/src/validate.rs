@@ -9,8 +9,8 @@ use aeromodel::{Preset, StructuralDamping};
 
 use super::spec::{
     Aerodynamics, Airfoil, AnalysisSpec, BifurcationSpec, EltSpec, FlutterSpec, InitialCondition,
-    Integration, IterativeSpec, LcoDetection, Nonlinearity, ParameterSpec, PoincareSpec, Scenario,
-    SimulateSpec,
+    Integration, IterativeSpec, LcoDetection, MapParameter, MapSpec, Nonlinearity, ParameterSpec,
+    PoincareSpec, Scenario, SimulateSpec,
 };
 use super::Problem;
 
@@ -1251,7 +1251,294 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
                 elt(&mut c, &pre, e, &s.nonlinearities, n)
             }
             AnalysisSpec::IterativeElt(e) => iterative(&mut c, &pre, e, &s.nonlinearities, n),
+            AnalysisSpec::Map(m) => map(&mut c, &pre, m, &s.nonlinearities, n),
         }
     }
     c.problems
+}
+
+/// Most outer axes of a `map`.
+pub const MAX_MAP_AXES: usize = 8;
+/// Most cases of a `map` (the product of its axes' lengths).
+pub const MAX_MAP_CASES: usize = 10_000_000;
+
+/// A `map`: its axes (each acting on an existing freeplay, friction or DOF, with values in
+/// range), its case list, and its inner analysis, validated as that kind is at
+/// `{pre}.inner`.
+fn map(c: &mut Checker, pre: &str, m: &MapSpec, nl: &[Nonlinearity], n: usize) {
+    let p = |x: &str| format!("{pre}.{x}");
+    if m.axes.is_empty() || m.axes.len() > MAX_MAP_AXES {
+        c.fail(
+            p("axes"),
+            format!(
+                "has {} entries: allowed 1 to {MAX_MAP_AXES} axes",
+                m.axes.len()
+            ),
+        );
+    }
+    let kind_at = |i: usize| nl.get(i).map(|x| matches!(x, Nonlinearity::Freeplay(_)));
+    let dof_of = |i: usize| {
+        nl.get(i).map(|x| match x {
+            Nonlinearity::Freeplay(f) => f.dof,
+            Nonlinearity::Friction(f) => f.dof,
+        })
+    };
+    let mut targets: Vec<((&str, usize), usize)> = Vec::new();
+    for (k, a) in m.axes.iter().enumerate() {
+        let ap = |x: &str| format!("{pre}.axes[{k}].{x}");
+        let want_nl = !matches!(
+            a.parameter,
+            MapParameter::HingeStiffness
+                | MapParameter::StructuralDamping
+                | MapParameter::AirDensity
+        );
+        let want_dof = matches!(
+            a.parameter,
+            MapParameter::HingeStiffness | MapParameter::StructuralDamping
+        );
+        let name = serde_json::to_value(a.parameter)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default();
+        // Which freeplay/friction or DOF the axis acts on.
+        let mut target = None;
+        if want_nl {
+            let want_fp = a.parameter != MapParameter::FrictionTorque;
+            let what = if want_fp { "freeplay" } else { "friction" };
+            match a.nonlinearity {
+                None => c.fail(
+                    ap("nonlinearity"),
+                    format!("missing: the index in nonlinearities of the {what} {name} acts on"),
+                ),
+                Some(i) if kind_at(i) != Some(want_fp) => c.fail(
+                    ap("nonlinearity"),
+                    format!(
+                        "value {i} is not the index of a {what} in nonlinearities (which has {} items)",
+                        nl.len()
+                    ),
+                ),
+                Some(i) => target = Some(i),
+            }
+        } else if a.nonlinearity.is_some() {
+            c.fail(ap("nonlinearity"), format!("not used by parameter {name}"));
+        }
+        if want_dof {
+            match a.dof {
+                None => c.fail(ap("dof"), format!("missing: the DOF whose {name} varies")),
+                Some(d) => {
+                    if c.dof(&ap("dof"), d, n) {
+                        target = Some(d);
+                    }
+                }
+            }
+        } else if a.dof.is_some() {
+            c.fail(ap("dof"), format!("not used by parameter {name}"));
+        }
+        if a.parameter == MapParameter::FreeplayRatio {
+            match a.reference {
+                None => c.fail(
+                    ap("reference"),
+                    "missing: the index in nonlinearities of the freeplay whose gap is the reference of the ratio R",
+                ),
+                Some(r) if kind_at(r) != Some(true) => c.fail(
+                    ap("reference"),
+                    format!("value {r} is not the index of a freeplay in nonlinearities"),
+                ),
+                Some(r) if Some(r) == a.nonlinearity => c.fail(
+                    ap("reference"),
+                    "is the varied freeplay itself: allowed another freeplay",
+                ),
+                Some(_) => {}
+            }
+        } else if a.reference.is_some() {
+            c.fail(
+                ap("reference"),
+                "only allowed with parameter freeplay-ratio",
+            );
+        }
+        let plunge = target.and_then(|i| if want_nl { dof_of(i) } else { Some(i) }) == Some(0);
+        if a.parameter == MapParameter::AsymmetryRatio {
+            let (want, other, unit) = if plunge {
+                ("total_m", "total_deg", "m")
+            } else {
+                ("total_deg", "total_m", "deg")
+            };
+            let (given, wrong) = if plunge {
+                (a.total_m, a.total_deg)
+            } else {
+                (a.total_deg, a.total_m)
+            };
+            if wrong.is_some() {
+                c.fail(
+                    ap(other),
+                    format!("the freeplay's total gap is {want} [{unit}]"),
+                );
+            }
+            match given {
+                Some(t) => {
+                    c.num(
+                        &ap(want),
+                        t,
+                        |v| v > 0.0 && v <= 1e4,
+                        &format!("0 < total <= 1e4 {unit}"),
+                    );
+                }
+                None if wrong.is_none() => c.fail(
+                    ap(want),
+                    "missing: asymmetry-ratio needs the total gap delta_L + delta_R",
+                ),
+                None => {}
+            }
+        } else {
+            for (f, v) in [("total_deg", a.total_deg), ("total_m", a.total_m)] {
+                if v.is_some() {
+                    c.fail(ap(f), "only allowed with parameter asymmetry-ratio");
+                }
+            }
+        }
+        // What the axis writes: a freeplay's gap, a friction level, a DOF's stiffness or
+        // damping, the density. Two axes writing the same quantity would overwrite each other.
+        let written = match a.parameter {
+            MapParameter::FreeplaySize
+            | MapParameter::AsymmetryRatio
+            | MapParameter::FreeplayRatio => target.map(|t| ("the gap of freeplay", t)),
+            MapParameter::FrictionTorque => target.map(|t| ("friction", t)),
+            MapParameter::HingeStiffness => target.map(|t| ("the hinge stiffness of DOF", t)),
+            MapParameter::StructuralDamping => target.map(|t| ("the damping of DOF", t)),
+            MapParameter::AirDensity => Some(("the air density", usize::MAX)),
+        };
+        if let Some(w) = written {
+            if let Some(&(_, j)) = targets.iter().find(|x| x.0 == w) {
+                let what = if w.1 == usize::MAX {
+                    w.0.to_string()
+                } else {
+                    format!("{} {}", w.0, w.1)
+                };
+                c.fail(
+                    ap("parameter"),
+                    format!("{name} sets {what}, which axes[{j}] already varies: allowed one axis per quantity"),
+                );
+            }
+            targets.push((w, k));
+        }
+        let (lo, hi, unit): (f64, f64, &str) = match a.parameter {
+            MapParameter::FreeplaySize => (0.0, 1e4, if plunge { "m" } else { "deg" }),
+            MapParameter::AsymmetryRatio => (0.0, 1.0, "(p_R)"),
+            MapParameter::FrictionTorque => (0.0, 1e4, if plunge { "N/m" } else { "N m/m" }),
+            MapParameter::FreeplayRatio => (0.0, 1e4, "(R)"),
+            MapParameter::HingeStiffness => (0.0, 1e9, if plunge { "N/m/m" } else { "N m/rad/m" }),
+            MapParameter::StructuralDamping => {
+                (0.0, 1e6, if plunge { "N s/m/m" } else { "N m s/rad/m" })
+            }
+            MapParameter::AirDensity => (1e-6, 100.0, "kg/m^3"),
+        };
+        let allowed = format!("{lo} <= value <= {hi} {unit}");
+        let in_range = |v: f64| v >= lo && v <= hi;
+        match (&a.values, a.from, a.to, a.n_points) {
+            (Some(v), None, None, None) => {
+                if v.is_empty() || v.len() > MAX_GRID {
+                    c.fail(
+                        ap("values"),
+                        format!("has {} entries: allowed 1 to {MAX_GRID}", v.len()),
+                    );
+                }
+                for (i, &x) in v.iter().enumerate() {
+                    if c.num(
+                        &format!("{pre}.axes[{k}].values[{i}]"),
+                        x,
+                        in_range,
+                        &allowed,
+                    ) && v[..i].contains(&x)
+                    {
+                        c.fail(
+                            format!("{pre}.axes[{k}].values[{i}]"),
+                            format!("value {x} repeats an earlier value: values must be distinct"),
+                        );
+                    }
+                }
+            }
+            (None, Some(f), Some(t), Some(np)) => {
+                c.num(&ap("from"), f, in_range, &allowed);
+                c.num(&ap("to"), t, in_range, &allowed);
+                if c.count(&ap("n_points"), np, 1, MAX_GRID) && np > 1 && f == t {
+                    c.fail(
+                        ap("to"),
+                        format!("value {t} equals from: {np} equal values (give n_points 1)"),
+                    );
+                }
+            }
+            (Some(_), ..) => c.fail(ap("values"), "given with from/to/n_points: give one form"),
+            (None, f, t, np) => {
+                for (name, missing) in [
+                    ("from", f.is_none()),
+                    ("to", t.is_none()),
+                    ("n_points", np.is_none()),
+                ] {
+                    if missing {
+                        c.fail(ap(name), "missing: give values, or from, to and n_points");
+                    }
+                }
+            }
+        }
+    }
+    let total = m.n_cases();
+    if total > MAX_MAP_CASES {
+        c.fail(
+            p("axes"),
+            format!("give {total} cases: allowed at most {MAX_MAP_CASES} cases per map"),
+        );
+    }
+    if let Some(list) = &m.cases {
+        if list.is_empty() {
+            c.fail(
+                p("cases"),
+                "is empty: allowed 1 or more case indices (or leave it out: every case)",
+            );
+        }
+        for (i, &k) in list.iter().enumerate() {
+            if k >= total {
+                c.fail(
+                    format!("{pre}.cases[{i}]"),
+                    format!(
+                        "value {k} is out of range: allowed 0 <= case < {total} (the map's cases)"
+                    ),
+                );
+            } else if list[..i].contains(&k) {
+                c.fail(
+                    format!("{pre}.cases[{i}]"),
+                    format!("value {k}: case given twice"),
+                );
+            }
+        }
+    }
+    if let Some(v) = m.speed_limit_m_s {
+        c.num(
+            &p("speed_limit_m_s"),
+            v,
+            speed,
+            &format!("0 <= V <= {MAX_SPEED} m/s"),
+        );
+    }
+    let ip = p("inner");
+    match m.inner.as_ref() {
+        AnalysisSpec::Bifurcation(b) => {
+            if b.parameter != ParameterSpec::Airspeed {
+                c.fail(
+                    format!("{ip}.parameter"),
+                    "a map's inner bifurcation sweeps the airspeed: allowed \"airspeed\" (the outer axes vary the rest)",
+                );
+            }
+            bifurcation(c, &ip, b, nl, n)
+        }
+        AnalysisSpec::Simulate(x) => simulate(c, &ip, x, nl, n),
+        AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => elt(c, &ip, e, nl, n),
+        other => c.fail(
+            format!("{ip}.kind"),
+            format!(
+                "unknown kind {:?}: allowed {}",
+                other.kind(),
+                super::spec::MAP_INNER_KINDS.join(", ")
+            ),
+        ),
+    }
 }

@@ -16,6 +16,7 @@ mod bifurcation;
 mod describing;
 mod flutter;
 mod iterative;
+pub mod map;
 mod poincare;
 mod simulate;
 
@@ -46,6 +47,9 @@ pub trait Progress: Sync {
     fn inc(&self, n: u64);
     /// The analysis is done.
     fn finish(&self);
+    /// A line of progress worth keeping in a log (a map's finished case); by default
+    /// dropped.
+    fn note(&self, _line: &str) {}
 }
 
 /// No progress reporting.
@@ -177,6 +181,18 @@ struct Ctx<'a> {
     built: &'a Built,
     scenario: &'a Scenario,
     progress: &'a dyn Progress,
+    options: &'a RunOptions<'a>,
+}
+
+/// How [`run_with`] obtains the cases of `map` analyses.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunOptions<'a> {
+    /// A directory of per-case records: each finished case is written there atomically, and
+    /// a valid record found there (same case scenario, same program) is read back instead of
+    /// being recomputed — an interrupted run resumes.
+    pub case_store: Option<&'a std::path::Path>,
+    /// Records supplied by a merge of shards: every case is taken from here, none computed.
+    pub supplied: Option<&'a map::CaseRecords>,
 }
 
 impl Ctx<'_> {
@@ -527,6 +543,7 @@ pub fn step_problems(scenario: &Scenario, built: &Built) -> Vec<crate::Problem> 
         built,
         scenario,
         progress: &NoProgress,
+        options: &RunOptions::default(),
     };
     let mut out = Vec::new();
     for (i, a) in scenario.analyses.iter().enumerate() {
@@ -624,10 +641,21 @@ fn slip_only_warning(scenario: &Scenario, spec: &AnalysisSpec) -> Option<String>
 /// [`super::load`] gets every analysis failed with the problems, not undefined behaviour of
 /// the analyses on out-of-range input.
 pub fn run(scenario: &Scenario, built: &Built, progress: &dyn Progress) -> RunOutput {
+    run_with(scenario, built, progress, &RunOptions::default())
+}
+
+/// [`run`], with the case store or the supplied cases of `map` analyses ([`RunOptions`]).
+pub fn run_with(
+    scenario: &Scenario,
+    built: &Built,
+    progress: &dyn Progress,
+    options: &RunOptions,
+) -> RunOutput {
     let ctx = Ctx {
         built,
         scenario,
         progress,
+        options,
     };
     let problems = super::validate::validate(scenario);
     let invalid = (!problems.is_empty()).then(|| {
@@ -646,6 +674,7 @@ pub fn run(scenario: &Scenario, built: &Built, progress: &dyn Progress) -> RunOu
             AnalysisSpec::DescribingFunction(e) => describing::elt(&ctx, a, e, false),
             AnalysisSpec::Hb3(e) => describing::elt(&ctx, a, e, true),
             AnalysisSpec::IterativeElt(e) => iterative::iterative(&ctx, a, e),
+            AnalysisSpec::Map(m) => map::map(&ctx, a, m),
         };
         progress.finish();
         let slip_warning = slip_only_warning(scenario, &a.spec);

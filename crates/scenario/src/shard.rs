@@ -182,7 +182,8 @@ if [ -n "${{SLURM_CPUS_PER_TASK:-}}" ]; then
 fi
 # The freeplay program as `freeplay shard` recorded it (an absolute path, or a name found on
 # PATH, e.g. after `module load`); FREEPLAY=… overrides it.
-freeplay="${{FREEPLAY:-{exe}}}"
+recorded={exe}
+freeplay="${{FREEPLAY:-$recorded}}"
 exec "$freeplay" run "shard-$task.json" --out "shard-$task"
 "#,
         exe = bash_word(freeplay),

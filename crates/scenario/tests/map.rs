@@ -27,9 +27,9 @@ fn small(extra_axis: Option<Value>) -> Value {
         "analyses": [{
             "kind": "map", "name": "m",
             "axes": axes,
-            "inner": {"kind": "bifurcation", "parameter": "airspeed", "from": 12.0, "to": 30.0,
-                      "n_points": 3, "t_max_s": 6.0},
-            "speed_limit_m_s": 25.0,
+            "inner": {"kind": "bifurcation", "parameter": "airspeed", "from": 24.0, "to": 32.0,
+                      "n_points": 3, "t_max_s": 30.0},
+            "speed_limit_m_s": 30.0,
             "case_files": true
         }]
     })
@@ -203,7 +203,7 @@ fn every_case_is_a_standalone_run_and_parallel_equals_serial() {
         assert_eq!(row["onset_speed_m_s"].as_f64(), onset, "case {i}");
         let best = points
             .iter()
-            .filter(|p| p["value"].as_f64().unwrap() <= 25.0)
+            .filter(|p| p["value"].as_f64().unwrap() <= 30.0)
             .map(|p| p["harmonics_deg"][0].as_f64().unwrap())
             .reduce(f64::max);
         assert_eq!(row["max_amplitude_deg"].as_f64(), best, "case {i}");
@@ -266,8 +266,14 @@ fn a_resumed_run_reuses_stored_cases_and_recomputes_the_rest() {
     let mut stale = rec.clone();
     stale["hash"] = json!("0000000000000000");
     std::fs::write(&p0, stale.to_string()).unwrap();
-    let again = result(&run(&v, &opts));
+    let again_out = run(&v, &opts);
+    let again = result(&again_out);
     assert_eq!(cases(&again)[0], cases(&plain)[0]);
+    // Cases 1–3 came from the store, case 0 was recomputed: every file is the plain run's.
+    assert_eq!(
+        output::files(&again_out),
+        output::files(&run(&v, &RunOptions::default()))
+    );
     let _ = std::fs::remove_dir_all(&store);
 }
 

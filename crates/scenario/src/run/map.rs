@@ -282,13 +282,14 @@ fn compute(base: &Scenario, a: &Analysis, m: &MapSpec, index: usize) -> CaseReco
 
 /// The stored record of a case, written atomically (temporary file + rename).
 fn store_record(dir: &Path, index: usize, hash: &str, r: &CaseRecord) -> std::io::Result<()> {
-    let mut files = serde_json::Map::new();
+    // In order: the case's files are listed in the order its analysis wrote them.
+    let mut files = Vec::with_capacity(r.files.len());
     for (n, b) in &r.files {
         let Ok(t) = String::from_utf8(b.clone()) else {
             // Only text files are stored; such a case is recomputed on resume.
             return Ok(());
         };
-        files.insert(n.clone(), json!(t));
+        files.push(json!([n, t]));
     }
     let v = json!({"format": RECORD_FORMAT, "hash": hash, "entry": r.entry, "files": files});
     std::fs::create_dir_all(dir)?;
@@ -309,9 +310,14 @@ fn load_record(dir: &Path, index: usize, hash: &str) -> Option<CaseRecord> {
         return None;
     }
     let files = v["files"]
-        .as_object()?
+        .as_array()?
         .iter()
-        .map(|(k, t)| Some((k.clone(), t.as_str()?.as_bytes().to_vec())))
+        .map(|f| {
+            Some((
+                f.get(0)?.as_str()?.to_string(),
+                f.get(1)?.as_str()?.as_bytes().to_vec(),
+            ))
+        })
         .collect::<Option<Vec<_>>>()?;
     Some(CaseRecord {
         entry: v["entry"].clone(),

@@ -627,6 +627,11 @@ pub(super) fn map(ctx: &Ctx, a: &Analysis, m: &MapSpec) -> Res<Produced> {
     })
 }
 
+/// Heat-map cells, `[row][column]`.
+type Grid = Vec<Vec<Option<f64>>>;
+/// A series' `(x, y)` points.
+type Points = Vec<(f64, f64)>;
+
 /// Most series of an onset-speed figure (one per combination of the other axes' values).
 const MAX_SERIES: usize = 8;
 
@@ -690,7 +695,7 @@ fn figures(
                 "the heat maps show axes {kx} and {ky} at the first value of the other axes"
             ));
         }
-        let cells = |f: &dyn Fn(&Envelope) -> Option<f64>| -> Vec<Vec<Option<f64>>> {
+        let cells = |f: &dyn Fn(&Envelope) -> Option<f64>| -> Grid {
             let mut z = vec![vec![None; grids[kx].len()]; grids[ky].len()];
             for (ix, e) in &pos {
                 let others_first = (0..grids.len()).all(|k| k == kx || k == ky || ix[k] == 0);
@@ -701,7 +706,7 @@ fn figures(
             z
         };
         let per_fp = envs.iter().any(|e| e.per_freeplay.is_some());
-        let maps: [(&str, String, Vec<Vec<Option<f64>>>); 2] = [
+        let maps: [(&str, String, Grid); 2] = [
             ("onset", "LCO onset speed [m/s]".into(), cells(&|e| e.onset)),
             if per_fp {
                 (
@@ -739,7 +744,7 @@ fn figures(
     }
     for &k in &varied {
         // One series per combination of the other axes' values.
-        let mut series: Vec<(Vec<usize>, Vec<(f64, f64)>)> = Vec::new();
+        let mut series: Vec<(Vec<usize>, Points)> = Vec::new();
         for (ix, e) in &pos {
             let key: Vec<usize> = (0..grids.len())
                 .filter(|&q| q != k)

@@ -389,12 +389,40 @@ fn every_example_conforms_to_the_printed_schema_and_the_schema_catches_typos() {
     assert!(!errs.is_empty());
 }
 
+#[test]
+fn a1_envelope_maps_nine_cases_and_obeys_the_homogeneity_of_freeplay() {
+    let r = run_example("a1-envelope");
+    let m = result(&r, 0);
+    assert_eq!(m["n_cases"], 9);
+    assert_eq!(m["n_failed"], 0);
+    let env = m["envelope"].as_array().unwrap();
+    assert_eq!(env.len(), 9);
+    let per = |i: usize| env[i]["amplitude_per_freeplay"].as_f64().unwrap();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b.abs();
+    // Symmetric freeplay with friction is invariant under (x, δ, C) → (λx, λδ, λC)
+    // (shared/SPEC-NOTES.md): U1/δ of the largest LCO below 40 m/s is the same for every δ
+    // without friction (cases 0, 3, 6), and the same for δ, C and 2δ, 2C (cases 1 and 5:
+    // 0.25°, 0.002 and 0.5°, 0.004 N m/m; cases 4 and 8).
+    assert!(close(per(0), per(3)) && close(per(0), per(6)), "{env:?}");
+    assert!(close(per(1), per(5)), "{} {}", per(1), per(5));
+    assert!(close(per(4), per(8)), "{} {}", per(4), per(8));
+    // Friction lowers the amplitude per unit freeplay, most for the smallest gap.
+    assert!(per(2) < per(1) && per(1) < per(0));
+    assert!(per(2) < per(5) && per(5) < per(8));
+    for e in env {
+        let v = e["amplitude_speed_m_s"].as_f64().unwrap();
+        assert!(v <= 40.0 && e["onset_speed_m_s"].as_f64().unwrap() <= v);
+        assert!(e["f1_hz"].as_f64().unwrap() > 10.0, "{e}");
+    }
+}
+
 /// Every example of `examples/` has a test above that runs it.
 #[test]
 fn every_example_is_run_by_a_test() {
     let tested = [
         "a1-bifurcation",
         "a1-describing-function",
+        "a1-envelope",
         "a1-flutter",
         "a1-hb3",
         "a1-iterative-elt",

@@ -206,7 +206,7 @@ fn pretty(v: &impl serde::Serialize) -> Vec<u8> {
     s.into_bytes()
 }
 
-/// What [`write`] did.
+/// What [`write()`] did.
 #[derive(Debug, Clone)]
 pub struct Written {
     /// Shards whose files were written (all, or the missing ones).

@@ -259,6 +259,27 @@ fn bad_shard_requests_exit_2_and_write_nothing() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
+    // `--freeplay NAME`: the tasks find the program on PATH (e.g. after `module load`).
+    let dir = root.join("on-path");
+    assert_eq!(shard(&scen, 1, &dir, &["--freeplay", "freeplay"]).code, 0);
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(m["freeplay"], "freeplay");
+    let bin = Path::new(env!("CARGO_BIN_EXE_freeplay")).parent().unwrap();
+    let path = format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let o = Command::new("bash")
+        .arg("submit.sbatch")
+        .current_dir(&dir)
+        .env("SLURM_ARRAY_TASK_ID", "0")
+        .env("PATH", path)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(dir.join("shard-0/results.json").is_file());
     // Merging a directory that is no shard directory.
     let o = merge(&root, &root.join("out"));
     assert_eq!(o.code, 2);

@@ -245,6 +245,18 @@ fn bad_shard_requests_exit_2_and_write_nothing() {
         o.stderr
     );
     assert!(!root.join("d").exists());
+    // The same scenario is refused by `run` too, with nothing written.
+    let d = root.join("d");
+    let o = freeplay(&["run", bad.to_str().unwrap(), "--out", d.to_str().unwrap()]);
+    assert_eq!(o.code, 2);
+    assert!(
+        o.stderr.contains(
+            "analyses[1].axes[0].values[1]: value -1 is out of range: allowed 0 <= value <= 10000 deg"
+        ),
+        "{}",
+        o.stderr
+    );
+    assert!(!d.exists() && !root.join(".d.cases").exists());
     // A non-empty directory is refused without --only-missing.
     let o = shard(&scen, 2, &root, &[]);
     assert_eq!(o.code, 2);

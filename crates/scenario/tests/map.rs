@@ -334,3 +334,93 @@ fn shards_merged_through_the_library_equal_one_run() {
         "more shards than cases"
     );
 }
+
+/// Every case entry of a map run equals the standalone run of its case scenario.
+fn cases_are_standalone(v: &Value) -> Value {
+    let out = run(v, &RunOptions::default());
+    let r = result(&out);
+    let (s, _) = scenario::check(&v.to_string()).unwrap();
+    let AnalysisSpec::Map(spec) = &s.analyses[0].spec else {
+        panic!("not a map")
+    };
+    let m = &r["analyses"][0];
+    assert_eq!(m["status"], "ok", "{m}");
+    let n = spec.n_cases();
+    for (i, entry) in m["result"]["cases"].as_array().unwrap().iter().enumerate() {
+        let cs = case_scenario(&s, &case_name("m", i, n), spec, &spec.case_values(i)).unwrap();
+        let b = scenario::build::build(&cs).unwrap();
+        let alone = result(&scenario::run::run(&cs, &b, &NoProgress));
+        let mut e = entry.clone();
+        let o = e.as_object_mut().unwrap();
+        o.remove("case");
+        o.remove("values");
+        // Without case_files a case keeps no files; everything else is the standalone run's.
+        let mut alone = alone["analyses"][0].clone();
+        assert_eq!(o.remove("files"), Some(json!([])));
+        alone.as_object_mut().unwrap().remove("files");
+        assert_eq!(Value::Object(o.clone()), alone, "case {i}");
+    }
+    m["result"].clone()
+}
+
+#[test]
+fn describing_function_and_simulate_maps_are_standalone_cases_with_their_envelope() {
+    let df = json!({
+        "version": 1, "airfoil": {"preset": "A1"},
+        "nonlinearities": [{"kind": "freeplay", "dof": 2, "delta_deg": 0.5}],
+        "analyses": [{"kind": "map", "name": "m",
+            "axes": [{"parameter": "freeplay-size", "nonlinearity": 0, "values": [0.5, 2.0]}],
+            "inner": {"kind": "describing-function", "v_min_m_s": 5.0, "v_max_m_s": 45.0,
+                      "speed_step_m_s": 1.0, "p_count": 20}}]
+    });
+    let r = cases_are_standalone(&df);
+    // The lowest observable branch point is the onset; U1/δ of the DF does not depend on δ.
+    for (i, e) in r["envelope"].as_array().unwrap().iter().enumerate() {
+        let pts: Vec<&Value> = r["cases"][i]["result"]["branches"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|b| b["points"].as_array().unwrap())
+            .filter(|p| p["observable"] == true && p["amplitude_deg"].is_number())
+            .collect();
+        assert!(
+            !pts.is_empty(),
+            "no observable DF branch: the test tests nothing"
+        );
+        let onset = pts
+            .iter()
+            .map(|p| p["speed_m_s"].as_f64().unwrap())
+            .reduce(f64::min);
+        assert_eq!(e["onset_speed_m_s"].as_f64(), onset);
+    }
+    let per = |i: usize| r["envelope"][i]["amplitude_per_freeplay"].as_f64().unwrap();
+    assert!(
+        (per(0) - per(1)).abs() <= 1e-12 * per(0),
+        "{} {}",
+        per(0),
+        per(1)
+    );
+
+    let sim = json!({
+        "version": 1, "airfoil": {"preset": "A1"},
+        "nonlinearities": [{"kind": "freeplay", "dof": 2, "delta_deg": 0.5}],
+        "analyses": [{"kind": "map", "name": "m",
+            "axes": [
+                {"parameter": "air-density", "values": [1.0, 1.225]},
+                {"parameter": "structural-damping", "dof": 2, "values": [0.0]}
+            ],
+            "inner": {"kind": "simulate", "speed_m_s": 30.0, "t_end_s": 20.0}}]
+    });
+    let r = cases_are_standalone(&sim);
+    for (i, e) in r["envelope"].as_array().unwrap().iter().enumerate() {
+        let c = &r["cases"][i]["result"];
+        if c["classification"] == "lco" {
+            assert_eq!(e["onset_speed_m_s"], json!(30.0));
+            assert_eq!(e["max_amplitude_deg"], c["harmonics_deg"][0]);
+        } else {
+            assert!(e["onset_speed_m_s"].is_null());
+        }
+    }
+    // The density reaches the case's model: the two cases differ.
+    assert_ne!(r["cases"][0]["result"], r["cases"][1]["result"]);
+}

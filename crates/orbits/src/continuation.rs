@@ -823,7 +823,10 @@ impl<F: Family> Ctx<'_, F> {
                 Some(z) if z.im.abs() > 1e-6 * z.norm().max(1.0) => BifurcationKind::NeimarkSacker,
                 Some(z) if z.re < 0.0 => BifurcationKind::PeriodDoubling,
                 _ => {
-                    if lo.symmetric && self.antisymmetric(&lo).unwrap_or(false) {
+                    // Decided on the symmetric side: at a pitchfork the bisection's points
+                    // may already lie on the asymmetric pair.
+                    let sym_side = if lo.symmetric { &lo } else { prev };
+                    if sym_side.symmetric && self.antisymmetric(sym_side).unwrap_or(false) {
                         BifurcationKind::SymmetryBreaking
                     } else {
                         BifurcationKind::BranchPoint

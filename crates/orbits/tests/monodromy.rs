@@ -1,6 +1,8 @@
 //! The flow map's Jacobian (matrix exponentials and saltation matrices) against central
 //! finite differences of the flow map, with rate jumps (`S ≠ I`) and kinks (`S = I`).
 
+#![allow(non_snake_case)]
+
 mod common;
 
 use faer::Mat;

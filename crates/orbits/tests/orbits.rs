@@ -1,6 +1,8 @@
 //! Periodic orbits, multipliers, continuation and bifurcations of 2-state piecewise-affine
 //! oscillators against closed-form references (common/mod.rs).
 
+#![allow(non_snake_case)]
+
 mod common;
 
 use faer::Mat;

@@ -373,6 +373,9 @@ pub fn amplitude_series(
     out
 }
 
+/// Located bifurcations of one kind as plot points `(x, y)`.
+pub type KindPoints = (orbits::BifurcationKind, Vec<(f64, f64)>);
+
 /// The located bifurcations of `ex` (branch ends left out) by kind, as `(kind, points)` at the
 /// largest value of observed DOF `dof` of the located orbit; [`bifurcation_series`] draws them.
 pub fn bifurcation_points(
@@ -381,7 +384,7 @@ pub fn bifurcation_points(
     dof: usize,
     x_scale: f64,
     y_scale: f64,
-) -> Result<Vec<(orbits::BifurcationKind, Vec<(f64, f64)>)>, SweepError> {
+) -> Result<Vec<KindPoints>, SweepError> {
     use orbits::BifurcationKind as K;
     let mut out = Vec::new();
     for kind in [
@@ -409,9 +412,7 @@ pub fn bifurcation_points(
 }
 
 /// One marker series per bifurcation kind present in `points` (several explorations merged).
-pub fn bifurcation_series(
-    points: &[(orbits::BifurcationKind, Vec<(f64, f64)>)],
-) -> Vec<crate::plot::Series> {
+pub fn bifurcation_series(points: &[KindPoints]) -> Vec<crate::plot::Series> {
     let mut kinds: Vec<orbits::BifurcationKind> = Vec::new();
     for (k, _) in points {
         if !kinds.contains(k) {

@@ -2,6 +2,7 @@
 //! whose damping (a jump of the rate: `S ≠ I`) or stiffness (a kink: `S = I`) changes on
 //! surfaces `x = c`, solved piecewise in closed form.
 
+#![allow(non_snake_case)]
 #![allow(dead_code)]
 
 use faer::Mat;
@@ -147,7 +148,9 @@ pub fn reference(zeta_in: f64, zeta_out: f64) -> Reference {
     let g = |v: f64| half(v).map_or(f64::NAN, |h| h.0 - v);
     // Bracket the fixed point of the half-map (stable or unstable orbit alike).
     let mut lo = 0.05;
-    while !(g(lo).signum() * g(lo + 0.05).signum() < 0.0) {
+    // A sign change between lo and lo + 0.05 (NaN, an arc that does not reach, is none).
+    let bracketed = |lo: f64| g(lo).signum() * g(lo + 0.05).signum() < 0.0;
+    while !bracketed(lo) {
         lo += 0.05;
         assert!(lo < 20.0, "no LCO bracket");
     }

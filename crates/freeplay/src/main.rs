@@ -232,6 +232,17 @@ fn summary(out: &RunOutput) -> Vec<String> {
                         .and_then(|v| v.as_array())
                         .map_or(0, Vec::len)
                 ),
+                "lco-continuation" => format!(
+                    "{} orbit branch(es), {} points, {} bifurcation(s), {} report_at orbit(s)",
+                    r.get("n_branches").and_then(|v| v.as_u64()).unwrap_or(0),
+                    r.get("n_points").and_then(|v| v.as_u64()).unwrap_or(0),
+                    r.get("bifurcations")
+                        .and_then(|v| v.as_array())
+                        .map_or(0, Vec::len),
+                    r.get("reported")
+                        .and_then(|v| v.as_array())
+                        .map_or(0, Vec::len)
+                ),
                 _ => format!(
                     "{} LCO branch(es)",
                     r.get("n_branches").and_then(|v| v.as_u64()).unwrap_or(0)
@@ -265,6 +276,10 @@ fn execute(
     let unstable = scenario::run::step_problems(s, &built);
     if !unstable.is_empty() {
         return report_problems(label, &unstable);
+    }
+    let starts = scenario::run::start_problems(s, &built);
+    if !starts.is_empty() {
+        return report_problems(label, &starts);
     }
     let keep: Vec<&Path> = scenario_file.into_iter().collect();
     // Refused before the analyses run, not after minutes of work (checked again, under the

@@ -8,7 +8,8 @@
 //!   the V-g-f grid (§4.1.2), times the number of `p = k̂/k` values for the ELT kinds (one
 //!   linear system per `p`, §4.1.2 Fig. 19), times the friction-free plus the friction scans of
 //!   the iterative ELT (§4.2.2 steps 3 and 6–8). Each costs `~n³` operations;
-//! - **time-domain kinds** (`simulate`, `bifurcation`, `poincare`): time steps of the
+//! - **time-domain kinds** (`simulate`, `bifurcation`, `poincare`, and `lco-continuation`,
+//!   whose shooting flows are propagator steps with their Jacobian, charged `n` steps each): time steps of the
 //!   integrator (§3.1, App. B), over every run — one step costs `~n²` (a matrix–vector product
 //!   with the region's propagator or the right-hand side).
 //!
@@ -49,6 +50,10 @@ pub const RK_STEP_FACTOR: f64 = 3.0;
 /// examples of `examples/` are all below 5 s; 2000 speeds × 10⁴ p values is 2·10⁷
 /// decompositions, estimated at about 6.7 h on this (shared) machine.
 pub const WARN_SECONDS: f64 = 300.0;
+
+/// Propagator steps per `lco-continuation` orbit (about five Newton iterations of 64 steps,
+/// the tangent and the extremes).
+pub const CONTINUATION_STEPS_PER_POINT: u64 = 400;
 
 /// The dominant operation of an analysis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -196,6 +201,29 @@ pub fn estimate_analysis(a: &Analysis, n: usize, n_modes: usize) -> Estimate {
                 (r * k) as f64,
                 format!("{r} runs × at most {k} steps"),
                 b.integration.method != MethodSpec::Exact,
+            )
+        }
+        AnalysisSpec::LcoContinuation(k) => {
+            // The start's time run, then per branch point about CONTINUATION_STEPS_PER_POINT
+            // propagator steps (Newton iterations of 64 steps each, the tangent, the extremes),
+            // each carrying its Jacobian (an n × n product: charged n steps). One branch: the
+            // branches switched to are not known in advance.
+            let settle = match &k.start.describing_function {
+                Some(_) => 0,
+                None => steps(
+                    k.start.t_settle_s.unwrap_or(crate::spec::DEFAULT_T_SETTLE),
+                    k.start.dt_s.unwrap_or(crate::spec::DEFAULT_START_DT),
+                ),
+            };
+            let pts = (k.max_points + k.report_at.len()) as u64;
+            let per = CONTINUATION_STEPS_PER_POINT * n as u64;
+            (
+                Step,
+                1 + pts,
+                per,
+                (settle + pts * per) as f64,
+                format!("a {settle}-step time run and up to {pts} orbits × {CONTINUATION_STEPS_PER_POINT} steps with Jacobian"),
+                false,
             )
         }
         AnalysisSpec::Poincare(p) => {

@@ -142,13 +142,18 @@ fn original_path(path: &str, original_index: &[usize]) -> String {
 /// [`load`], then builds the model and the piecewise system (what `freeplay check` does):
 /// physically impossible sections (mass matrix not positive definite, `M_a` singular) are
 /// caught here without running an analysis, and so is an explicit method's step beyond its
-/// stability limit ([`run::step_problems`]).
+/// stability limit ([`run::step_problems`]), and an `lco-continuation` start that cannot
+/// begin (a time run that does not settle on an LCO: [`run::start_problems`]).
 pub fn check(text: &str) -> Result<(Scenario, Built), Vec<Problem>> {
     let s = load(text)?;
     let b = build::build(&s).map_err(|p| vec![p])?;
     let unstable = run::step_problems(&s, &b);
     if !unstable.is_empty() {
         return Err(unstable);
+    }
+    let starts = run::start_problems(&s, &b);
+    if !starts.is_empty() {
+        return Err(starts);
     }
     Ok((s, b))
 }

@@ -10,7 +10,7 @@ use serde::Deserialize;
 use serde_json::Value;
 
 use super::spec::{
-    Aerodynamics, Airfoil, Analysis, AnalysisSpec, BifurcationSpec, EltSpec, FlutterSpec,
+    Aerodynamics, Airfoil, Analysis, AnalysisSpec, BifurcationSpec, ContinuationSpec, EltSpec, FlutterSpec,
     FreeplaySpec, FrictionModelSpec, FrictionSpec, IterativeSpec, Nonlinearity, PoincareSpec,
     Scenario, SimulateSpec, ANALYSIS_KINDS, VERSION,
 };
@@ -420,6 +420,9 @@ fn analysis(i: usize, v: Value) -> Result<(Option<String>, AnalysisSpec), Proble
             AnalysisSpec::DescribingFunction(section::<EltSpec>(&prefix, rest)?)
         }
         "hb3" => AnalysisSpec::Hb3(section::<EltSpec>(&prefix, rest)?),
+        "lco-continuation" => {
+            AnalysisSpec::LcoContinuation(section::<ContinuationSpec>(&prefix, rest)?)
+        }
         _ => AnalysisSpec::IterativeElt(section::<IterativeSpec>(&prefix, rest)?),
     };
     Ok((name, spec))

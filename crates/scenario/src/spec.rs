@@ -210,6 +210,8 @@ pub enum AnalysisSpec {
     Hb3(EltSpec),
     /// Iterative ELT with friction.
     IterativeElt(IterativeSpec),
+    /// LCO branches by shooting and pseudo-arclength continuation.
+    LcoContinuation(ContinuationSpec),
 }
 
 impl AnalysisSpec {
@@ -223,6 +225,7 @@ impl AnalysisSpec {
             AnalysisSpec::DescribingFunction(_) => "describing-function",
             AnalysisSpec::Hb3(_) => "hb3",
             AnalysisSpec::IterativeElt(_) => "iterative-elt",
+            AnalysisSpec::LcoContinuation(_) => "lco-continuation",
         }
     }
 }
@@ -236,6 +239,7 @@ pub const ANALYSIS_KINDS: &[&str] = &[
     "describing-function",
     "hb3",
     "iterative-elt",
+    "lco-continuation",
 ];
 
 /// Default speed step of V-g-f sweeps [m/s] (the reproduction's `linear::SPEED_STEP`).
@@ -683,4 +687,155 @@ fn default_omega_tol() -> f64 {
 }
 fn default_max_iter() -> usize {
     50
+}
+
+/// Largest `max_points` of an `lco-continuation` branch.
+pub const MAX_CONTINUATION_POINTS: usize = 100_000;
+
+/// `lco-continuation`: LCO branches by shooting with Floquet multipliers and pseudo-arclength
+/// continuation in one parameter, with bifurcation detection and branch switching (beyond the
+/// thesis; `orbits`, `studies::continuation`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContinuationSpec {
+    /// The continued quantity (as for `bifurcation`).
+    pub parameter: ParameterSpec,
+    /// Index in `nonlinearities` of the freeplay/friction the parameter acts on.
+    #[serde(default)]
+    pub nonlinearity: Option<usize>,
+    /// Index of the reference freeplay of `freeplay-ratio`.
+    #[serde(default)]
+    pub reference: Option<usize>,
+    /// Total gap of `asymmetry-ratio` on a rotation \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub total_deg: Option<f64>,
+    /// Total gap of `asymmetry-ratio` on the plunge \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub total_m: Option<f64>,
+    /// One end of the parameter range (the branch is followed both ways from its start).
+    pub from: f64,
+    /// The other end.
+    pub to: f64,
+    /// Where the first branch starts.
+    pub start: ContinuationStart,
+    /// Parameter values at which every branch is also solved exactly.
+    #[serde(default)]
+    pub report_at: Vec<f64>,
+    /// Largest number of points per branch.
+    #[serde(default = "default_max_points")]
+    pub max_points: usize,
+    /// Largest number of branches (the start branch, those switched to, mirror images).
+    #[serde(default = "default_max_branches")]
+    pub max_branches: usize,
+    /// Start new branches at period doublings and symmetry-breaking pitchforks.
+    #[serde(default = "default_true")]
+    pub branch_switching: bool,
+    /// Shooting segments of a time-run start (1: single shooting); a describing-function
+    /// start always uses `studies::continuation::DF_SEGMENTS`.
+    #[serde(default)]
+    pub segments: Option<usize>,
+    /// Observed DOFs (default: the nonlinear DOFs); the first drives the start's LCO detector
+    /// and the figure's amplitude.
+    #[serde(default)]
+    pub observe: Vec<usize>,
+}
+
+fn default_max_points() -> usize {
+    200
+}
+fn default_max_branches() -> usize {
+    8
+}
+fn default_true() -> bool {
+    true
+}
+
+/// The start of an `lco-continuation`: a time run (`speed_m_s`, `initial_conditions`,
+/// `t_settle_s`, `value`) or a describing-function root (`describing_function`), never both.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContinuationStart {
+    /// Airspeed of the time run [m/s]: the start value of an airspeed continuation, the
+    /// airspeed of every orbit otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_m_s: Option<f64>,
+    /// Initial conditions of the time run (default: 1° on the first observed DOF).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub initial_conditions: Vec<InitialCondition>,
+    /// Longest time run before it must have settled on an LCO \[s\] (default 60 s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_settle_s: Option<f64>,
+    /// Time step of the time run \[s\] (exact propagator; default 1 ms).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt_s: Option<f64>,
+    /// The parameter value at the start when the parameter is not the airspeed (default:
+    /// `from`), in the parameter's unit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    /// A describing-function (ELT, Eq. 16) root instead of a time run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub describing_function: Option<DfStart>,
+}
+
+/// Default `start.t_settle_s` \[s\].
+pub const DEFAULT_T_SETTLE: f64 = 60.0;
+/// Default `start.dt_s` \[s\].
+pub const DEFAULT_START_DT: f64 = 1e-3;
+
+/// A start from root `branch` (in increasing `p = k̂/k`) of the classic describing function at
+/// airspeed `speed_m_s`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DfStart {
+    /// Airspeed [m/s].
+    pub speed_m_s: f64,
+    /// Index of the root in increasing `p`.
+    #[serde(default)]
+    pub branch: usize,
+}
+
+impl ContinuationSpec {
+    /// The airspeed of the start (and of every orbit when the parameter is not the airspeed).
+    pub fn start_speed(&self) -> f64 {
+        match (&self.start.describing_function, self.start.speed_m_s) {
+            (Some(d), _) => d.speed_m_s,
+            (None, Some(v)) => v,
+            (None, None) => f64::NAN,
+        }
+    }
+    /// The parameter value of the start, in the parameter's unit: the start's airspeed for an
+    /// airspeed continuation, else `start.value` (default `from`).
+    pub fn start_value(&self) -> f64 {
+        match self.parameter {
+            ParameterSpec::Airspeed => self.start_speed(),
+            _ => self.start.value.unwrap_or(self.from),
+        }
+    }
+}
+
+impl ContinuationSpec {
+    /// The parameter fields as a one-value `bifurcation` sweep at the start's airspeed: the
+    /// parameter is specified, checked and mapped to the library exactly as there.
+    pub fn parameter_view(&self) -> BifurcationSpec {
+        BifurcationSpec {
+            parameter: self.parameter,
+            nonlinearity: self.nonlinearity,
+            reference: self.reference,
+            total_deg: self.total_deg,
+            total_m: self.total_m,
+            values: None,
+            from: Some(self.from),
+            to: Some(self.to),
+            n_points: Some(2),
+            speed_m_s: (self.parameter != ParameterSpec::Airspeed).then(|| self.start_speed()),
+            direction: SweepDirection::Up,
+            t_max_s: default_t_max(),
+            initial_conditions: Vec::new(),
+            modal_initial_conditions: false,
+            modal_amplitude: default_modal_amplitude(),
+            observe: self.observe.clone(),
+            integration: Integration::default(),
+            lco: LcoDetection::default(),
+        }
+    }
 }

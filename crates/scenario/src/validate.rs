@@ -8,7 +8,7 @@
 use aeromodel::{Preset, StructuralDamping};
 
 use super::spec::{
-    Aerodynamics, Airfoil, AnalysisSpec, BifurcationSpec, EltSpec, FlutterSpec, InitialCondition,
+    Aerodynamics, Airfoil, AnalysisSpec, BifurcationSpec, ContinuationSpec, EltSpec, FlutterSpec, FreeplaySpec, InitialCondition,
     Integration, IterativeSpec, LcoDetection, Nonlinearity, ParameterSpec, PoincareSpec, Scenario,
     SimulateSpec,
 };
@@ -1179,6 +1179,166 @@ fn iterative(c: &mut Checker, pre: &str, e: &IterativeSpec, nl: &[Nonlinearity],
     c.count(&format!("{pre}.max_iter"), e.max_iter, 1, 10_000);
 }
 
+/// Most `report_at` values of an `lco-continuation`.
+pub const MAX_REPORT_AT: usize = 1000;
+
+/// `lco-continuation`: the parameter fields by the `bifurcation` kind's own rules (through
+/// [`ContinuationSpec::parameter_view`]), the range, the start and the budgets.
+fn continuation(c: &mut Checker, pre: &str, k: &ContinuationSpec, nl: &[Nonlinearity], n: usize) {
+    let p = |s: &str| format!("{pre}.{s}");
+    let mut sweep = Checker::default();
+    bifurcation(&mut sweep, pre, &k.parameter_view(), nl, n);
+    let shared = ["nonlinearity", "reference", "total_deg", "total_m", "from", "to"];
+    let mut range_ok = true;
+    for q in sweep.problems {
+        let field = q.path.strip_prefix(pre).and_then(|r| r.strip_prefix('.'));
+        if field.is_some_and(|f| shared.iter().any(|s| f.starts_with(s))) {
+            range_ok &= !matches!(field, Some("from") | Some("to"));
+            c.problems.push(q);
+        }
+    }
+    range_ok &= k.from.is_finite() && k.to.is_finite();
+    if range_ok && k.from == k.to {
+        c.fail(
+            p("to"),
+            format!(
+                "value {} equals from: allowed a parameter range of nonzero length",
+                k.to
+            ),
+        );
+        range_ok = false;
+    }
+    let (lo, hi) = (k.from.min(k.to), k.from.max(k.to));
+    let inside = |v: f64| v >= lo && v <= hi;
+    let range = format!("from {} to {} (the continuation's range)", k.from, k.to);
+    let airspeed = k.parameter == ParameterSpec::Airspeed;
+    let st = &k.start;
+    let sp = |s: &str| format!("{pre}.start.{s}");
+    match &st.describing_function {
+        Some(df) => {
+            for (name, given) in [
+                ("speed_m_s", st.speed_m_s.is_some()),
+                ("initial_conditions", !st.initial_conditions.is_empty()),
+                ("t_settle_s", st.t_settle_s.is_some()),
+                ("dt_s", st.dt_s.is_some()),
+            ] {
+                if given {
+                    c.fail(
+                        sp(name),
+                        "not allowed with start.describing_function: give a time-run start or a describing-function start",
+                    );
+                }
+            }
+            if k.segments.is_some() {
+                c.fail(
+                    p("segments"),
+                    format!(
+                        "not allowed with a describing-function start (it always uses {} segments, sampled from the ELT mode)",
+                        studies::continuation::DF_SEGMENTS
+                    ),
+                );
+            }
+            let dp = format!("{pre}.start.describing_function.speed_m_s");
+            let ok = c.num(&dp, df.speed_m_s, speed, &format!("0 <= V <= {MAX_SPEED} m/s"));
+            if ok && df.speed_m_s <= 0.0 {
+                c.fail(dp.clone(), "value 0 is out of range: allowed V > 0 m/s (the ELT needs a flow)");
+            }
+            if ok && airspeed && range_ok && !inside(df.speed_m_s) {
+                c.fail(dp, format!("value {} is out of range: allowed {range}", df.speed_m_s));
+            }
+            let freeplays: Vec<&FreeplaySpec> = nl
+                .iter()
+                .filter_map(|x| match x {
+                    Nonlinearity::Freeplay(f) => Some(f),
+                    Nonlinearity::Friction(_) => None,
+                })
+                .collect();
+            let frictions = nl.len() - freeplays.len();
+            let symmetric = |f: &FreeplaySpec| {
+                f.delta_deg.or(f.delta_m).is_some()
+                    || f.delta_left_deg.or(f.delta_left_m) == f.delta_right_deg.or(f.delta_right_m)
+            };
+            let why = match (freeplays.as_slice(), frictions) {
+                ([f], 0) if symmetric(f) => None,
+                ([_], 0) => Some("its freeplay is asymmetric".to_string()),
+                ([_], _) => Some(format!("it has {frictions} friction(s)")),
+                (f, _) => Some(format!("it has {} freeplays", f.len())),
+            };
+            if let Some(why) = why {
+                c.fail(
+                    format!("{pre}.start.describing_function"),
+                    format!("{why}: a describing-function start (Eq. 16) needs exactly one symmetric freeplay and no friction; start from a time run instead"),
+                );
+            }
+            if k.parameter == ParameterSpec::AsymmetryRatio {
+                c.fail(
+                    format!("{pre}.start.describing_function"),
+                    "not allowed with parameter asymmetry-ratio (the describing function needs a symmetric freeplay); start from a time run instead",
+                );
+            }
+        }
+        None => {
+            match st.speed_m_s {
+                None => c.fail(
+                    sp("speed_m_s"),
+                    "missing: the airspeed of the time run (or give start.describing_function)",
+                ),
+                Some(v) => {
+                    if c.num(&sp("speed_m_s"), v, speed, &format!("0 <= V <= {MAX_SPEED} m/s"))
+                        && airspeed
+                        && range_ok
+                        && !inside(v)
+                    {
+                        c.fail(sp("speed_m_s"), format!("value {v} is out of range: allowed {range}"));
+                    }
+                }
+            }
+            let t = st.t_settle_s.unwrap_or(crate::spec::DEFAULT_T_SETTLE);
+            let t_ok = time(c, &sp("t_settle_s"), t);
+            let dt = st.dt_s.unwrap_or(crate::spec::DEFAULT_START_DT);
+            if c.num(&sp("dt_s"), dt, positive, "dt > 0 s") && t_ok {
+                if dt > t {
+                    c.fail(sp("dt_s"), format!("value {dt} s is out of range: allowed dt_s <= t_settle_s = {t} s"));
+                } else if t / dt > MAX_STEPS {
+                    c.fail(sp("dt_s"), format!("value {dt} gives {:.3e} steps: allowed at most {MAX_STEPS:e} steps per run", t / dt));
+                }
+            }
+            initial(c, &format!("{pre}.start"), &st.initial_conditions, n);
+            if let Some(m) = k.segments {
+                c.count(&p("segments"), m, 1, 64);
+            }
+        }
+    }
+    match (st.value, airspeed) {
+        (Some(_), true) => c.fail(
+            sp("value"),
+            "not used by parameter airspeed: the start value is the start's speed_m_s",
+        ),
+        (Some(v), false) => {
+            if c.num(&sp("value"), v, |x| x.abs() <= 1e4, "|value| <= 1e4") && range_ok && !inside(v) {
+                c.fail(sp("value"), format!("value {v} is out of range: allowed {range}"));
+            }
+        }
+        (None, _) => {}
+    }
+    if k.report_at.len() > MAX_REPORT_AT {
+        c.fail(
+            p("report_at"),
+            format!("has {} entries: allowed at most {MAX_REPORT_AT}", k.report_at.len()),
+        );
+    }
+    for (i, &v) in k.report_at.iter().enumerate() {
+        if range_ok {
+            c.num(&format!("{pre}.report_at[{i}]"), v, inside, &range);
+        } else if !v.is_finite() {
+            c.fail(format!("{pre}.report_at[{i}]"), format!("value {v} is not a finite number"));
+        }
+    }
+    c.count(&p("max_points"), k.max_points, 2, crate::spec::MAX_CONTINUATION_POINTS);
+    c.count(&p("max_branches"), k.max_branches, 1, 64);
+    observe(c, &p("observe"), &k.observe, n);
+}
+
 /// Every problem of a parsed scenario (empty: valid).
 pub fn validate(s: &Scenario) -> Vec<Problem> {
     let mut c = Checker::default();
@@ -1251,6 +1411,7 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
                 elt(&mut c, &pre, e, &s.nonlinearities, n)
             }
             AnalysisSpec::IterativeElt(e) => iterative(&mut c, &pre, e, &s.nonlinearities, n),
+            AnalysisSpec::LcoContinuation(k) => continuation(&mut c, &pre, k, &s.nonlinearities, n),
         }
     }
     c.problems

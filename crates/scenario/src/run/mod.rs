@@ -9,10 +9,12 @@
 //! an empty CSV cell.
 //!
 //! One module per analysis kind (`flutter`, `simulate`, `bifurcation`, `poincare`,
-//! `describing` for the describing function and HB3, `iterative`); this module holds what
+//! `describing` for the describing function and HB3, `iterative`, `continuation` for
+//! `lco-continuation`); this module holds what
 //! they share and the dispatch in [`run`]. A new kind is one new file and one match arm.
 
 mod bifurcation;
+mod continuation;
 mod describing;
 mod flutter;
 mod iterative;
@@ -20,6 +22,7 @@ mod poincare;
 mod simulate;
 
 pub(crate) use bifurcation::sweep_values;
+pub use continuation::{exploration, start_problems};
 pub(crate) use describing::elt_sweep;
 pub use flutter::flutter_sweep;
 
@@ -646,6 +649,7 @@ pub fn run(scenario: &Scenario, built: &Built, progress: &dyn Progress) -> RunOu
             AnalysisSpec::DescribingFunction(e) => describing::elt(&ctx, a, e, false),
             AnalysisSpec::Hb3(e) => describing::elt(&ctx, a, e, true),
             AnalysisSpec::IterativeElt(e) => iterative::iterative(&ctx, a, e),
+            AnalysisSpec::LcoContinuation(k) => continuation::continuation(&ctx, a, k),
         };
         progress.finish();
         let slip_warning = slip_only_warning(scenario, &a.spec);

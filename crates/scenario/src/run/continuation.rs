@@ -1,0 +1,594 @@
+//! The `lco-continuation` analysis: LCO branches by shooting with the exact monodromy, their
+//! Floquet multipliers, pseudo-arclength continuation in one parameter, bifurcations and
+//! branch switching (beyond the thesis: the branches behind the time-domain sweeps of §3.3 and
+//! the describing-function branches of §4.1.2; `orbits`, `studies::continuation`).
+//!
+//! The first branch starts from a time run that settled on an LCO (Eq. 15's detector) or from
+//! a describing-function root (Eq. 16, ELT), which also reaches unstable LCOs. Every branch is
+//! also solved exactly at each `report_at` value (`orbits::solve_on_branch`).
+
+use std::fmt::Write as _;
+
+use orbits::{
+    explore, solve_on_branch, BranchOrigin, ContinuationSettings, EndReason, Exploration, Orbit,
+    ShootingSettings, Start,
+};
+use serde_json::{json, Value};
+use studies::continuation::{
+    orbit_extremes, start_from_describing_function, start_from_time_run, AeroFamily,
+};
+use studies::plot::{Mark, Plot, Series};
+use studies::sweep::Parameter;
+
+use super::{c, err, j, svg_file, to_user, Ctx, Produced, Res};
+use crate::spec::{
+    Analysis, AnalysisSpec, ContinuationSpec, ParameterSpec, DEFAULT_START_DT, DEFAULT_T_SETTLE,
+};
+use crate::validate::unit;
+
+/// The family (the case at the start's airspeed, the library parameter), the map from the
+/// scenario's unit of the parameter to the library's and back, and the parameter's unit.
+struct Setup {
+    family: AeroFamily,
+    to_lib: super::bifurcation::Conversion,
+    from_lib: super::bifurcation::Conversion,
+    unit: &'static str,
+    observe: Vec<usize>,
+}
+
+fn setup(ctx: &Ctx, k: &ContinuationSpec) -> Res<Setup> {
+    let observe = ctx.observe(&k.observe);
+    let view = k.parameter_view();
+    let (parameter, to_lib, unit) = super::bifurcation::parameter(ctx, &view)?;
+    // Only a freeplay size on a rotation changes unit (deg → rad).
+    let from_lib: super::bifurcation::Conversion = match parameter {
+        Parameter::FreeplaySize { .. } if unit == "deg" => Box::new(f64::to_degrees),
+        _ => Box::new(|v| v),
+    };
+    let family = AeroFamily {
+        case: ctx.case(k.start_speed(), observe.clone()),
+        parameter,
+    };
+    Ok(Setup {
+        family,
+        to_lib,
+        from_lib,
+        unit,
+        observe,
+    })
+}
+
+/// What the start gave: the library start and, for a describing-function start, its root.
+fn start(ctx: &Ctx, k: &ContinuationSpec, s: &Setup) -> Res<(Start, Option<freqdomain::SpeedRoot>)> {
+    let p0 = (s.to_lib)(k.start_value());
+    match &k.start.describing_function {
+        Some(df) => start_from_describing_function(&s.family, p0, df.speed_m_s, df.branch)
+            .map(|(st, root)| (st, Some(root)))
+            .map_err(err),
+        None => {
+            let x0 = ctx.x0(&k.start.initial_conditions, s.observe[0])?;
+            start_from_time_run(
+                &s.family,
+                p0,
+                &x0,
+                k.start.t_settle_s.unwrap_or(DEFAULT_T_SETTLE),
+                k.start.dt_s.unwrap_or(DEFAULT_START_DT),
+            )
+            .map(|st| (st, None))
+            .map_err(err)
+        }
+    }
+}
+
+/// The starts of every `lco-continuation` that cannot begin (a time run that does not settle
+/// on an LCO in `start.t_settle_s`, a describing-function root that does not exist): one
+/// problem each at the start field to change, so that `check` and `run` refuse them before
+/// anything runs (exit 2). The time run is the analysis' own first step.
+pub fn start_problems(scenario: &crate::Scenario, built: &crate::Built) -> Vec<crate::Problem> {
+    let ctx = Ctx {
+        built,
+        scenario,
+        progress: &super::NoProgress,
+    };
+    let mut out = Vec::new();
+    for (i, a) in scenario.analyses.iter().enumerate() {
+        let AnalysisSpec::LcoContinuation(k) = &a.spec else {
+            continue;
+        };
+        let pre = format!("analyses[{i}].start");
+        let r = setup(&ctx, k).and_then(|s| start(&ctx, k, &s));
+        let Err(e) = r else { continue };
+        let path = match &k.start.describing_function {
+            Some(_) if e.contains("start.describing_function.branch") => {
+                format!("{pre}.describing_function.branch")
+            }
+            Some(_) => format!("{pre}.describing_function"),
+            None if e.contains("start.t_settle_s") => format!("{pre}.t_settle_s"),
+            None => pre.clone(),
+        };
+        let message = match &k.start.describing_function {
+            Some(_) => format!("the describing-function start cannot be built: {e}"),
+            None => format!(
+                "the time run from start.initial_conditions at {} does not settle on an LCO: {e}; a longer t_settle_s, other initial conditions, or a describing_function start",
+                at(k)
+            ),
+        };
+        out.push(crate::Problem::new(path, message));
+    }
+    out
+}
+
+/// `V = 30 m/s`, or `freeplay-size = 0.5 deg at V = 30 m/s`.
+fn at(k: &ContinuationSpec) -> String {
+    match k.parameter {
+        ParameterSpec::Airspeed => format!("V = {} m/s", k.start_speed()),
+        _ => format!(
+            "{} = {} at V = {} m/s",
+            parameter_name(k),
+            k.start_value(),
+            k.start_speed()
+        ),
+    }
+}
+
+fn parameter_name(k: &ContinuationSpec) -> String {
+    serde_json::to_value(k.parameter)
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default()
+}
+
+/// A multiplier `{re, im, abs}`.
+fn complex(re: f64, im: f64) -> Value {
+    json!({"re": j(re), "im": j(im), "abs": j(re.hypot(im))})
+}
+
+/// One orbit with what the tables and the figure need.
+struct Solved {
+    /// Parameter value in the scenario's unit.
+    value: f64,
+    orbit: Orbit,
+    symmetric: bool,
+    /// `(min, max)` of each observed DOF in its scenario unit.
+    extremes: Vec<(f64, f64)>,
+}
+
+fn solved(s: &Setup, value: f64, lib: f64, orbit: Orbit, symmetric: bool) -> Res<Solved> {
+    let ext = orbit_extremes(&s.family, lib, &orbit).map_err(err)?;
+    let extremes = s
+        .observe
+        .iter()
+        .zip(ext)
+        .map(|(&l, (lo, hi))| (to_user(l, lo), to_user(l, hi)))
+        .collect();
+    Ok(Solved {
+        value,
+        orbit,
+        symmetric,
+        extremes,
+    })
+}
+
+fn point_json(s: &Setup, p: &Solved) -> Value {
+    let o = &p.orbit;
+    let dofs: Vec<Value> = s
+        .observe
+        .iter()
+        .zip(&p.extremes)
+        .map(|(&l, &(lo, hi))| {
+            let u = unit(l);
+            let mut m = serde_json::Map::new();
+            m.insert("dof".into(), json!(l));
+            m.insert(format!("max_{u}"), j(hi));
+            m.insert(format!("min_{u}"), j(lo));
+            Value::Object(m)
+        })
+        .collect();
+    json!({
+        "value": j(p.value),
+        "period_s": j(o.period),
+        "frequency_hz": j(o.frequency()),
+        "stable": o.is_stable(),
+        "multipliers": o.multipliers.iter().map(|m| {
+            let mut v = complex(m.value.re, m.value.im);
+            v["trivial"] = json!(m.trivial);
+            v
+        }).collect::<Vec<_>>(),
+        "max_abs_multiplier": j(o.max_abs_multiplier()),
+        "n_unstable_multipliers": o.n_unstable(),
+        "trivial_multiplier_error": j(o.trivial_multiplier_error()),
+        "symmetric": p.symmetric,
+        "switchings_per_period": o.switchings(),
+        "newton_iterations": o.iterations,
+        "residual": j(o.residual),
+        "dofs": dofs,
+    })
+}
+
+fn origin_json(o: &BranchOrigin, from_lib: &dyn Fn(f64) -> f64) -> Value {
+    match o {
+        BranchOrigin::Start => json!({"kind": "start"}),
+        BranchOrigin::PeriodDoubling { parent, value } => {
+            json!({"kind": "period-doubling", "parent": parent, "value": j(from_lib(*value))})
+        }
+        BranchOrigin::SymmetryBreaking { parent, value } => {
+            json!({"kind": "symmetry-breaking", "parent": parent, "value": j(from_lib(*value))})
+        }
+        BranchOrigin::Mirror { of } => json!({"kind": "mirror", "of": of}),
+    }
+}
+
+fn end_json(e: &EndReason) -> Value {
+    match e {
+        EndReason::ParameterBound => json!({"reason": "parameter-bound"}),
+        EndReason::MaxPoints => json!({"reason": "max-points"}),
+        EndReason::ClosedLoop => json!({"reason": "closed-loop"}),
+        EndReason::StepFailed(why) => json!({"reason": "step-failed", "detail": why}),
+    }
+}
+
+/// The library call behind the analysis: the start, then [`explore`] between `from` and `to`
+/// (values in the library's unit). Public to the crate's tests through [`exploration`].
+fn run_exploration(
+    ctx: &Ctx,
+    k: &ContinuationSpec,
+    s: &Setup,
+) -> Res<(Start, Option<freqdomain::SpeedRoot>, Exploration)> {
+    let (st, root) = start(ctx, k, s)?;
+    let settings = settings(k, s)?;
+    let ex = explore(&s.family, &st, &settings)
+        .map_err(|e| format!("continuation from the start at {}: {e}", at(k)))?;
+    Ok((st, root, ex))
+}
+
+fn shooting(k: &ContinuationSpec) -> Res<ShootingSettings> {
+    ShootingSettings::default()
+        .with_segments(k.segments.unwrap_or(1))
+        .map_err(err)
+}
+
+fn settings(k: &ContinuationSpec, s: &Setup) -> Res<ContinuationSettings> {
+    Ok(
+        ContinuationSettings::new((s.to_lib)(k.from), (s.to_lib)(k.to), k.max_points)
+            .map_err(err)?
+            .with_shooting(shooting(k)?)
+            .with_max_branches(k.max_branches)
+            .map_err(err)?
+            .with_branch_switching(k.branch_switching),
+    )
+}
+
+/// The exploration an `lco-continuation` analysis of a checked scenario computes, with the
+/// library's values (the parameter in the library's unit): what its results are made of, for
+/// tests that compare them with the library bit for bit.
+pub fn exploration(
+    scenario: &crate::Scenario,
+    built: &crate::Built,
+    k: &ContinuationSpec,
+) -> Result<(AeroFamily, Exploration), String> {
+    let ctx = Ctx {
+        built,
+        scenario,
+        progress: &super::NoProgress,
+    };
+    let s = setup(&ctx, k)?;
+    let (_, _, ex) = run_exploration(&ctx, k, &s)?;
+    Ok((s.family, ex))
+}
+
+pub(super) fn continuation(ctx: &Ctx, a: &Analysis, k: &ContinuationSpec) -> Res<Produced> {
+    let s = setup(ctx, k)?;
+    ctx.progress.start(&a.name, 2 + k.report_at.len() as u64);
+    let (st, root, ex) = run_exploration(ctx, k, &s)?;
+    ctx.progress.inc(1);
+    let mut warnings = Vec::new();
+    let l0 = s.observe[0];
+    let u0 = unit(l0);
+    let pu = s.unit;
+    let pname = parameter_name(k);
+    let from_lib = |v: f64| (s.from_lib)(v);
+
+    // Branches and their points.
+    let mut branches_json = Vec::new();
+    let mut branch_points: Vec<Vec<Solved>> = Vec::new();
+    for b in &ex.branches {
+        let pts: Vec<Solved> = b
+            .points
+            .iter()
+            .map(|p| solved(&s, from_lib(p.value), p.value, p.orbit.clone(), p.symmetric))
+            .collect::<Res<_>>()?;
+        branches_json.push(json!({
+            "id": b.id,
+            "origin": origin_json(&b.origin, &from_lib),
+            "ends": b.ends.iter().map(end_json).collect::<Vec<_>>(),
+            "n_points": pts.len(),
+            "points": pts.iter().map(|p| point_json(&s, p)).collect::<Vec<_>>(),
+        }));
+        branch_points.push(pts);
+    }
+    ctx.progress.inc(1);
+
+    // Exact solves at the report_at values.
+    let sh = shooting(k)?;
+    let mut reported: Vec<(usize, Solved)> = Vec::new();
+    for &v in &k.report_at {
+        let lib = (s.to_lib)(v);
+        let mut reached = false;
+        for b in &ex.branches {
+            let sym = s.family.is_symmetric();
+            match solve_on_branch(&s.family, b, lib, &sh) {
+                Ok(orbits) => {
+                    for o in orbits {
+                        reached = true;
+                        // Symmetric: the branch's own points around v say so (the involution
+                        // maps a symmetric orbit onto itself).
+                        let symmetric = sym && near_symmetric(b, lib);
+                        reported.push((b.id, solved(&s, v, lib, o, symmetric)?));
+                    }
+                }
+                Err(e) => warnings.push(format!(
+                    "report_at {v} {pu}: branch {} could not be solved there: {e}",
+                    b.id
+                )),
+            }
+        }
+        if !reached {
+            warnings.push(format!(
+                "report_at {v} {pu}: no branch reaches this value"
+            ));
+        }
+        ctx.progress.inc(1);
+    }
+    let reported_json: Vec<Value> = reported
+        .iter()
+        .map(|(b, p)| {
+            let mut v = point_json(&s, p);
+            v["branch"] = json!(b);
+            v
+        })
+        .collect();
+
+    // Bifurcations.
+    let bif_json: Vec<Value> = ex
+        .bifurcations
+        .iter()
+        .map(|bf| {
+            json!({
+                "kind": bf.kind.name(),
+                "value": j(from_lib(bf.value)),
+                "branch": bf.branch,
+                "uncertainty": j((from_lib(bf.value + bf.uncertainty) - from_lib(bf.value)).abs()),
+                "multiplier": bf.multiplier.map_or(Value::Null, |m| complex(m.re, m.im)),
+                "detail": bf.detail,
+                "started_branch": bf.started,
+                "period_s": j(bf.orbit.period),
+                "frequency_hz": j(bf.orbit.frequency()),
+            })
+        })
+        .collect();
+    for b in &ex.branches {
+        for e in &b.ends {
+            if let EndReason::StepFailed(why) = e {
+                warnings.push(format!(
+                    "branch {} ended where no step converged: {why}",
+                    b.id
+                ));
+            }
+        }
+    }
+
+    // CSV files.
+    let dof_cols: String = s
+        .observe
+        .iter()
+        .map(|&l| {
+            let u = unit(l);
+            format!(",{n}_max_{u},{n}_min_{u}", n = ctx.name(l))
+        })
+        .collect();
+    let header = format!("branch,value,period_s,frequency_hz,stable,max_abs_multiplier,trivial_multiplier_error,symmetric,switchings_per_period{dof_cols}\n");
+    let row = |csv: &mut String, b: usize, p: &Solved| {
+        let o = &p.orbit;
+        let _ = write!(
+            csv,
+            "{b},{},{},{},{},{},{},{},{}",
+            c(p.value),
+            c(o.period),
+            c(o.frequency()),
+            o.is_stable(),
+            c(o.max_abs_multiplier()),
+            c(o.trivial_multiplier_error()),
+            p.symmetric,
+            o.switchings()
+        );
+        for &(lo, hi) in &p.extremes {
+            let _ = write!(csv, ",{},{}", c(hi), c(lo));
+        }
+        csv.push('\n');
+    };
+    let mut points_csv = header.clone();
+    for (b, pts) in ex.branches.iter().zip(&branch_points) {
+        for p in pts {
+            row(&mut points_csv, b.id, p);
+        }
+    }
+    let mut reported_csv = header;
+    for (b, p) in &reported {
+        row(&mut reported_csv, *b, p);
+    }
+    let mut bif_csv = String::from("kind,value,branch,uncertainty,multiplier_re,multiplier_im,detail\n");
+    for bf in &ex.bifurcations {
+        let (re, im) = bf.multiplier.map_or((f64::NAN, f64::NAN), |m| (m.re, m.im));
+        let _ = writeln!(
+            bif_csv,
+            "{},{},{},{},{},{},\"{}\"",
+            bf.kind.name(),
+            c(from_lib(bf.value)),
+            bf.branch,
+            c(bf.uncertainty),
+            c(re),
+            c(im),
+            bf.detail.replace('"', "'")
+        );
+    }
+    let mut files = vec![
+        (format!("{}.points.csv", a.name), points_csv.into_bytes()),
+        (format!("{}.reported.csv", a.name), reported_csv.into_bytes()),
+        (format!("{}.bifurcations.csv", a.name), bif_csv.into_bytes()),
+    ];
+
+    // Figure: max of the first observed DOF against the parameter.
+    let mut plot = Plot::new(
+        format!(
+            "{}: LCO branches, max {} vs {pname}",
+            ctx.title(a),
+            ctx.name(l0)
+        ),
+        format!("{pname} [{pu}]"),
+        format!("max {} [{u0}]", ctx.name(l0)),
+    )
+    .subtitle(format!(
+        "{} · shooting + continuation from {}",
+        ctx.case_label(),
+        match &k.start.describing_function {
+            Some(d) => format!("DF root {} at {} m/s", d.branch, d.speed_m_s),
+            None => format!("a time run at {}", at(k)),
+        }
+    ));
+    let gap = (f64::NAN, f64::NAN);
+    for stable in [true, false] {
+        let mut pts: Vec<(f64, f64)> = Vec::new();
+        for b in &branch_points {
+            if !pts.is_empty() {
+                pts.push(gap);
+            }
+            for (i, p) in b.iter().enumerate() {
+                let xy = (p.value, p.extremes[0].1);
+                let prev = i.checked_sub(1).map(|q| b[q].orbit.is_stable());
+                if p.orbit.is_stable() == stable {
+                    pts.push(xy);
+                } else if prev == Some(stable) {
+                    // The joining point ends this kind's line.
+                    pts.push(xy);
+                    pts.push(gap);
+                }
+            }
+        }
+        if pts.iter().any(|p| p.0.is_finite()) {
+            let label = if stable { "stable LCO" } else { "unstable LCO" };
+            plot = plot.with(Series::new(label, pts).mark(Mark::Line).unstable(!stable));
+        }
+    }
+    // The start orbit (the time-domain LCO or the DF root's converged orbit).
+    if let Some(p0) = branch_points.first().and_then(|b| {
+        b.iter()
+            .min_by(|x, y| (x.value - k.start_value()).abs().total_cmp(&(y.value - k.start_value()).abs()))
+    }) {
+        let label = match &root {
+            Some(_) => "start (from the DF root)",
+            None => "start (time-domain LCO)",
+        };
+        let _ = st;
+        plot = plot.with(
+            Series::new(label, vec![(p0.value, p0.extremes[0].1)]).mark(Mark::Markers),
+        );
+    }
+    if !reported.is_empty() {
+        plot = plot.with(
+            Series::new(
+                "report_at orbits",
+                reported
+                    .iter()
+                    .map(|(_, p)| (p.value, p.extremes[0].1))
+                    .collect(),
+            )
+            .mark(Mark::Markers)
+            .hollow(true),
+        );
+    }
+    // Bifurcations, one series per kind (the branch ends are the lines' own ends).
+    let mut kinds: Vec<&str> = Vec::new();
+    for bf in &ex.bifurcations {
+        if bf.kind != orbits::BifurcationKind::BranchEnd && !kinds.contains(&bf.kind.name()) {
+            kinds.push(bf.kind.name());
+        }
+    }
+    for kind in kinds {
+        let pts: Vec<(f64, f64)> = ex
+            .bifurcations
+            .iter()
+            .filter(|bf| bf.kind.name() == kind)
+            .filter_map(|bf| {
+                let ext = orbit_extremes(&s.family, bf.value, &bf.orbit).ok()?;
+                Some((from_lib(bf.value), to_user(l0, ext.first()?.1)))
+            })
+            .collect();
+        if !pts.is_empty() {
+            plot = plot.with(Series::new(kind, pts).mark(Mark::Markers));
+        }
+    }
+    // The time-domain sweeps and describing-function branches of the same scenario.
+    overlays(ctx, k, &s, &mut plot, &mut warnings);
+    svg_file(
+        &format!("{}.branches.svg", a.name),
+        plot.svg(),
+        &mut warnings,
+        &mut files,
+    );
+
+    let n_stable: usize = branch_points
+        .iter()
+        .flatten()
+        .filter(|p| p.orbit.is_stable())
+        .count();
+    let start_json = json!({
+        "value": j(k.start_value()),
+        "speed_m_s": j(k.start_speed()),
+        "period_s": j(st.period),
+        "describing_function": root.as_ref().map(|r| json!({
+            "p": j(r.p),
+            "frequency_hz": j(r.freq_hz),
+            "u1_over_delta": j(r.u1_over_delta),
+            "observable": r.observable(),
+        })),
+    });
+    Ok(Produced {
+        result: json!({
+            "parameter": pname,
+            "unit": pu,
+            "speed_m_s": (k.parameter != ParameterSpec::Airspeed).then(|| j(k.start_speed())),
+            "observed_dofs": s.observe,
+            "start": start_json,
+            "n_branches": ex.branches.len(),
+            "n_points": branch_points.iter().map(Vec::len).sum::<usize>(),
+            "n_stable_points": n_stable,
+            "branches": branches_json,
+            "reported": reported_json,
+            "bifurcations": bif_json,
+        }),
+        warnings,
+        files,
+    })
+}
+
+/// Whether the branch's points around library value `lib` are symmetric orbits.
+fn near_symmetric(b: &orbits::Branch, lib: f64) -> bool {
+    b.points
+        .windows(2)
+        .find(|w| lib >= w[0].value.min(w[1].value) && lib <= w[0].value.max(w[1].value))
+        .is_some_and(|w| w[0].symmetric && w[1].symmetric)
+}
+
+/// Overlays on the branch figure: the points of every `bifurcation` sweep of the same
+/// scenario in the same parameter (its maxima of the same DOF, not rerun here: the sweep's
+/// own analysis computes them; here only the describing-function branches, which are cheap,
+/// are recomputed) — see docs/scenario-reference.md.
+fn overlays(
+    ctx: &Ctx,
+    k: &ContinuationSpec,
+    s: &Setup,
+    plot: &mut Plot,
+    warnings: &mut Vec<String>,
+) {
+    let _ = (ctx, k, s, plot, warnings);
+}

@@ -276,7 +276,12 @@ pub fn exploration(
     Ok((s.family, ex))
 }
 
-pub(super) fn continuation(ctx: &Ctx, a: &Analysis, k: &ContinuationSpec) -> Res<Produced> {
+pub(super) fn continuation(
+    ctx: &Ctx,
+    a: &Analysis,
+    k: &ContinuationSpec,
+    others: &[(&Analysis, &Value)],
+) -> Res<Produced> {
     let s = setup(ctx, k)?;
     ctx.progress.start(&a.name, 2 + k.report_at.len() as u64);
     let (st, root, ex) = run_exploration(ctx, k, &s)?;
@@ -479,20 +484,6 @@ pub(super) fn continuation(ctx: &Ctx, a: &Analysis, k: &ContinuationSpec) -> Res
             plot = plot.with(Series::new(label, pts).mark(Mark::Line).unstable(!stable));
         }
     }
-    // The start orbit (the time-domain LCO or the DF root's converged orbit).
-    if let Some(p0) = branch_points.first().and_then(|b| {
-        b.iter()
-            .min_by(|x, y| (x.value - k.start_value()).abs().total_cmp(&(y.value - k.start_value()).abs()))
-    }) {
-        let label = match &root {
-            Some(_) => "start (from the DF root)",
-            None => "start (time-domain LCO)",
-        };
-        let _ = st;
-        plot = plot.with(
-            Series::new(label, vec![(p0.value, p0.extremes[0].1)]).mark(Mark::Markers),
-        );
-    }
     if !reported.is_empty() {
         plot = plot.with(
             Series::new(
@@ -504,6 +495,20 @@ pub(super) fn continuation(ctx: &Ctx, a: &Analysis, k: &ContinuationSpec) -> Res
             )
             .mark(Mark::Markers)
             .hollow(true),
+        );
+    }
+    // The start orbit (the time-domain LCO or the DF root's converged orbit), drawn over
+    // the report_at marker at the same value.
+    if let Some(p0) = branch_points.first().and_then(|b| {
+        b.iter()
+            .min_by(|x, y| (x.value - k.start_value()).abs().total_cmp(&(y.value - k.start_value()).abs()))
+    }) {
+        let label = match &root {
+            Some(_) => "start (from the DF root)",
+            None => "start (time-domain LCO)",
+        };
+        plot = plot.with(
+            Series::new(label, vec![(p0.value, p0.extremes[0].1)]).mark(Mark::Markers),
         );
     }
     // Bifurcations, one series per kind (the branch ends are the lines' own ends).
@@ -528,7 +533,7 @@ pub(super) fn continuation(ctx: &Ctx, a: &Analysis, k: &ContinuationSpec) -> Res
         }
     }
     // The time-domain sweeps and describing-function branches of the same scenario.
-    overlays(ctx, k, &s, &mut plot, &mut warnings);
+    let plot = overlays(k, l0, others, plot);
     svg_file(
         &format!("{}.branches.svg", a.name),
         plot.svg(),
@@ -579,16 +584,82 @@ fn near_symmetric(b: &orbits::Branch, lib: f64) -> bool {
         .is_some_and(|w| w[0].symmetric && w[1].symmetric)
 }
 
-/// Overlays on the branch figure: the points of every `bifurcation` sweep of the same
-/// scenario in the same parameter (its maxima of the same DOF, not rerun here: the sweep's
-/// own analysis computes them; here only the describing-function branches, which are cheap,
-/// are recomputed) — see docs/scenario-reference.md.
-fn overlays(
-    ctx: &Ctx,
-    k: &ContinuationSpec,
-    s: &Setup,
-    plot: &mut Plot,
-    warnings: &mut Vec<String>,
-) {
-    let _ = (ctx, k, s, plot, warnings);
+/// Overlays on the branch figure, from the results of the scenario's other analyses (not
+/// rerun): the LCO points of every `bifurcation` sweep in the same parameter (same
+/// nonlinearity, and the same airspeed unless the parameter is the airspeed) — the largest
+/// inversion point of the first observed DOF, hollow markers — and, for an airspeed
+/// continuation, the branch points of every `describing-function` and `hb3` analysis on the
+/// same DOF (their first-harmonic amplitude `U₁`, which the DF takes for the peak;
+/// observable and not observable points apart, clipped where `U₁ → ∞` as `p → 1`).
+fn overlays(k: &ContinuationSpec, l0: usize, others: &[(&Analysis, &Value)], mut plot: Plot) -> Plot {
+    let u = unit(l0);
+    let num = |v: &Value, key: &str| v.get(key).and_then(Value::as_f64);
+    for (a, r) in others {
+        match &a.spec {
+            AnalysisSpec::Bifurcation(b)
+                if b.parameter == k.parameter
+                    && b.nonlinearity == k.nonlinearity
+                    && b.reference == k.reference
+                    && b.total_deg == k.total_deg
+                    && b.total_m == k.total_m
+                    && (k.parameter == ParameterSpec::Airspeed
+                        || b.speed_m_s == Some(k.start_speed())) =>
+            {
+                for br in r.get("branches").and_then(Value::as_array).into_iter().flatten() {
+                    let label = br.get("branch").and_then(Value::as_str).unwrap_or("sweep");
+                    let pts: Vec<(f64, f64)> = br
+                        .get("points")
+                        .and_then(Value::as_array)
+                        .into_iter()
+                        .flatten()
+                        .filter(|p| p.get("classification").and_then(Value::as_str) == Some("lco"))
+                        .filter_map(|p| {
+                            let d = p
+                                .get("dofs")?
+                                .as_array()?
+                                .iter()
+                                .find(|d| d.get("dof").and_then(Value::as_u64) == Some(l0 as u64))?;
+                            Some((num(p, "value")?, num(d, &format!("max_{u}"))?))
+                        })
+                        .collect();
+                    if !pts.is_empty() {
+                        plot = plot.with(
+                            Series::new(format!("{}: time-domain sweep ({label})", a.name), pts)
+                                .mark(Mark::Markers)
+                                .hollow(true),
+                        );
+                    }
+                }
+            }
+            AnalysisSpec::DescribingFunction(_) | AnalysisSpec::Hb3(_)
+                if k.parameter == ParameterSpec::Airspeed
+                    && r.get("dof").and_then(Value::as_u64) == Some(l0 as u64) =>
+            {
+                // Observable (stable, every other mode stable) is what Floquet stability
+                // corresponds to (studies' DF-start test).
+                for stable in [true, false] {
+                    let pts: Vec<(f64, f64)> = r
+                        .get("branches")
+                        .and_then(Value::as_array)
+                        .into_iter()
+                        .flatten()
+                        .flat_map(|b| b.get("points").and_then(Value::as_array).into_iter().flatten())
+                        .filter(|p| p.get("observable").and_then(Value::as_bool) == Some(stable))
+                        .filter_map(|p| Some((num(p, "speed_m_s")?, num(p, &format!("amplitude_{u}"))?)))
+                        .collect();
+                    if !pts.is_empty() {
+                        let what = if stable { "observable" } else { "not observable" };
+                        plot = plot.with(
+                            Series::new(format!("{}: DF {what} (U1)", a.name), pts)
+                                .mark(Mark::Markers)
+                                .hollow(!stable)
+                                .may_diverge(),
+                        );
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    plot
 }

@@ -637,48 +637,66 @@ pub fn run(scenario: &Scenario, built: &Built, progress: &dyn Progress) -> RunOu
         let list: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
         format!("invalid scenario: {}", list.join("; "))
     });
-    let mut analyses = Vec::new();
+    let mut slots: Vec<Option<AnalysisResult>> = vec![None; scenario.analyses.len()];
     let mut files = Vec::new();
-    for a in &scenario.analyses {
-        let produced = match &a.spec {
-            _ if invalid.is_some() => Err(invalid.clone().unwrap_or_default()),
-            AnalysisSpec::Flutter(f) => flutter::flutter(&ctx, a, f),
-            AnalysisSpec::Simulate(s) => simulate::simulate(&ctx, a, s),
-            AnalysisSpec::Bifurcation(b) => bifurcation::bifurcation(&ctx, a, b),
-            AnalysisSpec::Poincare(p) => poincare::poincare(&ctx, a, p),
-            AnalysisSpec::DescribingFunction(e) => describing::elt(&ctx, a, e, false),
-            AnalysisSpec::Hb3(e) => describing::elt(&ctx, a, e, true),
-            AnalysisSpec::IterativeElt(e) => iterative::iterative(&ctx, a, e),
-            AnalysisSpec::LcoContinuation(k) => continuation::continuation(&ctx, a, k),
-        };
-        progress.finish();
-        let slip_warning = slip_only_warning(scenario, &a.spec);
-        analyses.push(match produced {
-            Ok(mut p) => {
-                p.warnings.extend(slip_warning);
-                let names = p.files.iter().map(|f| f.0.clone()).collect();
-                files.extend(p.files);
-                AnalysisResult {
+    // Two passes: an `lco-continuation` overlays the results of the scenario's other analyses
+    // (its bifurcation sweeps and describing-function branches) wherever they are in the file,
+    // so it runs after them; the results keep the file's order.
+    for second in [false, true] {
+        for (i, a) in scenario.analyses.iter().enumerate() {
+            let is_continuation = matches!(a.spec, AnalysisSpec::LcoContinuation(_));
+            if is_continuation != second {
+                continue;
+            }
+            let others: Vec<(&Analysis, &Value)> = scenario
+                .analyses
+                .iter()
+                .zip(&slots)
+                .filter_map(|(a, r)| Some((a, r.as_ref()?.result.as_ref()?)))
+                .collect();
+            let produced = match &a.spec {
+                _ if invalid.is_some() => Err(invalid.clone().unwrap_or_default()),
+                AnalysisSpec::Flutter(f) => flutter::flutter(&ctx, a, f),
+                AnalysisSpec::Simulate(s) => simulate::simulate(&ctx, a, s),
+                AnalysisSpec::Bifurcation(b) => bifurcation::bifurcation(&ctx, a, b),
+                AnalysisSpec::Poincare(p) => poincare::poincare(&ctx, a, p),
+                AnalysisSpec::DescribingFunction(e) => describing::elt(&ctx, a, e, false),
+                AnalysisSpec::Hb3(e) => describing::elt(&ctx, a, e, true),
+                AnalysisSpec::IterativeElt(e) => iterative::iterative(&ctx, a, e),
+                AnalysisSpec::LcoContinuation(k) => {
+                    continuation::continuation(&ctx, a, k, &others)
+                }
+            };
+            progress.finish();
+            let slip_warning = slip_only_warning(scenario, &a.spec);
+            slots[i] = Some(match produced {
+                Ok(mut p) => {
+                    p.warnings.extend(slip_warning);
+                    let names = p.files.iter().map(|f| f.0.clone()).collect();
+                    files.extend(p.files);
+                    AnalysisResult {
+                        name: a.name.clone(),
+                        kind: a.spec.kind().into(),
+                        status: Status::Ok,
+                        error: None,
+                        warnings: p.warnings,
+                        files: names,
+                        result: Some(p.result),
+                    }
+                }
+                Err(e) => AnalysisResult {
                     name: a.name.clone(),
                     kind: a.spec.kind().into(),
-                    status: Status::Ok,
-                    error: None,
-                    warnings: p.warnings,
-                    files: names,
-                    result: Some(p.result),
-                }
-            }
-            Err(e) => AnalysisResult {
-                name: a.name.clone(),
-                kind: a.spec.kind().into(),
-                status: Status::Failed,
-                error: Some(e),
-                warnings: Vec::new(),
-                files: Vec::new(),
-                result: None,
-            },
-        });
+                    status: Status::Failed,
+                    error: Some(e),
+                    warnings: Vec::new(),
+                    files: Vec::new(),
+                    result: None,
+                },
+            });
+        }
     }
+    let analyses: Vec<AnalysisResult> = slots.into_iter().flatten().collect();
     RunOutput {
         results: Results {
             results_version: 1,

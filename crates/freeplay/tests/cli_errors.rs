@@ -567,3 +567,138 @@ fn an_unstable_explicit_step_is_refused_before_running() {
         "{m:?}"
     );
 }
+
+/// A valid `lco-continuation` (A1, δ = 0.5°, airspeed 20–40 m/s from a time run at 30 m/s)
+/// edited by `edit`.
+fn continuation(edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    let mut v = json!({
+        "version": 1,
+        "airfoil": {"preset": "A1"},
+        "nonlinearities": [{"kind": "freeplay", "dof": 2, "delta_deg": 0.5}],
+        "analyses": [{
+            "kind": "lco-continuation", "parameter": "airspeed", "from": 20.0, "to": 40.0,
+            "start": {"speed_m_s": 30.0, "t_settle_s": 60.0},
+            "report_at": [25.0], "max_points": 20
+        }]
+    });
+    edit(&mut v);
+    v.to_string()
+}
+
+#[test]
+fn lco_continuation_problems_are_named_with_their_paths() {
+    scenario::check(&continuation(|_| {})).unwrap();
+    let cases: Vec<(&str, String, &[&str])> = vec![
+        (
+            "cont-unknown-field",
+            continuation(|v| v["analyses"][0]["start"]["speed_ms"] = 30.into()),
+            &["analyses[0].start.speed_ms"],
+        ),
+        (
+            "cont-empty-range",
+            continuation(|v| v["analyses"][0]["to"] = 20.0.into()),
+            // The empty range is the one problem (nothing is "outside" it).
+            &["analyses[0].to"],
+        ),
+        (
+            "cont-start-outside",
+            continuation(|v| v["analyses"][0]["start"]["speed_m_s"] = 45.0.into()),
+            &["analyses[0].start.speed_m_s"],
+        ),
+        (
+            "cont-start-value-airspeed",
+            continuation(|v| v["analyses"][0]["start"]["value"] = 30.0.into()),
+            &["analyses[0].start.value"],
+        ),
+        (
+            "cont-report-outside",
+            continuation(|v| v["analyses"][0]["report_at"] = json!([25.0, 41.0])),
+            &["analyses[0].report_at[1]"],
+        ),
+        (
+            "cont-max-points",
+            continuation(|v| v["analyses"][0]["max_points"] = 1.into()),
+            &["analyses[0].max_points"],
+        ),
+        (
+            "cont-missing-speed",
+            continuation(|v| v["analyses"][0]["start"] = json!({"t_settle_s": 10.0})),
+            &["analyses[0].start.speed_m_s"],
+        ),
+        (
+            "cont-df-and-time-run",
+            continuation(|v| {
+                v["analyses"][0]["start"]["describing_function"] =
+                    json!({"speed_m_s": 30.0, "branch": 0})
+            }),
+            &["analyses[0].start.speed_m_s", "analyses[0].start.t_settle_s"],
+        ),
+        (
+            "cont-df-with-friction",
+            continuation(|v| {
+                v["nonlinearities"]
+                    .as_array_mut()
+                    .unwrap()
+                    .push(json!({"kind": "friction", "dof": 2, "torque_nm_per_m": 0.01}));
+                v["analyses"][0]["start"] = json!({"describing_function": {"speed_m_s": 30.0}});
+            }),
+            &["analyses[0].start.describing_function"],
+        ),
+        (
+            "cont-df-segments",
+            continuation(|v| {
+                v["analyses"][0]["start"] = json!({"describing_function": {"speed_m_s": 30.0}});
+                v["analyses"][0]["segments"] = 4.into();
+            }),
+            &["analyses[0].segments"],
+        ),
+        (
+            "cont-df-branch",
+            continuation(|v| {
+                v["analyses"][0]["start"] =
+                    json!({"describing_function": {"speed_m_s": 30.0, "branch": 7}})
+            }),
+            &["analyses[0].start.describing_function.branch"],
+        ),
+        (
+            "cont-freeplay-size-value",
+            continuation(|v| {
+                let a = &mut v["analyses"][0];
+                a["parameter"] = "freeplay-size".into();
+                a["nonlinearity"] = 0.into();
+                a["from"] = 0.25.into();
+                a["to"] = 1.0.into();
+                a["report_at"] = json!([0.5]);
+                a["start"]["value"] = 2.0.into();
+            }),
+            &["analyses[0].start.value"],
+        ),
+        (
+            "cont-freeplay-size-without-index",
+            continuation(|v| {
+                let a = &mut v["analyses"][0];
+                a["parameter"] = "freeplay-size".into();
+                a["from"] = 0.25.into();
+                a["to"] = 1.0.into();
+                a["report_at"] = json!([0.5]);
+            }),
+            &["analyses[0].nonlinearity"],
+        ),
+    ];
+    for (name, text, paths) in &cases {
+        rejected(name, text, paths);
+    }
+}
+
+#[test]
+fn an_lco_continuation_whose_time_run_does_not_settle_names_t_settle_s() {
+    let m = rejected(
+        "cont-not-settled",
+        &continuation(|v| v["analyses"][0]["start"]["t_settle_s"] = 0.5.into()),
+        &["analyses[0].start.t_settle_s"],
+    );
+    assert!(
+        m[0].contains("does not settle on an LCO") && m[0].contains("V = 30 m/s"),
+        "{m:?}"
+    );
+}

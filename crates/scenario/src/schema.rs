@@ -296,8 +296,39 @@ fn analyses() -> Value {
         &["kind", "v_max_m_s"],
         "iterative ELT with friction",
     );
+    let continuation = obj(
+        json!({
+            "kind": kind("lco-continuation"), "name": name(),
+            "parameter": strs(&["airspeed", "freeplay-size", "asymmetry-ratio", "friction-torque", "freeplay-ratio"], "continued quantity (as for bifurcation)", None),
+            "nonlinearity": int("index in nonlinearities the parameter acts on", 0),
+            "reference": int("reference freeplay index (freeplay-ratio)", 0),
+            "total_deg": pos("total gap delta_L + delta_R [deg] (asymmetry-ratio on a rotation)"),
+            "total_m": pos("total gap delta_L + delta_R [m] (asymmetry-ratio on the plunge)"),
+            "from": num("one end of the parameter range"),
+            "to": num("the other end (!= from)"),
+            "start": obj(json!({
+                "speed_m_s": nonneg("airspeed of the time run [m/s] (the start value of an airspeed continuation)"),
+                "initial_conditions": initial_conditions(),
+                "t_settle_s": pos_d("longest time run before it settles on an LCO [s]", crate::spec::DEFAULT_T_SETTLE),
+                "dt_s": pos_d("time step of the time run [s] (exact propagator)", crate::spec::DEFAULT_START_DT),
+                "value": num("start parameter value when the parameter is not the airspeed (default: from)"),
+                "describing_function": obj(json!({
+                    "speed_m_s": pos("airspeed of the ELT root [m/s]"),
+                    "branch": int_d("index of the DF root in increasing p", 0, 0),
+                }), &["speed_m_s"], "start from a describing-function (ELT, Eq. 16) root instead of a time run"),
+            }), &[], "where the first branch starts: a time run (speed_m_s, initial_conditions, t_settle_s) or describing_function"),
+            "report_at": arr(num("parameter value"), "values at which every branch is solved exactly"),
+            "max_points": {"type": "integer", "minimum": 2, "maximum": crate::spec::MAX_CONTINUATION_POINTS, "default": 200, "description": "largest number of points per branch"},
+            "max_branches": {"type": "integer", "minimum": 1, "maximum": 64, "default": 8, "description": "largest number of branches"},
+            "branch_switching": {"type": "boolean", "default": true, "description": "start branches at period doublings and symmetry-breaking pitchforks"},
+            "segments": {"type": "integer", "minimum": 1, "maximum": 64, "description": "shooting segments of a time-run start (default 1)"},
+            "observe": dofs("observed DOFs (the first drives the start's LCO detector and the figure)"),
+        }),
+        &["kind", "parameter", "from", "to", "start"],
+        "LCO branches by shooting and continuation",
+    );
     arr(
-        json!({"oneOf": [flutter, simulate, bifurcation, poincare, df, hb, it]}),
+        json!({"oneOf": [flutter, simulate, bifurcation, poincare, df, hb, it, continuation]}),
         "analyses, run in order",
     )
 }

@@ -631,7 +631,10 @@ fn lco_continuation_problems_are_named_with_their_paths() {
                 v["analyses"][0]["start"]["describing_function"] =
                     json!({"speed_m_s": 30.0, "branch": 0})
             }),
-            &["analyses[0].start.speed_m_s", "analyses[0].start.t_settle_s"],
+            &[
+                "analyses[0].start.speed_m_s",
+                "analyses[0].start.t_settle_s",
+            ],
         ),
         (
             "cont-df-with-friction",

@@ -276,6 +276,163 @@ fn custom_table1_and_parts_airfoils_run() {
     );
 }
 
+/// The "Done when" of issue 12: the A1 continuation's `report_at` orbits at 20, 30 and 40 m/s
+/// are the time-domain LCOs of `simulate` runs of the same case (from the same initial
+/// condition, LCO detector tolerance 1e-12 rad): max/min of beta and the frequency to 1e-8
+/// relative; stable, with a trivial multiplier at 1 to 1e-9 and every multiplier listed.
+#[test]
+fn a1_lco_continuation_reports_the_time_domain_lcos_at_20_30_40() {
+    let started = std::time::Instant::now();
+    let r = run_example("a1-lco-continuation");
+    let c = result(&r, 0);
+    eprintln!(
+        "a1-lco-continuation: {:.2} s",
+        started.elapsed().as_secs_f64()
+    );
+    assert_eq!(c["parameter"], "airspeed");
+    let b0 = &c["branches"][0];
+    assert_eq!(b0["origin"]["kind"], "start");
+    let pts = b0["points"].as_array().unwrap();
+    assert!(pts.len() > 10, "{}", pts.len());
+    let lo = pts
+        .iter()
+        .map(|p| p["value"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    let hi = pts
+        .iter()
+        .map(|p| p["value"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(lo == 5.0 && hi == 50.0, "{lo} {hi}");
+    for b in c["bifurcations"].as_array().unwrap() {
+        let k = b["kind"].as_str().unwrap();
+        assert!(
+            [
+                "fold",
+                "period-doubling",
+                "neimark-sacker",
+                "symmetry-breaking",
+                "grazing",
+                "branch-point",
+                "branch-end"
+            ]
+            .contains(&k),
+            "{k}"
+        );
+        assert!(b["value"].as_f64().unwrap().is_finite());
+    }
+    let runs: Vec<Value> = [20.0, 30.0, 40.0]
+        .iter()
+        .map(|v| {
+            serde_json::json!({
+                "kind": "simulate", "name": format!("v{v}"), "speed_m_s": v, "t_end_s": 200.0,
+                "sample_dt_s": 0.1,
+                "initial_conditions": [{"dof": 2, "displacement_deg": 1.0}],
+                "lco": {"tolerance": 1e-12}
+            })
+        })
+        .collect();
+    let sim = serde_json::json!({
+        "version": 1,
+        "airfoil": {"preset": "A1"},
+        "nonlinearities": [{"kind": "freeplay", "dof": 2, "delta_deg": 0.5}],
+        "analyses": runs
+    });
+    let dir = tmp("cont-vs-simulate");
+    let f = scenario_file(&dir, "sim.json", &sim.to_string());
+    let o = freeplay(&[
+        "run",
+        f.to_str().unwrap(),
+        "--json",
+        "--quiet",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let s: Value = serde_json::from_str(&o.stdout).unwrap();
+    let reported = c["reported"].as_array().unwrap();
+    assert_eq!(
+        reported.len(),
+        3,
+        "one orbit per report_at value: {reported:?}"
+    );
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    for (i, v) in [20.0, 30.0, 40.0].iter().enumerate() {
+        let p = &reported[i];
+        assert_eq!(p["value"].as_f64().unwrap(), *v);
+        assert_eq!(p["branch"], 0);
+        let t = result(&s, i);
+        assert_eq!(t["classification"], "lco", "{v}");
+        let (d, e) = (&p["dofs"][0], &t["dofs"][0]);
+        assert_eq!(d["dof"], 2);
+        for key in ["max_deg", "min_deg"] {
+            let (a, b) = (d[key].as_f64().unwrap(), e[key].as_f64().unwrap());
+            assert!(rel(a, b) < 1e-8, "{v} m/s {key}: {a} vs {b}");
+        }
+        let (f, g) = (
+            p["frequency_hz"].as_f64().unwrap(),
+            t["lco_frequency_hz"].as_f64().unwrap(),
+        );
+        assert!(rel(f, g) < 1e-8, "{v} m/s f: {f} vs {g}");
+        assert_eq!(p["stable"], true);
+        assert!(p["trivial_multiplier_error"].as_f64().unwrap() < 1e-9);
+        assert_eq!(p["symmetric"], true);
+        let mu = p["multipliers"].as_array().unwrap();
+        assert_eq!(mu.iter().filter(|m| m["trivial"] == true).count(), 1);
+        let abs: Vec<f64> = mu.iter().map(|m| m["abs"].as_f64().unwrap()).collect();
+        assert!(
+            abs.windows(2).all(|w| w[0] >= w[1]),
+            "sorted by modulus: {abs:?}"
+        );
+        let max_nontrivial = mu
+            .iter()
+            .filter(|m| m["trivial"] == false)
+            .map(|m| m["abs"].as_f64().unwrap())
+            .fold(0.0, f64::max);
+        assert_eq!(p["max_abs_multiplier"].as_f64().unwrap(), max_nontrivial);
+        assert!(max_nontrivial < 1.0);
+        eprintln!(
+            "A1 {v} m/s: max beta {:.10} deg, f {:.10} Hz, max |mu| {:.6}, trivial error {:.2e}",
+            d["max_deg"].as_f64().unwrap(),
+            f,
+            max_nontrivial,
+            p["trivial_multiplier_error"].as_f64().unwrap()
+        );
+    }
+}
+
+/// A describing-function start reaches the unstable branch no time run lands on; the DF and
+/// the time-domain sweep of the same scenario are overlaid on its figure.
+#[test]
+fn a1_lco_continuation_from_the_df_reaches_the_unstable_branch() {
+    let r = run_example("a1-lco-continuation-df");
+    let c = result(&r, 0);
+    let df = &c["start"]["describing_function"];
+    assert_eq!(df["observable"], false, "{df}");
+    let reported = c["reported"].as_array().unwrap();
+    assert!(!reported.is_empty());
+    for p in reported {
+        assert_eq!(p["stable"], false, "{p}");
+        assert!(p["max_abs_multiplier"].as_f64().unwrap() > 1.0);
+        assert!(p["trivial_multiplier_error"].as_f64().unwrap() < 1e-8);
+    }
+    // run_example's output directory (common::tmp's name for it).
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!(
+            "freeplay-ex-a1-lco-continuation-df-{}",
+            std::process::id()
+        ))
+        .join("out");
+    let svg = std::fs::read_to_string(dir.join("branches.branches.svg")).unwrap();
+    for label in [
+        "unstable LCO",
+        "DF not observable",
+        "time-domain sweep",
+        "start (from the DF root)",
+    ] {
+        assert!(svg.contains(label), "figure lacks {label}");
+    }
+}
+
 /// A minimal JSON Schema checker for the keywords `freeplay schema` uses.
 fn conforms(v: &Value, s: &Value, path: &str, errs: &mut Vec<String>) {
     if let Some(alts) = s.get("oneOf").and_then(Value::as_array) {
@@ -398,6 +555,8 @@ fn every_example_is_run_by_a_test() {
         "a1-flutter",
         "a1-hb3",
         "a1-iterative-elt",
+        "a1-lco-continuation",
+        "a1-lco-continuation-df",
         "a1-simulate",
         "a3-poincare",
         "custom-parts",

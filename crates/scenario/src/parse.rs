@@ -10,9 +10,9 @@ use serde::Deserialize;
 use serde_json::Value;
 
 use super::spec::{
-    Aerodynamics, Airfoil, Analysis, AnalysisSpec, BifurcationSpec, ContinuationSpec, EltSpec, FlutterSpec,
-    FreeplaySpec, FrictionModelSpec, FrictionSpec, IterativeSpec, Nonlinearity, PoincareSpec,
-    Scenario, SimulateSpec, ANALYSIS_KINDS, VERSION,
+    Aerodynamics, Airfoil, Analysis, AnalysisSpec, BifurcationSpec, ContinuationSpec, EltSpec,
+    FlutterSpec, FreeplaySpec, FrictionModelSpec, FrictionSpec, IterativeSpec, Nonlinearity,
+    PoincareSpec, Scenario, SimulateSpec, ANALYSIS_KINDS, VERSION,
 };
 use super::Problem;
 

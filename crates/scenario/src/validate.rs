@@ -8,9 +8,9 @@
 use aeromodel::{Preset, StructuralDamping};
 
 use super::spec::{
-    Aerodynamics, Airfoil, AnalysisSpec, BifurcationSpec, ContinuationSpec, EltSpec, FlutterSpec, FreeplaySpec, InitialCondition,
-    Integration, IterativeSpec, LcoDetection, Nonlinearity, ParameterSpec, PoincareSpec, Scenario,
-    SimulateSpec,
+    Aerodynamics, Airfoil, AnalysisSpec, BifurcationSpec, ContinuationSpec, EltSpec, FlutterSpec,
+    FreeplaySpec, InitialCondition, Integration, IterativeSpec, LcoDetection, Nonlinearity,
+    ParameterSpec, PoincareSpec, Scenario, SimulateSpec,
 };
 use super::Problem;
 
@@ -1188,7 +1188,14 @@ fn continuation(c: &mut Checker, pre: &str, k: &ContinuationSpec, nl: &[Nonlinea
     let p = |s: &str| format!("{pre}.{s}");
     let mut sweep = Checker::default();
     bifurcation(&mut sweep, pre, &k.parameter_view(), nl, n);
-    let shared = ["nonlinearity", "reference", "total_deg", "total_m", "from", "to"];
+    let shared = [
+        "nonlinearity",
+        "reference",
+        "total_deg",
+        "total_m",
+        "from",
+        "to",
+    ];
     let mut range_ok = true;
     for q in sweep.problems {
         let field = q.path.strip_prefix(pre).and_then(|r| r.strip_prefix('.'));
@@ -1239,12 +1246,23 @@ fn continuation(c: &mut Checker, pre: &str, k: &ContinuationSpec, nl: &[Nonlinea
                 );
             }
             let dp = format!("{pre}.start.describing_function.speed_m_s");
-            let ok = c.num(&dp, df.speed_m_s, speed, &format!("0 <= V <= {MAX_SPEED} m/s"));
+            let ok = c.num(
+                &dp,
+                df.speed_m_s,
+                speed,
+                &format!("0 <= V <= {MAX_SPEED} m/s"),
+            );
             if ok && df.speed_m_s <= 0.0 {
-                c.fail(dp.clone(), "value 0 is out of range: allowed V > 0 m/s (the ELT needs a flow)");
+                c.fail(
+                    dp.clone(),
+                    "value 0 is out of range: allowed V > 0 m/s (the ELT needs a flow)",
+                );
             }
             if ok && airspeed && range_ok && !inside(df.speed_m_s) {
-                c.fail(dp, format!("value {} is out of range: allowed {range}", df.speed_m_s));
+                c.fail(
+                    dp,
+                    format!("value {} is out of range: allowed {range}", df.speed_m_s),
+                );
             }
             let freeplays: Vec<&FreeplaySpec> = nl
                 .iter()
@@ -1284,12 +1302,19 @@ fn continuation(c: &mut Checker, pre: &str, k: &ContinuationSpec, nl: &[Nonlinea
                     "missing: the airspeed of the time run (or give start.describing_function)",
                 ),
                 Some(v) => {
-                    if c.num(&sp("speed_m_s"), v, speed, &format!("0 <= V <= {MAX_SPEED} m/s"))
-                        && airspeed
+                    if c.num(
+                        &sp("speed_m_s"),
+                        v,
+                        speed,
+                        &format!("0 <= V <= {MAX_SPEED} m/s"),
+                    ) && airspeed
                         && range_ok
                         && !inside(v)
                     {
-                        c.fail(sp("speed_m_s"), format!("value {v} is out of range: allowed {range}"));
+                        c.fail(
+                            sp("speed_m_s"),
+                            format!("value {v} is out of range: allowed {range}"),
+                        );
                     }
                 }
             }
@@ -1298,7 +1323,10 @@ fn continuation(c: &mut Checker, pre: &str, k: &ContinuationSpec, nl: &[Nonlinea
             let dt = st.dt_s.unwrap_or(crate::spec::DEFAULT_START_DT);
             if c.num(&sp("dt_s"), dt, positive, "dt > 0 s") && t_ok {
                 if dt > t {
-                    c.fail(sp("dt_s"), format!("value {dt} s is out of range: allowed dt_s <= t_settle_s = {t} s"));
+                    c.fail(
+                        sp("dt_s"),
+                        format!("value {dt} s is out of range: allowed dt_s <= t_settle_s = {t} s"),
+                    );
                 } else if t / dt > MAX_STEPS {
                     c.fail(sp("dt_s"), format!("value {dt} gives {:.3e} steps: allowed at most {MAX_STEPS:e} steps per run", t / dt));
                 }
@@ -1315,8 +1343,14 @@ fn continuation(c: &mut Checker, pre: &str, k: &ContinuationSpec, nl: &[Nonlinea
             "not used by parameter airspeed: the start value is the start's speed_m_s",
         ),
         (Some(v), false) => {
-            if c.num(&sp("value"), v, |x| x.abs() <= 1e4, "|value| <= 1e4") && range_ok && !inside(v) {
-                c.fail(sp("value"), format!("value {v} is out of range: allowed {range}"));
+            if c.num(&sp("value"), v, |x| x.abs() <= 1e4, "|value| <= 1e4")
+                && range_ok
+                && !inside(v)
+            {
+                c.fail(
+                    sp("value"),
+                    format!("value {v} is out of range: allowed {range}"),
+                );
             }
         }
         (None, _) => {}
@@ -1324,17 +1358,28 @@ fn continuation(c: &mut Checker, pre: &str, k: &ContinuationSpec, nl: &[Nonlinea
     if k.report_at.len() > MAX_REPORT_AT {
         c.fail(
             p("report_at"),
-            format!("has {} entries: allowed at most {MAX_REPORT_AT}", k.report_at.len()),
+            format!(
+                "has {} entries: allowed at most {MAX_REPORT_AT}",
+                k.report_at.len()
+            ),
         );
     }
     for (i, &v) in k.report_at.iter().enumerate() {
         if range_ok {
             c.num(&format!("{pre}.report_at[{i}]"), v, inside, &range);
         } else if !v.is_finite() {
-            c.fail(format!("{pre}.report_at[{i}]"), format!("value {v} is not a finite number"));
+            c.fail(
+                format!("{pre}.report_at[{i}]"),
+                format!("value {v} is not a finite number"),
+            );
         }
     }
-    c.count(&p("max_points"), k.max_points, 2, crate::spec::MAX_CONTINUATION_POINTS);
+    c.count(
+        &p("max_points"),
+        k.max_points,
+        2,
+        crate::spec::MAX_CONTINUATION_POINTS,
+    );
     c.count(&p("max_branches"), k.max_branches, 1, 64);
     observe(c, &p("observe"), &k.observe, n);
 }

@@ -59,7 +59,11 @@ fn setup(ctx: &Ctx, k: &ContinuationSpec) -> Res<Setup> {
 }
 
 /// What the start gave: the library start and, for a describing-function start, its root.
-fn start(ctx: &Ctx, k: &ContinuationSpec, s: &Setup) -> Res<(Start, Option<freqdomain::SpeedRoot>)> {
+fn start(
+    ctx: &Ctx,
+    k: &ContinuationSpec,
+    s: &Setup,
+) -> Res<(Start, Option<freqdomain::SpeedRoot>)> {
     let p0 = (s.to_lib)(k.start_value());
     match &k.start.describing_function {
         Some(df) => start_from_describing_function(&s.family, p0, df.speed_m_s, df.branch)
@@ -338,9 +342,7 @@ pub(super) fn continuation(
             }
         }
         if !reached {
-            warnings.push(format!(
-                "report_at {v} {pu}: no branch reaches this value"
-            ));
+            warnings.push(format!("report_at {v} {pu}: no branch reaches this value"));
         }
         ctx.progress.inc(1);
     }
@@ -421,7 +423,8 @@ pub(super) fn continuation(
     for (b, p) in &reported {
         row(&mut reported_csv, *b, p);
     }
-    let mut bif_csv = String::from("kind,value,branch,uncertainty,multiplier_re,multiplier_im,detail\n");
+    let mut bif_csv =
+        String::from("kind,value,branch,uncertainty,multiplier_re,multiplier_im,detail\n");
     for bf in &ex.bifurcations {
         let (re, im) = bf.multiplier.map_or((f64::NAN, f64::NAN), |m| (m.re, m.im));
         let _ = writeln!(
@@ -438,7 +441,10 @@ pub(super) fn continuation(
     }
     let mut files = vec![
         (format!("{}.points.csv", a.name), points_csv.into_bytes()),
-        (format!("{}.reported.csv", a.name), reported_csv.into_bytes()),
+        (
+            format!("{}.reported.csv", a.name),
+            reported_csv.into_bytes(),
+        ),
         (format!("{}.bifurcations.csv", a.name), bif_csv.into_bytes()),
     ];
 
@@ -500,16 +506,18 @@ pub(super) fn continuation(
     // The start orbit (the time-domain LCO or the DF root's converged orbit), drawn over
     // the report_at marker at the same value.
     if let Some(p0) = branch_points.first().and_then(|b| {
-        b.iter()
-            .min_by(|x, y| (x.value - k.start_value()).abs().total_cmp(&(y.value - k.start_value()).abs()))
+        b.iter().min_by(|x, y| {
+            (x.value - k.start_value())
+                .abs()
+                .total_cmp(&(y.value - k.start_value()).abs())
+        })
     }) {
         let label = match &root {
             Some(_) => "start (from the DF root)",
             None => "start (time-domain LCO)",
         };
-        plot = plot.with(
-            Series::new(label, vec![(p0.value, p0.extremes[0].1)]).mark(Mark::Markers),
-        );
+        plot =
+            plot.with(Series::new(label, vec![(p0.value, p0.extremes[0].1)]).mark(Mark::Markers));
     }
     // Bifurcations, one series per kind (the branch ends are the lines' own ends).
     let mut kinds: Vec<&str> = Vec::new();
@@ -591,7 +599,12 @@ fn near_symmetric(b: &orbits::Branch, lib: f64) -> bool {
 /// continuation, the branch points of every `describing-function` and `hb3` analysis on the
 /// same DOF (their first-harmonic amplitude `U₁`, which the DF takes for the peak;
 /// observable and not observable points apart, clipped where `U₁ → ∞` as `p → 1`).
-fn overlays(k: &ContinuationSpec, l0: usize, others: &[(&Analysis, &Value)], mut plot: Plot) -> Plot {
+fn overlays(
+    k: &ContinuationSpec,
+    l0: usize,
+    others: &[(&Analysis, &Value)],
+    mut plot: Plot,
+) -> Plot {
     let u = unit(l0);
     let num = |v: &Value, key: &str| v.get(key).and_then(Value::as_f64);
     for (a, r) in others {
@@ -605,7 +618,12 @@ fn overlays(k: &ContinuationSpec, l0: usize, others: &[(&Analysis, &Value)], mut
                     && (k.parameter == ParameterSpec::Airspeed
                         || b.speed_m_s == Some(k.start_speed())) =>
             {
-                for br in r.get("branches").and_then(Value::as_array).into_iter().flatten() {
+                for br in r
+                    .get("branches")
+                    .and_then(Value::as_array)
+                    .into_iter()
+                    .flatten()
+                {
                     let label = br.get("branch").and_then(Value::as_str).unwrap_or("sweep");
                     let pts: Vec<(f64, f64)> = br
                         .get("points")
@@ -614,11 +632,9 @@ fn overlays(k: &ContinuationSpec, l0: usize, others: &[(&Analysis, &Value)], mut
                         .flatten()
                         .filter(|p| p.get("classification").and_then(Value::as_str) == Some("lco"))
                         .filter_map(|p| {
-                            let d = p
-                                .get("dofs")?
-                                .as_array()?
-                                .iter()
-                                .find(|d| d.get("dof").and_then(Value::as_u64) == Some(l0 as u64))?;
+                            let d = p.get("dofs")?.as_array()?.iter().find(|d| {
+                                d.get("dof").and_then(Value::as_u64) == Some(l0 as u64)
+                            })?;
                             Some((num(p, "value")?, num(d, &format!("max_{u}"))?))
                         })
                         .collect();
@@ -643,12 +659,23 @@ fn overlays(k: &ContinuationSpec, l0: usize, others: &[(&Analysis, &Value)], mut
                         .and_then(Value::as_array)
                         .into_iter()
                         .flatten()
-                        .flat_map(|b| b.get("points").and_then(Value::as_array).into_iter().flatten())
+                        .flat_map(|b| {
+                            b.get("points")
+                                .and_then(Value::as_array)
+                                .into_iter()
+                                .flatten()
+                        })
                         .filter(|p| p.get("observable").and_then(Value::as_bool) == Some(stable))
-                        .filter_map(|p| Some((num(p, "speed_m_s")?, num(p, &format!("amplitude_{u}"))?)))
+                        .filter_map(|p| {
+                            Some((num(p, "speed_m_s")?, num(p, &format!("amplitude_{u}"))?))
+                        })
                         .collect();
                     if !pts.is_empty() {
-                        let what = if stable { "observable" } else { "not observable" };
+                        let what = if stable {
+                            "observable"
+                        } else {
+                            "not observable"
+                        };
                         plot = plot.with(
                             Series::new(format!("{}: DF {what} (U1)", a.name), pts)
                                 .mark(Mark::Markers)

@@ -663,9 +663,7 @@ pub fn run(scenario: &Scenario, built: &Built, progress: &dyn Progress) -> RunOu
                 AnalysisSpec::DescribingFunction(e) => describing::elt(&ctx, a, e, false),
                 AnalysisSpec::Hb3(e) => describing::elt(&ctx, a, e, true),
                 AnalysisSpec::IterativeElt(e) => iterative::iterative(&ctx, a, e),
-                AnalysisSpec::LcoContinuation(k) => {
-                    continuation::continuation(&ctx, a, k, &others)
-                }
+                AnalysisSpec::LcoContinuation(k) => continuation::continuation(&ctx, a, k, &others),
             };
             progress.finish();
             let slip_warning = slip_only_warning(scenario, &a.spec);

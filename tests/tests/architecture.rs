@@ -51,7 +51,14 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("studies", &["aeromodel", "dynsys", "henon", "freqdomain"]),
     (
         "scenario",
-        &["aeromodel", "dynsys", "henon", "freqdomain", "studies"],
+        &[
+            "aeromodel",
+            "dynsys",
+            "henon",
+            "freqdomain",
+            "orbits",
+            "studies",
+        ],
     ),
     (
         "reproduce",

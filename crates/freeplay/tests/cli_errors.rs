@@ -656,14 +656,6 @@ fn lco_continuation_problems_are_named_with_their_paths() {
             &["analyses[0].segments"],
         ),
         (
-            "cont-df-branch",
-            continuation(|v| {
-                v["analyses"][0]["start"] =
-                    json!({"describing_function": {"speed_m_s": 30.0, "branch": 7}})
-            }),
-            &["analyses[0].start.describing_function.branch"],
-        ),
-        (
             "cont-freeplay-size-value",
             continuation(|v| {
                 let a = &mut v["analyses"][0];
@@ -701,7 +693,9 @@ fn an_lco_continuation_whose_time_run_does_not_settle_names_t_settle_s() {
         &["analyses[0].start.t_settle_s"],
     );
     assert!(
-        m[0].contains("does not settle on an LCO") && m[0].contains("V = 30 m/s"),
+        m[0].contains("did not settle on an LCO")
+            && m[0].contains("V = 30 m/s")
+            && m[0].contains("value 0.5 s"),
         "{m:?}"
     );
 }

@@ -181,3 +181,23 @@ fn schema_and_parser_agree_on_continuation_inputs() {
         );
     }
 }
+
+/// A describing-function root index beyond the roots at that speed fails the analysis when it
+/// runs (the roots are not computed by `check`), naming the field and the number of roots.
+#[test]
+fn a_missing_df_root_fails_the_analysis_with_its_field() {
+    let text = json!({
+        "version": 1, "airfoil": {"preset": "A1"},
+        "nonlinearities": [{"kind": "freeplay", "dof": 2, "delta_deg": 0.5}],
+        "analyses": [{"kind": "lco-continuation", "parameter": "airspeed", "from": 20, "to": 40,
+                      "start": {"describing_function": {"speed_m_s": 30, "branch": 7}}}]
+    })
+    .to_string();
+    let (s, b) = scenario::check(&text).unwrap();
+    let out = scenario::run::run(&s, &b, &scenario::NoProgress);
+    let e = out.results.analyses[0].error.as_deref().unwrap();
+    assert!(
+        e.contains("start.describing_function.branch") && e.contains("0..2"),
+        "{e}"
+    );
+}

@@ -68,7 +68,7 @@ fn start(
     match &k.start.describing_function {
         Some(df) => start_from_describing_function(&s.family, p0, df.speed_m_s, df.branch)
             .map(|(st, root)| (st, Some(root)))
-            .map_err(err),
+            .map_err(|e| format!("the describing-function start cannot be built: {e}")),
         None => {
             let x0 = ctx.x0(&k.start.initial_conditions, s.observe[0])?;
             start_from_time_run(
@@ -84,10 +84,12 @@ fn start(
     }
 }
 
-/// The starts of every `lco-continuation` that cannot begin (a time run that does not settle
-/// on an LCO in `start.t_settle_s`, a describing-function root that does not exist): one
-/// problem each at the start field to change, so that `check` and `run` refuse them before
-/// anything runs (exit 2). The time run is the analysis' own first step.
+/// The time-run starts of every `lco-continuation` that cannot begin (a time run that does not
+/// settle on an LCO within `start.t_settle_s`): one problem each at `start.t_settle_s`, so that
+/// `check` and `run` refuse them before anything runs (exit 2). The time run is the analysis'
+/// own first step and cheap (tens of milliseconds for A1). Describing-function starts are not
+/// built here (their ELT roots cost hundreds of eigen-decompositions): a root index beyond the
+/// roots at that speed fails the analysis when it runs, naming `start.describing_function.branch`.
 pub fn start_problems(scenario: &crate::Scenario, built: &crate::Built) -> Vec<crate::Problem> {
     let ctx = Ctx {
         built,
@@ -99,23 +101,34 @@ pub fn start_problems(scenario: &crate::Scenario, built: &crate::Built) -> Vec<c
         let AnalysisSpec::LcoContinuation(k) = &a.spec else {
             continue;
         };
+        if k.start.describing_function.is_some() {
+            continue;
+        }
         let pre = format!("analyses[{i}].start");
         let r = setup(&ctx, k).and_then(|s| start(&ctx, k, &s));
         let Err(e) = r else { continue };
-        let path = match &k.start.describing_function {
-            Some(_) if e.contains("start.describing_function.branch") => {
-                format!("{pre}.describing_function.branch")
-            }
-            Some(_) => format!("{pre}.describing_function"),
-            None if e.contains("start.t_settle_s") => format!("{pre}.t_settle_s"),
-            None => pre.clone(),
+        let path = if e.contains("start.t_settle_s") {
+            format!("{pre}.t_settle_s")
+        } else {
+            pre.clone()
         };
-        let message = match &k.start.describing_function {
-            Some(_) => format!("the describing-function start cannot be built: {e}"),
-            None => format!(
-                "the time run from start.initial_conditions at {} does not settle on an LCO: {e}; a longer t_settle_s, other initial conditions, or a describing_function start",
+        let message = if e.contains("start.t_settle_s") {
+            let how = if e.contains("EndTime") {
+                "it ran to the end without the LCO detector (Eq. 15, 1e-10 rad) firing: still settling, decaying to rest, or not periodic"
+            } else if e.contains("Diverged") {
+                "it diverged (a state beyond 1e6)"
+            } else if e.contains("TooManyEvents") {
+                "it chattered at a switching surface"
+            } else {
+                e.as_str()
+            };
+            format!(
+                "value {} s: the time run from start.initial_conditions at {} did not settle on an LCO ({how}); allowed a t_settle_s long enough for the run to settle, or other initial_conditions, or a describing_function start",
+                k.start.t_settle_s.unwrap_or(DEFAULT_T_SETTLE),
                 at(k)
-            ),
+            )
+        } else {
+            format!("the time-run start cannot be built: {e}")
         };
         out.push(crate::Problem::new(path, message));
     }

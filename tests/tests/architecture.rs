@@ -47,8 +47,13 @@ const ALLOWED: &[(&str, &[&str])] = &[
     // reproduction).
     ("svgcheck", &[]),
     ("dynsys", &["aeromodel", "henon"]),
+    // Periodic orbits of piecewise-affine systems: generic mathematics over henon.
+    ("orbits", &["henon"]),
     ("freqdomain", &["aeromodel", "dynsys", "henon"]),
-    ("studies", &["aeromodel", "dynsys", "henon", "freqdomain"]),
+    (
+        "studies",
+        &["aeromodel", "dynsys", "henon", "freqdomain", "orbits"],
+    ),
     (
         "scenario",
         &[

@@ -10,9 +10,9 @@ use serde::Deserialize;
 use serde_json::Value;
 
 use super::spec::{
-    Aerodynamics, Airfoil, Analysis, AnalysisSpec, BifurcationSpec, EltSpec, FlutterSpec,
-    FreeplaySpec, FrictionModelSpec, FrictionSpec, IterativeSpec, MapFields, MapSpec, Nonlinearity,
-    PoincareSpec, Scenario, SimulateSpec, ANALYSIS_KINDS, MAP_INNER_KINDS, VERSION,
+    Aerodynamics, Airfoil, Analysis, AnalysisSpec, BifurcationSpec, ContinuationSpec, EltSpec,
+    FlutterSpec, FreeplaySpec, FrictionModelSpec, FrictionSpec, IterativeSpec, MapFields, MapSpec,
+    Nonlinearity, PoincareSpec, Scenario, SimulateSpec, ANALYSIS_KINDS, MAP_INNER_KINDS, VERSION,
 };
 use super::Problem;
 
@@ -458,6 +458,9 @@ fn analysis_spec(prefix: &str, kind: &str, rest: Value) -> Result<AnalysisSpec, 
         }
         "hb3" => AnalysisSpec::Hb3(section::<EltSpec>(&prefix, rest)?),
         "map" => AnalysisSpec::Map(map_spec(&prefix, rest)?),
+        "lco-continuation" => {
+            AnalysisSpec::LcoContinuation(section::<ContinuationSpec>(&prefix, rest)?)
+        }
         _ => AnalysisSpec::IterativeElt(section::<IterativeSpec>(&prefix, rest)?),
     };
     Ok(spec)

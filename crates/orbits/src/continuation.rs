@@ -833,7 +833,12 @@ impl<F: Family> Ctx<'_, F> {
                     }
                 }
             };
-            found.push(self.found(kind, &lo, &hi, mu, branch, String::new()));
+            let mut f = self.found(kind, &lo, &hi, mu, branch, String::new());
+            if kind == BifurcationKind::SymmetryBreaking && !lo.symmetric {
+                // Switch from the symmetric side: the asymmetric pair is born there.
+                f.at = prev.clone();
+            }
+            found.push(f);
         }
     }
 
@@ -921,7 +926,7 @@ impl<F: Family> Ctx<'_, F> {
         };
         let phase = self.phase_of(&at.y)?;
         let mut last = OrbitError::Eigen;
-        for eps in [1e-2, 3e-2, 1e-1] {
+        for eps in [1e-3, 1e-2, 3e-2, 1e-1] {
             let x0: Vec<f64> = at.y.states[0]
                 .iter()
                 .zip(&v)

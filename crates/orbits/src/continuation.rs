@@ -314,6 +314,8 @@ struct Solved {
     symmetric: bool,
     signature: Vec<(usize, usize, usize)>,
     iterations: usize,
+    /// The phase condition through this point's `x₀` (that of the steps from it).
+    phase: Phase,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -494,15 +496,11 @@ impl<F: Family> Ctx<'_, F> {
                 let mut rhs = vec![0.0; dim];
                 rhs[dim - 1] = 1.0;
                 let mut tan = lu_solve(&A, &rhs, "tangent system")?;
-                let norm = tan
-                    .iter()
-                    .zip(w)
-                    .map(|(v, w)| (v / w) * (v / w))
-                    .sum::<f64>()
-                    .sqrt();
+                let norm = norm_w(&tan, w);
                 tan.iter_mut().for_each(|v| *v /= norm);
                 let symmetric = self.symmetric(&mut fm, &y, &scale);
                 let sig = signature(&e);
+                let phase = phase_at(&fm, &y.states[0])?;
                 let orbit = orbit_from(&fm, y.states.clone(), y.period, e, it, res)?;
                 return Ok(Solved {
                     y,
@@ -511,6 +509,7 @@ impl<F: Family> Ctx<'_, F> {
                     symmetric,
                     signature: sig,
                     iterations: it,
+                    phase,
                 });
             }
             if it == max_it {
@@ -541,17 +540,6 @@ impl<F: Family> Ctx<'_, F> {
         })
     }
 
-    fn phase_of(&self, y: &Y) -> Result<Phase, OrbitError> {
-        let sys = self.family.system(y.p).map_err(family_err(y.p))?;
-        let fm = FlowMap::new(
-            &sys,
-            self.s.shooting.dt(y.period),
-            self.s.shooting.divergence_bound(),
-        )?;
-        let x0 = &y.states[0];
-        Phase::new(x0.clone(), fm.rate(fm.region_of(x0), x0))
-    }
-
     fn scale_of(&self, s: &Solved) -> Vec<f64> {
         state_scale(&s.y.states, &s.orbit.crossings)
     }
@@ -559,12 +547,11 @@ impl<F: Family> Ctx<'_, F> {
     /// The point at arclength `σ` from `prev` along its tangent.
     fn at(&self, prev: &Solved, sigma: f64) -> Result<Solved, OrbitError> {
         let w = self.weights(&prev.y, &self.scale_of(prev));
-        let phase = self.phase_of(&prev.y)?;
         self.correct(
             &prev.y.axpy(sigma, &prev.tangent),
             &prev.tangent,
             &w,
-            &phase,
+            &prev.phase,
         )
     }
 
@@ -686,9 +673,9 @@ impl<F: Family> Ctx<'_, F> {
                     let mut k = before;
                     while k < out.found.len() {
                         let f = &out.found[k].bif;
-                        let seen = out.found[..before].iter().any(|g| {
-                            g.bif.kind == f.kind && (g.bif.value - f.bif_value()).abs() <= tol
-                        });
+                        let seen = out.found[..before]
+                            .iter()
+                            .any(|g| g.bif.kind == f.kind && (g.bif.value - f.value).abs() <= tol);
                         if seen {
                             out.found.remove(k);
                             repeats += 1;
@@ -744,12 +731,11 @@ impl<F: Family> Ctx<'_, F> {
             self.s.shooting.dt(guess.period),
             self.s.shooting.divergence_bound(),
         )?;
-        let phase = self.phase_of(&prev.y)?;
         let orbit = newton(
             &mut fm,
             guess.states.clone(),
             guess.period,
-            &phase,
+            &prev.phase,
             &self.s.shooting,
         )?;
         let y = Y {
@@ -762,6 +748,7 @@ impl<F: Family> Ctx<'_, F> {
         let symmetric = self.symmetric(&mut fm, &y, &scale);
         Ok(Solved {
             signature: signature(&e),
+            phase: phase_at(&fm, &y.states[0])?,
             y,
             iterations: orbit.iterations,
             orbit,
@@ -924,7 +911,7 @@ impl<F: Family> Ctx<'_, F> {
             period,
             p: at.y.p,
         };
-        let phase = self.phase_of(&at.y)?;
+        let phase = &at.phase;
         let mut last = OrbitError::Eigen;
         for eps in [1e-3, 1e-2, 3e-2, 1e-1] {
             let x0: Vec<f64> = at.y.states[0]
@@ -945,14 +932,9 @@ impl<F: Family> Ctx<'_, F> {
                 .zip(base.flat())
                 .map(|(a, b)| a - b)
                 .collect();
-            let norm = t
-                .iter()
-                .zip(&w)
-                .map(|(v, w)| (v / w) * (v / w))
-                .sum::<f64>()
-                .sqrt();
+            let norm = norm_w(&t, &w);
             t.iter_mut().for_each(|v| *v /= norm);
-            match self.correct(&pert, &t, &w, &phase) {
+            match self.correct(&pert, &t, &w, phase) {
                 Ok(s) => {
                     if self.is_new(&s, double)? {
                         return Ok(s);
@@ -997,12 +979,6 @@ struct Found {
     at: Solved,
 }
 
-impl Bifurcation {
-    fn bif_value(&self) -> f64 {
-        self.value
-    }
-}
-
 struct Walk {
     points: Vec<BranchPoint>,
     found: Vec<Found>,
@@ -1015,6 +991,23 @@ fn detail_grazing(lo: &Solved, hi: &Solved) -> String {
         lo.signature.len(),
         hi.signature.len()
     )
+}
+
+/// The phase condition through `x0`, normal to its rate.
+fn phase_at<S: PiecewiseAffine + ?Sized>(
+    fm: &FlowMap<'_, S>,
+    x0: &[f64],
+) -> Result<Phase, OrbitError> {
+    Phase::new(x0.to_vec(), fm.rate(fm.region_of(x0), x0))
+}
+
+/// `‖v‖_w = (Σ (v_i/w_i)²)^½`, the scaled norm of the continuation.
+fn norm_w(v: &[f64], w: &[f64]) -> f64 {
+    v.iter()
+        .zip(w)
+        .map(|(v, w)| (v / w) * (v / w))
+        .sum::<f64>()
+        .sqrt()
 }
 
 fn weighted(t: &[f64], w: &[f64]) -> Vec<f64> {
@@ -1122,10 +1115,7 @@ pub fn explore<F: Family>(
     )?;
     let e = evaluate(&mut fm, &y0.states, y0.period, true)?;
     let scale = state_scale(&y0.states, &e.crossings);
-    let phase = Phase::new(
-        y0.states[0].clone(),
-        fm.rate(fm.region_of(&y0.states[0]), &y0.states[0]),
-    )?;
+    let phase = phase_at(&fm, &y0.states[0])?;
     let dp = ctx.dp_column(&y0)?;
     let m = y0.states.len();
     let n = y0.states[0].len();
@@ -1136,12 +1126,7 @@ pub fn explore<F: Family>(
     rhs[dim - 1] = 1.0;
     let mut tan = lu_solve(&A, &rhs, "start tangent system")?;
     let w = ctx.weights(&y0, &scale);
-    let norm = tan
-        .iter()
-        .zip(&w)
-        .map(|(v, w)| (v / w) * (v / w))
-        .sum::<f64>()
-        .sqrt();
+    let norm = norm_w(&tan, &w);
     let toward = if settings.to > settings.from {
         1.0
     } else {
@@ -1156,6 +1141,7 @@ pub fn explore<F: Family>(
         tangent: tan.clone(),
         symmetric,
         iterations: 0,
+        phase,
     };
     let mut back = first.clone();
     back.tangent.iter_mut().for_each(|v| *v = -*v);
@@ -1428,10 +1414,7 @@ pub fn solve_on_branch<F: Family>(
             .collect();
         let period = a.orbit.period + u * (b.orbit.period - a.orbit.period);
         let mut fm = FlowMap::new(&sys, settings.dt(period), settings.divergence_bound())?;
-        let phase = Phase::new(
-            states[0].clone(),
-            fm.rate(fm.region_of(&states[0]), &states[0]),
-        )?;
+        let phase = phase_at(&fm, &states[0])?;
         let orbit = newton(&mut fm, states, period, &phase, settings)?;
         // The same orbit reached from two neighbouring pairs (value at a point) counts once.
         let scale = state_scale(&orbit.states, &orbit.crossings);

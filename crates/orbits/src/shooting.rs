@@ -457,6 +457,46 @@ pub(crate) fn spread<S: PiecewiseAffine + ?Sized>(
     Ok(states)
 }
 
+/// A state of the right length with finite entries (`what` names it in the error).
+fn check_state<S: PiecewiseAffine + ?Sized>(
+    sys: &S,
+    x: &[f64],
+    what: &'static str,
+    length: &'static str,
+) -> Result<(), OrbitError> {
+    if x.len() != sys.n_states() {
+        return Err(OrbitError::InvalidIndex {
+            field: length,
+            value: x.len(),
+            allowed: format!("{} (the system's state dimension)", sys.n_states()),
+        });
+    }
+    match x.iter().find(|v| !v.is_finite()) {
+        Some(v) => Err(invalid(what, *v, "finite")),
+        None => Ok(()),
+    }
+}
+
+fn check_period(period: f64) -> Result<(), OrbitError> {
+    if period > 0.0 && period.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid("period", period, "finite and > 0"))
+    }
+}
+
+/// Newton from the segment starts `states`, the phase condition through `states[0]`.
+fn newton_from<S: PiecewiseAffine + ?Sized>(
+    fm: &mut FlowMap<'_, S>,
+    states: Vec<Vec<f64>>,
+    period: f64,
+    settings: &ShootingSettings,
+) -> Result<Orbit, OrbitError> {
+    let x0 = &states[0];
+    let phase = Phase::new(x0.clone(), fm.rate(fm.region_of(x0), x0))?;
+    newton(fm, states, period, &phase, settings)
+}
+
 /// The periodic orbit of `sys` near the state `x0` and period `period` (e.g. the end of a
 /// time run that settled on an LCO and the period its detector measured). The phase
 /// condition is the hyperplane through `x0` normal to its rate.
@@ -466,23 +506,11 @@ pub fn solve<S: PiecewiseAffine + ?Sized>(
     period: f64,
     settings: &ShootingSettings,
 ) -> Result<Orbit, OrbitError> {
-    if x0.len() != sys.n_states() {
-        return Err(OrbitError::InvalidIndex {
-            field: "initial state length",
-            value: x0.len(),
-            allowed: format!("{} (the system's state dimension)", sys.n_states()),
-        });
-    }
-    if let Some(v) = x0.iter().find(|v| !v.is_finite()) {
-        return Err(invalid("initial state", *v, "finite"));
-    }
-    if !(period > 0.0 && period.is_finite()) {
-        return Err(invalid("period", period, "finite and > 0"));
-    }
+    check_state(sys, x0, "initial state", "initial state length")?;
+    check_period(period)?;
     let mut fm = FlowMap::new(sys, settings.dt(period), settings.divergence_bound)?;
-    let phase = Phase::new(x0.to_vec(), fm.rate(fm.region_of(x0), x0))?;
     let states = spread(&mut fm, x0, period, settings.segments)?;
-    newton(&mut fm, states, period, &phase, settings)
+    newton_from(&mut fm, states, period, settings)
 }
 
 /// [`solve`] from guesses of every segment start (`states.len()` segments; the settings'
@@ -493,31 +521,19 @@ pub fn solve_segments<S: PiecewiseAffine + ?Sized>(
     period: f64,
     settings: &ShootingSettings,
 ) -> Result<Orbit, OrbitError> {
-    let Some(x0) = states.first() else {
+    if states.is_empty() {
         return Err(OrbitError::InvalidIndex {
             field: "segments",
             value: 0,
             allowed: ">= 1".into(),
         });
-    };
+    }
     for x in states {
-        if x.len() != sys.n_states() {
-            return Err(OrbitError::InvalidIndex {
-                field: "segment state length",
-                value: x.len(),
-                allowed: format!("{} (the system's state dimension)", sys.n_states()),
-            });
-        }
-        if let Some(v) = x.iter().find(|v| !v.is_finite()) {
-            return Err(invalid("segment state", *v, "finite"));
-        }
+        check_state(sys, x, "segment state", "segment state length")?;
     }
-    if !(period > 0.0 && period.is_finite()) {
-        return Err(invalid("period", period, "finite and > 0"));
-    }
+    check_period(period)?;
     let mut fm = FlowMap::new(sys, settings.dt(period), settings.divergence_bound)?;
-    let phase = Phase::new(x0.clone(), fm.rate(fm.region_of(x0), x0))?;
-    newton(&mut fm, states.to_vec(), period, &phase, settings)
+    newton_from(&mut fm, states.to_vec(), period, settings)
 }
 
 /// Newton on the shooting equations at a fixed parameter.

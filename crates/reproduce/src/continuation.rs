@@ -125,8 +125,7 @@ fn a1(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
     pic.add(&start, &settings)?;
     for v in [10.0, 20.0, 30.0, 40.0] {
         let mut n = 0;
-        while let Ok((start, root)) = start_from_describing_function(&family, v, v, n) {
-            let _ = root;
+        while let Ok((start, _)) = start_from_describing_function(&family, v, v, n) {
             // A DF root whose shooting does not converge adds nothing (reported in the
             // docs); a converged one adds its branches when they are new.
             let _ = pic.add(&start, &settings);
@@ -185,20 +184,8 @@ fn a1(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
         "max beta [deg]",
     )
     .subtitle("A1, delta = 0.5 deg on beta; DF = describing function (first harmonic U1)");
-    let mut marks = Vec::new();
-    for (i, (ex, curves)) in pic.explorations.iter().zip(&pic.curves).enumerate() {
-        let prefix = format!("start {i}, ");
-        for s in amplitude_series(curves, 0, 1.0, 180.0 / std::f64::consts::PI, &prefix) {
-            plot = plot.with(s);
-        }
-        marks.extend(
-            bifurcation_points(&pic.family, ex, 0, 1.0, 180.0 / std::f64::consts::PI)
-                .map_err(sweep_err)?,
-        );
-    }
-    for s in bifurcation_series(&marks) {
-        plot = plot.with(s);
-    }
+    let drawn: Vec<_> = pic.explorations.iter().zip(&pic.curves).collect();
+    plot = with_branches(plot, &pic.family, &drawn, 0, 1.0, true)?;
     let elt = freqdomain::classic_elt(
         &m,
         &freqdomain::EltSettings::new(2, dynsys::SweepSettings::new(5.0, 50.0, 200)),
@@ -266,8 +253,34 @@ fn first_loss<'a>(
     }
 }
 
-fn a3_model() -> Result<AeroelasticModel, ReproError> {
-    model(aeromodel::Preset::A3)
+/// `plot` with the branches of every exploration — the largest value of observed DOF `dof`
+/// \[deg\] against `x_scale · value`, stable solid and unstable dashed (labelled `start i, …`
+/// when `numbered`) — and their bifurcations, one marker series per kind.
+fn with_branches(
+    mut plot: Plot,
+    family: &AeroFamily,
+    drawn: &[(&Exploration, &Vec<Vec<CurvePoint>>)],
+    dof: usize,
+    x_scale: f64,
+    numbered: bool,
+) -> Result<Plot, ReproError> {
+    let y_scale = 180.0 / std::f64::consts::PI;
+    let mut marks = Vec::new();
+    for (i, (ex, curves)) in drawn.iter().enumerate() {
+        let prefix = if numbered {
+            format!("start {i}, ")
+        } else {
+            String::new()
+        };
+        for s in amplitude_series(curves, dof, x_scale, y_scale, &prefix) {
+            plot = plot.with(s);
+        }
+        marks.extend(bifurcation_points(family, ex, dof, x_scale, y_scale).map_err(sweep_err)?);
+    }
+    for s in bifurcation_series(&marks) {
+        plot = plot.with(s);
+    }
+    Ok(plot)
 }
 
 /// A2 with δ = 0.5° on β: where the symmetric LCO loses stability, and to what.
@@ -365,20 +378,13 @@ fn a2(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
     }
     let curves = branch_curves(&family, &ex).map_err(sweep_err)?;
     let k = 1.0 / vf;
-    let mut plot = Plot::new(
+    let plot = Plot::new(
         "A2: LCO branches by shooting and continuation",
         "V/V_F [-]",
         "max beta [deg]",
     )
     .subtitle("A2, delta = 0.5 deg on beta; start: time-domain LCO at 0.5 V_F");
-    for s in amplitude_series(&curves, 0, k, 180.0 / std::f64::consts::PI, "") {
-        plot = plot.with(s);
-    }
-    let marks =
-        bifurcation_points(&family, &ex, 0, k, 180.0 / std::f64::consts::PI).map_err(sweep_err)?;
-    for s in bifurcation_series(&marks) {
-        plot = plot.with(s);
-    }
+    let plot = with_branches(plot, &family, &[(&ex, &curves)], 0, k, false)?;
     push_figure(out, "continuation_a2.svg", plot.svg())?;
     Ok(())
 }
@@ -386,7 +392,7 @@ fn a2(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
 /// A3 (chapter 5): scenario ii at 52.6 % V_F, scenario iii's simple LCO.
 fn a3(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
     progress.stage("A3 branches");
-    let m = a3_model()?;
+    let m = model(aeromodel::Preset::A3)?;
     let vf = flutter_speed(&m, "A3.V_F")?;
     let kb = m.displacement_index(2).expect("beta is a state");
     let kg = m.displacement_index(3).expect("gamma is a state");
@@ -518,20 +524,13 @@ fn a3(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
     }
     let curves = branch_curves(&iii, &ex).map_err(sweep_err)?;
     let k = 1.0 / vf;
-    let mut plot = Plot::new(
+    let plot = Plot::new(
         "A3 scenario iii: the LCO branch by shooting and continuation",
         "V/V_F [-]",
         "max gamma [deg]",
     )
     .subtitle("A3, delta_beta = 0.2 deg, delta_gamma = 0.4 deg; start: time-domain LCO at 0.7 V_F");
-    for s in amplitude_series(&curves, 1, k, 180.0 / std::f64::consts::PI, "") {
-        plot = plot.with(s);
-    }
-    for s in bifurcation_series(
-        &bifurcation_points(&iii, &ex, 1, k, 180.0 / std::f64::consts::PI).map_err(sweep_err)?,
-    ) {
-        plot = plot.with(s);
-    }
+    let plot = with_branches(plot, &iii, &[(&ex, &curves)], 1, k, false)?;
     push_figure(out, "continuation_a3_iii.svg", plot.svg())?;
     Ok(())
 }

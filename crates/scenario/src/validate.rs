@@ -942,36 +942,14 @@ fn bifurcation(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlineari
     }
     let allowed = format!("{lo} <= value <= {hi} {unit_s}");
     let in_range = |v: f64| v >= lo && v <= hi;
-    match (&b.values, b.from, b.to, b.n_points) {
-        (Some(v), None, None, None) => {
-            if v.is_empty() || v.len() > MAX_GRID {
-                c.fail(
-                    p("values"),
-                    format!("has {} entries: allowed 1 to {MAX_GRID}", v.len()),
-                );
-            }
-            for (i, &x) in v.iter().enumerate() {
-                c.num(&format!("{pre}.values[{i}]"), x, in_range, &allowed);
-            }
-        }
-        (None, Some(f), Some(t), Some(np)) => {
-            c.num(&p("from"), f, in_range, &allowed);
-            c.num(&p("to"), t, in_range, &allowed);
-            c.count(&p("n_points"), np, 1, MAX_GRID);
-        }
-        (Some(_), ..) => c.fail(p("values"), "given with from/to/n_points: give one form"),
-        (None, f, t, np) => {
-            for (name, missing) in [
-                ("from", f.is_none()),
-                ("to", t.is_none()),
-                ("n_points", np.is_none()),
-            ] {
-                if missing {
-                    c.fail(p(name), "missing: give values, or from, to and n_points");
-                }
-            }
-        }
-    }
+    grid(
+        c,
+        pre,
+        (&b.values, b.from, b.to, b.n_points),
+        &in_range,
+        &allowed,
+        false,
+    );
     match (b.parameter, b.speed_m_s) {
         (ParameterSpec::Airspeed, Some(_)) => {
             c.fail(p("speed_m_s"), "not used when sweeping the airspeed")
@@ -1181,6 +1159,69 @@ fn iterative(c: &mut Checker, pre: &str, e: &IterativeSpec, nl: &[Nonlinearity],
 
 /// Most `report_at` values of an `lco-continuation`.
 pub const MAX_REPORT_AT: usize = 1000;
+
+/// The grid fields `(values, from, to, n_points)` of a sweep or a map axis.
+type GridFields<'a> = (
+    &'a Option<Vec<f64>>,
+    Option<f64>,
+    Option<f64>,
+    Option<usize>,
+);
+
+/// A grid at JSON path `base`: `values`, or `from`, `to` and `n_points` (one form), every value
+/// in range. A map axis (`distinct`) also refuses a repeated value and `from == to` with more
+/// than one point (cases that would coincide).
+fn grid(
+    c: &mut Checker,
+    base: &str,
+    (values, from, to, n_points): GridFields<'_>,
+    in_range: &dyn Fn(f64) -> bool,
+    allowed: &str,
+    distinct: bool,
+) {
+    let p = |x: &str| format!("{base}.{x}");
+    match (values, from, to, n_points) {
+        (Some(v), None, None, None) => {
+            if v.is_empty() || v.len() > MAX_GRID {
+                c.fail(
+                    p("values"),
+                    format!("has {} entries: allowed 1 to {MAX_GRID}", v.len()),
+                );
+            }
+            for (i, &x) in v.iter().enumerate() {
+                let path = format!("{base}.values[{i}]");
+                if c.num(&path, x, in_range, allowed) && distinct && v[..i].contains(&x) {
+                    c.fail(
+                        path,
+                        format!("value {x} repeats an earlier value: values must be distinct"),
+                    );
+                }
+            }
+        }
+        (None, Some(f), Some(t), Some(np)) => {
+            c.num(&p("from"), f, in_range, allowed);
+            c.num(&p("to"), t, in_range, allowed);
+            if c.count(&p("n_points"), np, 1, MAX_GRID) && distinct && np > 1 && f == t {
+                c.fail(
+                    p("to"),
+                    format!("value {t} equals from: {np} equal values (give n_points 1)"),
+                );
+            }
+        }
+        (Some(_), ..) => c.fail(p("values"), "given with from/to/n_points: give one form"),
+        (None, f, t, np) => {
+            for (name, missing) in [
+                ("from", f.is_none()),
+                ("to", t.is_none()),
+                ("n_points", np.is_none()),
+            ] {
+                if missing {
+                    c.fail(p(name), "missing: give values, or from, to and n_points");
+                }
+            }
+        }
+    }
+}
 
 /// `lco-continuation`: the parameter fields by the `bifurcation` kind's own rules (through
 /// [`ContinuationSpec::parameter_view`]), the range, the start and the budgets.
@@ -1640,52 +1681,14 @@ fn map(c: &mut Checker, pre: &str, m: &MapSpec, nl: &[Nonlinearity], n: usize) {
         };
         let allowed = format!("{lo} <= value <= {hi} {unit}");
         let in_range = |v: f64| v >= lo && v <= hi;
-        match (&a.values, a.from, a.to, a.n_points) {
-            (Some(v), None, None, None) => {
-                if v.is_empty() || v.len() > MAX_GRID {
-                    c.fail(
-                        ap("values"),
-                        format!("has {} entries: allowed 1 to {MAX_GRID}", v.len()),
-                    );
-                }
-                for (i, &x) in v.iter().enumerate() {
-                    if c.num(
-                        &format!("{pre}.axes[{k}].values[{i}]"),
-                        x,
-                        in_range,
-                        &allowed,
-                    ) && v[..i].contains(&x)
-                    {
-                        c.fail(
-                            format!("{pre}.axes[{k}].values[{i}]"),
-                            format!("value {x} repeats an earlier value: values must be distinct"),
-                        );
-                    }
-                }
-            }
-            (None, Some(f), Some(t), Some(np)) => {
-                c.num(&ap("from"), f, in_range, &allowed);
-                c.num(&ap("to"), t, in_range, &allowed);
-                if c.count(&ap("n_points"), np, 1, MAX_GRID) && np > 1 && f == t {
-                    c.fail(
-                        ap("to"),
-                        format!("value {t} equals from: {np} equal values (give n_points 1)"),
-                    );
-                }
-            }
-            (Some(_), ..) => c.fail(ap("values"), "given with from/to/n_points: give one form"),
-            (None, f, t, np) => {
-                for (name, missing) in [
-                    ("from", f.is_none()),
-                    ("to", t.is_none()),
-                    ("n_points", np.is_none()),
-                ] {
-                    if missing {
-                        c.fail(ap(name), "missing: give values, or from, to and n_points");
-                    }
-                }
-            }
-        }
+        grid(
+            c,
+            &format!("{pre}.axes[{k}]"),
+            (&a.values, a.from, a.to, a.n_points),
+            &in_range,
+            &allowed,
+            true,
+        );
     }
     let total = m.n_cases();
     if total > MAX_MAP_CASES {

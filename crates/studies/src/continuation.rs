@@ -81,13 +81,13 @@ fn observed(case: &Case) -> Result<Vec<(usize, usize)>, SweepError> {
         .collect()
 }
 
-/// The smallest and largest value of each observed DOF over one period of `orbit` (at
-/// parameter `p`), located as extremes (`u̇ = 0`) by the exact propagator.
-pub fn orbit_extremes(
-    family: &AeroFamily,
-    p: f64,
-    orbit: &Orbit,
-) -> Result<Vec<(f64, f64)>, SweepError> {
+/// Per observed DOF: `(min, max)` over a period, and the number of inversion points.
+type PeriodView = (Vec<(f64, f64)>, Vec<usize>);
+
+/// What one period of `orbit` (at parameter `p`) shows of each observed DOF: its smallest and
+/// largest value, and its number of inversion points (extremes, `u̇ = 0`, located by the exact
+/// propagator).
+fn observe_period(family: &AeroFamily, p: f64, orbit: &Orbit) -> Result<PeriodView, SweepError> {
     let case = family.case_at(p)?;
     let sys = AeroPiecewise::new(&case.model, case.speed, &case.nonlinearities)?;
     let idx = observed(&case)?;
@@ -97,19 +97,31 @@ pub fn orbit_extremes(
         .map_err(|e| SweepError::Integration(e.to_string()))?;
     let out = crate::sweep::integrate(&sys, Method::Exact, x0, &settings, &obs)?;
     let mut ext: Vec<(f64, f64)> = idx.iter().map(|&(k, _)| (x0[k], x0[k])).collect();
+    let mut count = vec![0usize; idx.len()];
     for e in &out.events {
         if let henon::EventKind::Observed { observer, .. } = e.kind {
             let k = idx[observer].0;
             let (lo, hi) = &mut ext[observer];
             *lo = lo.min(e.x[k]);
             *hi = hi.max(e.x[k]);
+            count[observer] += 1;
         }
     }
     for (i, &(k, _)) in idx.iter().enumerate() {
         ext[i].0 = ext[i].0.min(out.x[k]);
         ext[i].1 = ext[i].1.max(out.x[k]);
     }
-    Ok(ext)
+    Ok((ext, count))
+}
+
+/// The smallest and largest value of each observed DOF over one period of `orbit` (at
+/// parameter `p`), located as extremes (`u̇ = 0`) by the exact propagator.
+pub fn orbit_extremes(
+    family: &AeroFamily,
+    p: f64,
+    orbit: &Orbit,
+) -> Result<Vec<(f64, f64)>, SweepError> {
+    Ok(observe_period(family, p, orbit)?.0)
 }
 
 /// The number of inversion points (extremes) of each observed DOF over one period of
@@ -119,20 +131,7 @@ pub fn orbit_inversions(
     p: f64,
     orbit: &Orbit,
 ) -> Result<Vec<usize>, SweepError> {
-    let case = family.case_at(p)?;
-    let sys = AeroPiecewise::new(&case.model, case.speed, &case.nonlinearities)?;
-    let idx = observed(&case)?;
-    let obs: Vec<Observer> = idx.iter().map(|&(k, v)| Observer::extremes(k, v)).collect();
-    let settings = Settings::new(orbit.period / 256.0, orbit.period)
-        .map_err(|e| SweepError::Integration(e.to_string()))?;
-    let out = crate::sweep::integrate(&sys, Method::Exact, &orbit.states[0], &settings, &obs)?;
-    let mut n = vec![0usize; idx.len()];
-    for e in &out.events {
-        if let henon::EventKind::Observed { observer, .. } = e.kind {
-            n[observer] += 1;
-        }
-    }
-    Ok(n)
+    Ok(observe_period(family, p, orbit)?.1)
 }
 
 /// A start from a time run at parameter `p`: integrate from `x0` for at most `t_settle` s

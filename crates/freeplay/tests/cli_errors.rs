@@ -140,6 +140,24 @@ fn wrong_types_are_named() {
         }),
         &["nonlinearities[0].dof", "analyses[0].n_points"],
     );
+    // A DOF name on an airfoil whose names are unknown (an unknown preset): the preset's
+    // problem, then the name; a name that is no DOF: one problem, not also a type error.
+    let m = rejected(
+        "name-unknown-preset",
+        &with(|v| {
+            v["airfoil"]["preset"] = "A9".into();
+            v["nonlinearities"][0]["dof"] = "beta".into();
+        }),
+        &["airfoil.preset", "nonlinearities[0].dof"],
+    );
+    assert!(m[0].contains("A1, A2, A3"), "{m:?}");
+    assert!(m[1].contains("\"beta\" cannot be resolved"), "{m:?}");
+    let m = rejected(
+        "name-not-a-dof",
+        &with(|v| v["analyses"][1]["initial_conditions"][0]["dof"] = "gamma".into()),
+        &["analyses[1].initial_conditions[0].dof"],
+    );
+    assert!(m[0].contains("one of h, alpha, beta"), "{m:?}");
 }
 
 #[test]
@@ -784,10 +802,36 @@ fn wing_problems_are_named_with_their_paths_and_ranges() {
     let m = rejected(
         "wing-dof-name",
         &wing(|v| v["nonlinearities"][0]["dof"] = json!("aileron_2")),
-        // The name (with the list of the wing's names), then its type (as for any airfoil).
-        &["nonlinearities[0].dof", "nonlinearities[0].dof"],
+        // The name, with the list of the wing's names, once (not again as a type error).
+        &["nonlinearities[0].dof"],
     );
     assert!(m[0].contains("torsion_2"), "{m:?}");
+    // An invalid wing has no DOF names to resolve: its own problem is reported, then the
+    // name it leaves unresolved (before, only a type error at the name was).
+    for (name, edit) in [
+        ("wing-invalid-zero", json!(0)),
+        ("wing-invalid-huge", json!(1_000_000_000_000u64)),
+    ] {
+        let m = rejected(
+            name,
+            &wing(|v| {
+                v["airfoil"]["wing"]["n_bending"] = edit;
+                v["nonlinearities"][0]["dof"] = json!("aileron");
+                v["analyses"][0] = json!({"kind": "simulate", "speed_m_s": 100.0,
+                    "initial_conditions": [{"dof": "torsion_1", "displacement_deg": 1.0}]});
+            }),
+            &[
+                "airfoil.wing.n_bending",
+                "nonlinearities[0].dof",
+                "analyses[0].initial_conditions[0].dof",
+            ],
+        );
+        assert!(m[0].contains("1 <= n_bending <= 60"), "{m:?}");
+        assert!(
+            m[1].contains("\"aileron\" cannot be resolved") && m[1].contains("index"),
+            "{m:?}"
+        );
+    }
     rejected(
         "wing-dof-index",
         &wing(|v| v["nonlinearities"][0]["dof"] = json!(5)),

@@ -524,23 +524,53 @@ const DOF_KEYS: &[&str] = &["dof", "plot_dof"];
 const DOF_LIST_KEYS: &[&str] = &["observe", "zero_stiffness_dofs"];
 
 /// Replaces DOF names (`"beta"`, a modal model's `"aileron"`) by their indices wherever a
-/// DOF is expected, so the rest of the format reads indices only. Names that are no DOF are
-/// problems with their path.
-fn dof_refs(v: &mut Value, path: &str, names: &[String], problems: &mut Vec<Problem>) {
-    let resolve = |x: &mut Value, p: String, problems: &mut Vec<Problem>| {
-        if let Value::String(name) = x {
-            match names.iter().position(|n| n == name) {
-                Some(i) => *x = Value::from(i),
-                None => problems.push(Problem::new(
-                    p,
-                    format!(
-                        "value {name:?} is not a DOF of this airfoil: allowed an index or one of {}",
-                        names.join(", ")
-                    ),
-                )),
-            }
-        }
+/// DOF is expected, so the rest of the format reads indices only. A name that is no DOF
+/// (`names` lists them), or any name when the airfoil's DOFs are not known (`names` is
+/// `None`: an airfoil with problems of its own), is a problem with its path; its value is
+/// then replaced by index 0, so that it is not reported a second time as a type error (a
+/// problem here stops the scenario before validation, so the 0 is never used).
+/// `unresolved` is set to the position in `problems` of the first name left unresolved.
+fn dof_refs(
+    v: &mut Value,
+    path: &str,
+    names: Option<&[String]>,
+    problems: &mut Vec<Problem>,
+    unresolved: &mut Option<usize>,
+) {
+    let mut resolve = |x: &mut Value, p: String, problems: &mut Vec<Problem>| {
+        let Value::String(name) = x else {
+            return;
+        };
+        let message = match names {
+            Some(names) => match names.iter().position(|n| n == name) {
+                Some(i) => {
+                    *x = Value::from(i);
+                    return;
+                }
+                None => format!(
+                    "value {name:?} is not a DOF of this airfoil: allowed an index or one of {}",
+                    names.join(", ")
+                ),
+            },
+            None => format!(
+                "value {name:?} cannot be resolved: the airfoil's DOF names are not known while the airfoil has problems (reported above); fix those, or give the DOF's index"
+            ),
+        };
+        unresolved.get_or_insert(problems.len());
+        problems.push(Problem::new(p, message));
+        *x = Value::from(0);
     };
+    dof_walk(v, path, &mut resolve, problems);
+}
+
+/// Calls `resolve` on every value of `v` that names a DOF (the [`DOF_KEYS`] and the entries
+/// of the [`DOF_LIST_KEYS`]), with its path.
+fn dof_walk(
+    v: &mut Value,
+    path: &str,
+    resolve: &mut impl FnMut(&mut Value, String, &mut Vec<Problem>),
+    problems: &mut Vec<Problem>,
+) {
     match v {
         Value::Object(m) => {
             for (k, x) in m.iter_mut() {
@@ -558,13 +588,13 @@ fn dof_refs(v: &mut Value, path: &str, names: &[String], problems: &mut Vec<Prob
                         }
                     }
                 } else {
-                    dof_refs(x, &sub, names, problems);
+                    dof_walk(x, &sub, resolve, problems);
                 }
             }
         }
         Value::Array(a) => {
             for (i, x) in a.iter_mut().enumerate() {
-                dof_refs(x, &format!("{path}[{i}]"), names, problems);
+                dof_walk(x, &format!("{path}[{i}]"), resolve, problems);
             }
         }
         _ => {}
@@ -648,17 +678,31 @@ pub fn parse_partial_at(
         );
     }
     let names = airfoil.as_ref().and_then(dof_names);
-    if let Some(names) = &names {
-        for (i, v) in raw.nonlinearities.iter_mut().flatten().enumerate() {
-            dof_refs(
-                &mut v.0,
-                &format!("nonlinearities[{i}]"),
-                names,
-                &mut problems,
-            );
-        }
-        for (i, v) in raw.analyses.iter_mut().enumerate() {
-            dof_refs(&mut v.0, &format!("analyses[{i}]"), names, &mut problems);
+    let mut unresolved = None;
+    for (i, v) in raw.nonlinearities.iter_mut().flatten().enumerate() {
+        dof_refs(
+            &mut v.0,
+            &format!("nonlinearities[{i}]"),
+            names.as_deref(),
+            &mut problems,
+            &mut unresolved,
+        );
+    }
+    for (i, v) in raw.analyses.iter_mut().enumerate() {
+        dof_refs(
+            &mut v.0,
+            &format!("analyses[{i}]"),
+            names.as_deref(),
+            &mut problems,
+            &mut unresolved,
+        );
+    }
+    // Names that could not be resolved stop the scenario before validation, which would
+    // have reported the airfoil's own problems (an unknown preset, a wing's mode count out
+    // of range): report them here, ahead of the names they leave unresolved.
+    if let (None, Some(at), Some(a)) = (&names, unresolved, &airfoil) {
+        for (k, p) in crate::validate::airfoil_problems(a).into_iter().enumerate() {
+            problems.insert(at + k, p);
         }
     }
     let damping = match raw.structural_damping {

@@ -163,6 +163,14 @@ fn speed(v: f64) -> bool {
     (0.0..=MAX_SPEED).contains(&v)
 }
 
+/// The airfoil's own problems (what [`validate`] reports under `airfoil`), for when the rest
+/// cannot be validated: DOF names that could not be resolved without a valid airfoil.
+pub(crate) fn airfoil_problems(a: &Airfoil) -> Vec<Problem> {
+    let mut c = Checker::default();
+    airfoil(&mut c, a);
+    c.problems
+}
+
 fn airfoil(c: &mut Checker, a: &Airfoil) {
     match a {
         Airfoil::Modal(m) => {

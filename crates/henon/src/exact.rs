@@ -217,10 +217,20 @@ fn block<S: Simd, const B: usize>(
 }
 
 /// `z ← e^{M δ} z` by the Taylor series, summed until a term is below `ε/4` of `z` (both in
-/// the max norm). `term` and `next` are scratch vectors of the same length as `z`.
+/// the max norm, or with `weights` the max norm of `wᵢ zᵢ`). `term` and `next` are scratch
+/// vectors of the same length as `z`.
+///
+/// Why weights: with balancing, `δ` is bounded by the balanced norm `‖D⁻¹ M D‖₁ δ`, far
+/// above what `‖M‖₁ δ` allows, so the series needs its terms measured where they converge
+/// uniformly: in balanced coordinates, `wᵢ = 1/dᵢ`. The affine component (`z_N = 1`) gets
+/// weight 0 there, so that the test is relative to the state however small it is: a state
+/// decayed far below 1 would otherwise stop the series after one term, relative error
+/// `(‖M̃‖δ)²/2` per use (with balancing up to 3 %; without, `‖M‖₁δ ≤ 1/4` overstates the
+/// flow's rates of the models here so much that the plain test stays at round-off).
 struct TaylorOp<'a> {
     aug: &'a Dense,
     delta: f64,
+    weights: Option<&'a [f64]>,
     z: &'a mut [f64],
     term: &'a mut [f64],
     next: &'a mut [f64],
@@ -266,6 +276,13 @@ impl WithSimd for TaylorOp<'_> {
                 tn = tn.max(t.abs());
                 zn = zn.max(zi.abs());
             }
+            if let Some(w) = self.weights {
+                (tn, zn) = (0.0, 0.0);
+                for ((t, zi), wi) in term.iter().zip(z.iter()).zip(w) {
+                    tn = tn.max((t * wi).abs());
+                    zn = zn.max((zi * wi).abs());
+                }
+            }
             if tn <= f64::EPSILON * 0.25 * zn {
                 break;
             }
@@ -284,6 +301,22 @@ struct RegionCache {
     /// The augmented matrix `M`.
     aug: Dense,
 }
+
+/// When [`ExactAffine`] balances its matrices before building the halvings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Balancing {
+    Off,
+    On,
+    Auto,
+}
+
+/// Levels [`ExactAffine::with_auto_balancing`] must save to balance: a factor `2^10` in the
+/// norm. Balancing is exact in floating point but changes the halvings at round-off, so a
+/// run's last bits; below this saving (at most ten mat-vecs per landing and ten matrices per
+/// region) keeping the plain halvings' bits is worth more. For scale: a typical section's
+/// balancing saves 5–8 levels (the thesis' A1–A3 at their speeds and steps), a strip-theory
+/// wing with 6 + 6 modes 12–13 and with 20 + 20 modes 17.
+pub const AUTO_BALANCE_MIN_SAVING: usize = 10;
 
 /// Exact propagator of a [`PiecewiseAffine`] system.
 #[derive(Debug)]
@@ -310,11 +343,17 @@ pub struct ExactAffine<'s, S: PiecewiseAffine + ?Sized> {
     aug_norm: f64,
     /// Bound on `‖M‖₁ δ` of a Taylor remainder ([`Self::with_taylor_norm`]).
     taylor_norm: f64,
-    /// Whether the halvings and the dyadic depth come from the balanced matrices
-    /// ([`ExactAffine::with_balancing`]).
+    /// Whether to balance: never, always ([`ExactAffine::with_balancing`]) or when it pays
+    /// ([`ExactAffine::with_auto_balancing`]).
+    balancing: Balancing,
+    /// Whether the halvings and the dyadic depth of this step come from the balanced matrices
+    /// (decided by [`Integrator::prepare`] from `balancing`).
     balance: bool,
     /// The balancing `D` (powers of two, one per augmented state; all 1 without balancing).
     scale: Vec<f64>,
+    /// With balancing, the Taylor series' weights `1/dᵢ` of the state and 0 for the affine
+    /// component and the padding ([`TaylorOp`]).
+    weights: Aligned,
 }
 
 /// Diagonal balancing by powers of two (Parlett & Reinsch 1969; LAPACK `dgebal` without
@@ -394,8 +433,10 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
             grad: vec![0.0; n + 1],
             aug_norm: 0.0,
             taylor_norm: DEFAULT_TAYLOR_NORM,
+            balancing: Balancing::Off,
             balance: false,
             scale: vec![1.0; n + 1],
+            weights: Aligned::zeros(ld),
         })
     }
 
@@ -434,11 +475,30 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
     /// per region (memory) and fewer mat-vecs per landing. Off by default, so that existing
     /// results stay bit for bit.
     pub fn with_balancing(mut self) -> Self {
-        self.balance = true;
+        self.balancing = Balancing::On;
         // Forces `prepare` to redo the depth and drops any region built without balancing.
         self.cache = Vec::new();
         self.cache_bytes = 0;
         self
+    }
+
+    /// [`Self::with_balancing`] only where it pays: the step's halvings are balanced when that
+    /// makes the dyadic depth at least [`AUTO_BALANCE_MIN_SAVING`] levels shallower, and are
+    /// the plain ones otherwise — bit for bit what [`Self::new`] alone gives. So a
+    /// moderately scaled model (a typical section) keeps its results to the last bit, and a
+    /// badly scaled one (a wing with many bending modes) gets the shallow, smaller cache and
+    /// the cheaper landings. [`Self::balanced`] tells which was chosen.
+    pub fn with_auto_balancing(mut self) -> Self {
+        self.balancing = Balancing::Auto;
+        self.cache = Vec::new();
+        self.cache_bytes = 0;
+        self
+    }
+
+    /// Whether this step's halvings are balanced (after the run's first `prepare`; see
+    /// [`Self::with_auto_balancing`]).
+    pub fn balanced(&self) -> bool {
+        self.balance
     }
 
     /// The number of cached dyadic levels `L` (after the run's first `prepare`).
@@ -494,6 +554,47 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
     fn region_bytes(&self) -> usize {
         let ld = (self.n + 1).div_ceil(ROW_PAD) * ROW_PAD;
         (self.levels + 2) * ld * (self.n + 1) * std::mem::size_of::<f64>()
+    }
+
+    /// Parlett–Reinsch scale `D` of the element-wise largest `|M_r|` over the regions.
+    fn balancing_scale(&self) -> Vec<f64> {
+        let n = self.n;
+        let mut b = Mat::<f64>::zeros(n + 1, n + 1);
+        for r in 0..self.sys.n_regions() {
+            let (a, off) = (self.sys.matrix(r), self.sys.offset(r));
+            for j in 0..n {
+                for i in 0..n {
+                    b[(i, j)] = b[(i, j)].max(a[(i, j)].abs());
+                }
+            }
+            for i in 0..n {
+                b[(i, n)] = b[(i, n)].max(off[i].abs());
+            }
+        }
+        balancing(&b)
+    }
+
+    /// The largest `‖M_r‖₁` over the regions, or of `D⁻¹ M_r D` with `d` given. The norms need
+    /// no matrix copy: column sums of `A_r` and `‖b_r‖₁`.
+    fn max_norm(&self, d: Option<&[f64]>) -> f64 {
+        let n = self.n;
+        (0..self.sys.n_regions())
+            .map(|r| {
+                let a = self.sys.matrix(r);
+                if let Some(d) = d {
+                    // Column sums of D⁻¹ M_r D.
+                    let off = self.sys.offset(r);
+                    let cols = (0..n)
+                        .map(|j| (0..n).map(|i| a[(i, j)].abs() * d[j] / d[i]).sum::<f64>())
+                        .fold(0.0, f64::max);
+                    return cols.max((0..n).map(|i| off[i].abs() * d[n] / d[i]).sum::<f64>());
+                }
+                let cols = (0..a.ncols())
+                    .map(|j| (0..a.nrows()).map(|i| a[(i, j)].abs()).sum::<f64>())
+                    .fold(0.0, f64::max);
+                cols.max(self.sys.offset(r).iter().map(|v| v.abs()).sum::<f64>())
+            })
+            .fold(0.0, f64::max)
     }
 
     /// Builds region `r`'s halvings `e^{M Δt/2^m}` (after [`Integrator::prepare`]).
@@ -622,6 +723,7 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
         self.arch.dispatch(TaylorOp {
             aug: &self.cache[r].as_ref().expect("built").aug,
             delta,
+            weights: self.balance.then_some(&self.weights[..]),
             z: &mut self.z,
             term: &mut self.term,
             next: &mut self.z2,
@@ -689,45 +791,35 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
             return Ok(());
         }
         // The step's dyadic depth from the largest ‖M_r‖₁ of all regions, so that every
-        // region (built or not) shares one subdivision of Δt. The norms need no matrix copy:
-        // column sums of A_r and ‖b_r‖₁.
-        let n = self.n;
-        if self.balance {
-            let mut b = Mat::<f64>::zeros(n + 1, n + 1);
-            for r in 0..self.sys.n_regions() {
-                let (a, off) = (self.sys.matrix(r), self.sys.offset(r));
-                for j in 0..n {
-                    for i in 0..n {
-                        b[(i, j)] = b[(i, j)].max(a[(i, j)].abs());
+        // region (built or not) shares one subdivision of Δt.
+        let depth = |norm: f64| {
+            ((norm * dt / self.taylor_norm).log2().ceil().max(0.0) as usize)
+                .clamp(MIN_LEVELS, MAX_LEVELS)
+        };
+        let plain = self.max_norm(None);
+        let (balance, norm) = match self.balancing {
+            Balancing::Off => (false, plain),
+            Balancing::On | Balancing::Auto => {
+                let d = self.balancing_scale();
+                let balanced = self.max_norm(Some(&d));
+                let on = self.balancing == Balancing::On
+                    || depth(plain) >= depth(balanced) + AUTO_BALANCE_MIN_SAVING;
+                if on {
+                    self.weights.fill(0.0);
+                    for (w, di) in self.weights.iter_mut().zip(&d[..self.n]) {
+                        *w = 1.0 / di;
                     }
-                }
-                for i in 0..n {
-                    b[(i, n)] = b[(i, n)].max(off[i].abs());
+                    self.scale = d;
+                    (true, balanced)
+                } else {
+                    self.scale.fill(1.0);
+                    (false, plain)
                 }
             }
-            self.scale = balancing(&b);
-        }
-        let d = &self.scale;
-        let norm = (0..self.sys.n_regions())
-            .map(|r| {
-                let a = self.sys.matrix(r);
-                if self.balance {
-                    // Column sums of D⁻¹ M_r D.
-                    let off = self.sys.offset(r);
-                    let cols = (0..n)
-                        .map(|j| (0..n).map(|i| a[(i, j)].abs() * d[j] / d[i]).sum::<f64>())
-                        .fold(0.0, f64::max);
-                    return cols.max((0..n).map(|i| off[i].abs() * d[n] / d[i]).sum::<f64>());
-                }
-                let cols = (0..a.ncols())
-                    .map(|j| (0..a.nrows()).map(|i| a[(i, j)].abs()).sum::<f64>())
-                    .fold(0.0, f64::max);
-                cols.max(self.sys.offset(r).iter().map(|v| v.abs()).sum::<f64>())
-            })
-            .fold(0.0, f64::max);
+        };
+        self.balance = balance;
         self.aug_norm = norm;
-        self.levels = ((norm * dt / self.taylor_norm).log2().ceil().max(0.0) as usize)
-            .clamp(MIN_LEVELS, MAX_LEVELS);
+        self.levels = depth(norm);
         self.dt = dt;
         self.cache = (0..self.sys.n_regions()).map(|_| None).collect();
         self.cache_bytes = 0;
@@ -932,20 +1024,28 @@ mod tests {
             plain.levels()
         );
         let mut worst = [0.0f64; 2];
-        for tau in [dt / 1024.0, dt / 3.0, 0.5 * dt, 0.7 * dt, dt] {
-            for (e, ex) in [&mut plain, &mut bal].into_iter().enumerate() {
-                ex.load(&x0);
-                ex.propagate(0, tau, None);
-                for (k, w) in omegas.iter().enumerate() {
-                    let (x, v) = (x0[2 * k], x0[2 * k + 1]);
-                    let (c, s) = ((w * tau).cos(), (w * tau).sin());
-                    let amp = (x * x * w * w + v * v).sqrt();
-                    let ex_ = (ex.z[2 * k] - (x * c + v / w * s)).abs() * w / amp;
-                    let ev = (ex.z[2 * k + 1] - (-x * w * s + v * c)).abs() / amp;
-                    worst[e] = worst[e].max(ex_).max(ev);
+        // A state of order 1 and one far below the affine component's 1 (a decayed motion:
+        // the balanced Taylor series once stopped after one term there, 3 % off).
+        let mut tiny = [0.0f64; 2];
+        for size in [1.0, 1e-40] {
+            let x0: Vec<f64> = x0.iter().map(|v| v * size).collect();
+            for tau in [dt / 1024.0, dt / 3.0, 0.5 * dt, 0.7 * dt, dt] {
+                for (e, ex) in [&mut plain, &mut bal].into_iter().enumerate() {
+                    ex.load(&x0);
+                    ex.propagate(0, tau, None);
+                    for (k, w) in omegas.iter().enumerate() {
+                        let (x, v) = (x0[2 * k], x0[2 * k + 1]);
+                        let (c, s) = ((w * tau).cos(), (w * tau).sin());
+                        let amp = (x * x * w * w + v * v).sqrt();
+                        let ex_ = (ex.z[2 * k] - (x * c + v / w * s)).abs() * w / amp;
+                        let ev = (ex.z[2 * k + 1] - (-x * w * s + v * c)).abs() / amp;
+                        let slot = if size == 1.0 { &mut worst } else { &mut tiny };
+                        slot[e] = slot[e].max(ex_).max(ev);
+                    }
                 }
             }
         }
+        assert!(tiny[1] < 1e-11, "balanced, tiny state {:e}", tiny[1]);
         assert!(
             worst[1] < 1e-11,
             "balanced {:e}, plain {:e}",
@@ -958,6 +1058,59 @@ mod tests {
             worst[1],
             worst[0]
         );
+    }
+
+    /// `with_auto_balancing` chooses the balanced halvings where they save at least
+    /// [`AUTO_BALANCE_MIN_SAVING`] levels (the badly scaled oscillators above: its flow is then
+    /// bit for bit `with_balancing`'s) and the plain ones otherwise (a random, well-scaled
+    /// system: bit for bit `new`'s), on and between the dyadic grid.
+    #[test]
+    fn auto_balancing_balances_only_where_it_saves_levels() {
+        let omegas = [10.0, 100.0, 1000.0, 1e4];
+        let n = 2 * omegas.len();
+        let mut a = Mat::<f64>::zeros(n, n);
+        for (k, w) in omegas.iter().enumerate() {
+            a[(2 * k, 2 * k + 1)] = 1.0;
+            a[(2 * k + 1, 2 * k)] = -w * w;
+        }
+        let stiff = AffineSystem::new(vec![(a, vec![0.0; n])], vec![], intervals()).unwrap();
+        let tame = random_system(6, 50.0, 3);
+        let dt = 2e-3;
+        for (label, sys, want_balanced) in [("stiff", &stiff, true), ("tame", &tame, false)] {
+            let n = crate::system::Switching::n_states(sys);
+            let x0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7 + 0.3).sin()).collect();
+            let mut auto = ExactAffine::new(sys).unwrap().with_auto_balancing();
+            auto.prepare(dt).unwrap();
+            let mut twin = if want_balanced {
+                ExactAffine::new(sys).unwrap().with_balancing()
+            } else {
+                ExactAffine::new(sys).unwrap()
+            };
+            twin.prepare(dt).unwrap();
+            let mut plain = ExactAffine::new(sys).unwrap();
+            plain.prepare(dt).unwrap();
+            let mut bal = ExactAffine::new(sys).unwrap().with_balancing();
+            bal.prepare(dt).unwrap();
+            assert_eq!(auto.balanced(), want_balanced, "{label}");
+            assert_eq!(
+                plain.levels() >= bal.levels() + AUTO_BALANCE_MIN_SAVING,
+                want_balanced,
+                "{label}: levels {} plain, {} balanced",
+                plain.levels(),
+                bal.levels()
+            );
+            assert_eq!(auto.levels(), twin.levels(), "{label}");
+            for tau in [dt / 1024.0, dt / 3.0, 0.7 * dt, dt] {
+                for ex in [&mut auto, &mut twin] {
+                    ex.load(&x0);
+                    ex.propagate(0, tau, None);
+                }
+                let bits = |ex: &ExactAffine<'_, AffineSystem>| -> Vec<u64> {
+                    ex.z[..n].iter().map(|v| v.to_bits()).collect()
+                };
+                assert_eq!(bits(&auto), bits(&twin), "{label} at {tau}");
+            }
+        }
     }
 
     /// `A x` by [`MatVec`] under `simd`, checked against the plain sum for many sizes.
@@ -1034,6 +1187,7 @@ mod tests {
             f(TaylorOp {
                 aug: &ex.cache[0].as_ref().unwrap().aug,
                 delta,
+                weights: None,
                 z: &mut z,
                 term: &mut term,
                 next: &mut next,

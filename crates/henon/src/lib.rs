@@ -33,7 +33,9 @@ pub use driver::{
     DEFAULT_MAX_EVENTS_PER_STEP, DEFAULT_MAX_SUBDIVISIONS,
 };
 pub use error::HenonError;
-pub use exact::{ExactAffine, DEFAULT_CACHE_LIMIT, DEFAULT_TAYLOR_NORM, MAX_TAYLOR_NORM};
+pub use exact::{
+    ExactAffine, AUTO_BALANCE_MIN_SAVING, DEFAULT_CACHE_LIMIT, DEFAULT_TAYLOR_NORM, MAX_TAYLOR_NORM,
+};
 pub use expm::{expm, norm1};
 pub use lco::{
     package_distance, LcoDetector, LcoReport, LcoSettings, DEFAULT_IDENTICAL_PACKAGES,

@@ -176,8 +176,11 @@ impl<'s, S: PiecewiseAffine + ?Sized> FlowMap<'s, S> {
         }
         // One build per parameter value and a few landings per flow: fewer cached halvings
         // and longer Taylor series are the cheaper side of the trade
-        // (`ExactAffine::with_taylor_norm`).
-        let mut exact = ExactAffine::new(sys)?.with_taylor_norm(henon::MAX_TAYLOR_NORM)?;
+        // (`ExactAffine::with_taylor_norm`). Badly scaled models (many bending modes) get
+        // balanced halvings, the others keep their bits (`with_auto_balancing`).
+        let mut exact = ExactAffine::new(sys)?
+            .with_taylor_norm(henon::MAX_TAYLOR_NORM)?
+            .with_auto_balancing();
         exact.prepare(dt)?;
         Ok(Self {
             sys,

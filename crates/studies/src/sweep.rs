@@ -520,8 +520,12 @@ where
     S: henon::PiecewiseAffine + henon::PiecewiseRhs + ?Sized,
 {
     match tableau(method) {
+        // Balanced halvings where they save many levels (a wing with many bending modes:
+        // fewer matrices per region and cheaper landings); a typical section keeps the plain
+        // halvings' bits (`henon::AUTO_BALANCE_MIN_SAVING`).
         None => ExactAffine::new(sys)
             .map_err(integ_err)?
+            .with_auto_balancing()
             .integrate(0.0, x0, settings, obs),
         Some((_, t)) => RkHenon::new(sys, t).integrate(0.0, x0, settings, obs),
     }

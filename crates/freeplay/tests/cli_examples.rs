@@ -10,7 +10,7 @@ use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, SweepSettings};
 use serde_json::Value;
 
-use common::{examples, examples_dir, freeplay, scenario_file, tmp};
+use common::{examples, examples_dir, freeplay, freeplay_in, scenario_file, tmp};
 
 /// Runs one example with `--json --quiet` into a fresh directory and checks what any run must
 /// satisfy: exit 0, stdout is exactly the results JSON also written to the directory, every
@@ -851,12 +851,8 @@ fn default_output_directory_is_named_after_the_scenario() {
     let dir = tmp("default-out");
     let src = std::fs::read_to_string(examples_dir().join("a1-flutter.json")).unwrap();
     scenario_file(&dir, "my-wing.json", &src);
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_freeplay"))
-        .args(["run", "my-wing.json", "--quiet"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert!(o.status.success());
+    let o = freeplay_in(&dir, &["run", "my-wing.json", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
     assert!(dir.join("freeplay-out/my-wing/results.json").is_file());
 }
 

@@ -7,10 +7,9 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 
 use aeromodel::{Preset, TypicalSection};
-use common::{freeplay, scenario_file, tmp};
+use common::{freeplay, freeplay_closed_stdout, listing, scenario_file, tmp};
 use dynsys::exact_flutter_points;
 use serde_json::{json, Value};
 
@@ -22,16 +21,6 @@ fn a1(aero: Value) -> Value {
         "aerodynamics": aero,
         "analyses": [{"kind": "flutter", "v_min_m_s": 0.1, "v_max_m_s": 60.0, "n_points": 600}]
     })
-}
-
-/// Every file and directory in `dir`, sorted (hidden temporaries included).
-fn listing(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 /// `freeplay run SCENARIO --json`: its results.
@@ -359,22 +348,15 @@ fn a_closed_stdout_leaves_complete_files() {
     ]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     assert_eq!(o.stdout.lines().count(), 6, "{}", o.stdout);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_freeplay"))
-        .args([
-            "export-modal",
-            path(&scenario),
-            "--out",
-            path(&closed.join("m.json")),
-            "--npy",
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    drop(child.stdout.take());
-    let o = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(0), "{err}");
+    let o = freeplay_closed_stdout(&[
+        "export-modal",
+        path(&scenario),
+        "--out",
+        path(&closed.join("m.json")),
+        "--npy",
+    ]);
+    let err = &o.stderr;
+    assert_eq!(o.code, 0, "{err}");
     assert!(
         !err.contains("panicked") && !err.contains("Broken pipe"),
         "{err}"

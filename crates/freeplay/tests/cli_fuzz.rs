@@ -11,7 +11,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use rayon::prelude::*;
 use serde_json::Value;
 
-use common::{examples, freeplay, scenario_file, tmp};
+use common::{examples, freeplay, freeplay_closed_stdout, scenario_file, tmp};
 
 /// xorshift64* (Vigna 2016): small, deterministic, good enough to pick mutations.
 struct Rng(u64);
@@ -352,45 +352,22 @@ fn mutants_through_the_program_exit_0_or_2_with_messages() {
 /// I/O error (exit 1); the foreign directory is never touched.
 #[test]
 fn mutants_into_closed_pipes_full_disks_and_foreign_directories() {
-    use std::process::{Command, Stdio};
     let dir = tmp("fuzz-streams");
     let foreign = dir.join("foreign");
     std::fs::create_dir(&foreign).unwrap();
     std::fs::write(foreign.join("notes.txt"), "mine\n").unwrap();
-    let bin = env!("CARGO_BIN_EXE_freeplay");
     for (i, t) in mutants(60, 0x5EED_F00D_1234_9876).iter().enumerate() {
         let f = scenario_file(&dir, &format!("s{i}.json"), t);
         let f = f.to_str().unwrap();
         let accepted = verdict(t).unwrap() == Verdict::Accepted;
-        let mut child = Command::new(bin)
-            .args(["check", f])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        drop(child.stdout.take());
-        let o = child.wait_with_output().unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(!err.contains("panicked"), "{t}: {err}");
-        assert_eq!(
-            o.status.code(),
-            Some(if accepted { 0 } else { 2 }),
-            "{t}: {err}"
-        );
+        let o = freeplay_closed_stdout(&["check", f]);
+        assert!(!o.stderr.contains("panicked"), "{t}: {}", o.stderr);
+        assert_eq!(o.code, if accepted { 0 } else { 2 }, "{t}: {}", o.stderr);
         #[cfg(target_os = "linux")]
         {
-            let o = Command::new(bin)
-                .args(["check", f])
-                .stdout(std::fs::File::create("/dev/full").unwrap())
-                .output()
-                .unwrap();
-            let err = String::from_utf8_lossy(&o.stderr);
-            assert!(!err.contains("panicked"), "{t}: {err}");
-            assert_eq!(
-                o.status.code(),
-                Some(if accepted { 1 } else { 2 }),
-                "{t}: {err}"
-            );
+            let o = common::freeplay_full_stdout(&["check", f]);
+            assert!(!o.stderr.contains("panicked"), "{t}: {}", o.stderr);
+            assert_eq!(o.code, if accepted { 1 } else { 2 }, "{t}: {}", o.stderr);
         }
         let o = freeplay(&["run", f, "--out", foreign.to_str().unwrap(), "--quiet"]);
         assert!(!o.stderr.contains("panicked"), "{t}: {}", o.stderr);

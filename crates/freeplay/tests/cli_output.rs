@@ -10,23 +10,14 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use common::{examples_dir, freeplay, scenario_file, tmp};
-
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_freeplay")
-}
+#[cfg(target_os = "linux")]
+use common::freeplay_full_stdout;
+use common::{examples_dir, freeplay, freeplay_closed_stdout, freeplay_in, scenario_file, tmp};
 
 /// Runs the program in `cwd`; (exit code, stderr).
 fn run_in(cwd: &Path, args: &[&str]) -> (i32, String) {
-    let o = Command::new(bin())
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
+    let o = freeplay_in(cwd, args);
+    (o.code, o.stderr)
 }
 
 /// `proj/` holding the flutter example and a note of the user's, as in the report.
@@ -194,17 +185,10 @@ fn stdout_commands(dir: &Path) -> Vec<Vec<String>> {
 fn a_closed_pipe_ends_quietly() {
     let dir = tmp("out-pipe");
     for args in stdout_commands(&dir) {
-        let mut child = Command::new(bin())
-            .args(&args)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        drop(child.stdout.take());
-        let o = child.wait_with_output().unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_ne!(o.status.code(), Some(101), "{args:?}: {err}");
-        assert!(o.status.code().is_some(), "{args:?} killed by a signal");
+        let o = freeplay_closed_stdout(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        let err = &o.stderr;
+        assert_ne!(o.code, 101, "{args:?}: {err}");
+        assert_ne!(o.code, -1, "{args:?} killed by a signal");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
         assert!(!err.contains("Broken pipe"), "{args:?}: {err}");
     }
@@ -219,13 +203,9 @@ fn a_full_disk_is_an_io_error() {
         if args[0] == "--help" {
             continue; // clap's own help printing.
         }
-        let o = Command::new(bin())
-            .args(&args)
-            .stdout(fs::File::create("/dev/full").unwrap())
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        let o = freeplay_full_stdout(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        let err = &o.stderr;
+        assert_eq!(o.code, 1, "{args:?}: {err}");
         assert!(err.contains("error: writing to stdout"), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
@@ -275,7 +255,7 @@ fn concurrent_runs_leave_one_complete_output() {
     let proj = project("out-race");
     let children: Vec<_> = (0..8)
         .map(|_| {
-            Command::new(bin())
+            Command::new(env!("CARGO_BIN_EXE_freeplay"))
                 .current_dir(&proj)
                 .args(["run", "a1-flutter.json", "--out", "res", "--quiet"])
                 .stderr(Stdio::piped())

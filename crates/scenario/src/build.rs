@@ -520,67 +520,50 @@ fn build_wing(
 /// Roger fit and the state space (so `M_a` singular, a rank-deficient fit, … are caught), and
 /// the piecewise system at one speed (so the nonlinearities fit the model).
 pub fn build(s: &Scenario) -> Result<Built, Problem> {
-    if let Airfoil::Wing(spec) = &s.airfoil {
-        let (model, wing) = build_wing(s, spec)?;
-        finite_state_matrix(s, None, &model)?;
-        let (nonlinearities, index) = nonlinearities(s);
-        dynsys::AeroPiecewise::new(&model, 1.0, &nonlinearities)
-            .map_err(|e| Problem::new("nonlinearities", e.to_string()))?;
-        elt_stiffness(s, &model, &nonlinearities, &index)?;
-        return Ok(Built {
-            params: None,
-            modal: None,
-            wing: Some(wing),
-            rotation: rotation(&s.airfoil),
-            aero: aero_config(s),
-            model,
-            nonlinearities,
-            index,
-        });
-    }
-    if let Airfoil::Modal(spec) = &s.airfoil {
-        let (model, modal) = build_modal(s, spec)?;
-        finite_state_matrix(s, None, &model)?;
-        let (nonlinearities, index) = nonlinearities(s);
-        dynsys::AeroPiecewise::new(&model, 1.0, &nonlinearities)
-            .map_err(|e| Problem::new("nonlinearities", e.to_string()))?;
-        elt_stiffness(s, &model, &nonlinearities, &index)?;
-        return Ok(Built {
-            params: None,
-            modal: Some(modal),
-            wing: None,
-            rotation: rotation(&s.airfoil),
-            aero: aero_config(s),
-            model,
-            nonlinearities,
-            index,
-        });
-    }
-    let params = section_params(s)?;
-    let top = s.structural_damping.is_some();
-    let section =
-        TypicalSection::new(params.clone()).map_err(|e| param_problem(&s.airfoil, top, e))?;
-    let aero = aero_config(s);
-    aero.validate().map_err(aero_problem)?;
-    let model = AeroelasticModel::from_section(&section, &aero).map_err(|e| match e {
-        DynError::Param(p) => aero_problem(p),
-        DynError::SingularMass => Problem::new(
-            "airfoil",
-            format!("{e}: the apparent mass cancels the structural mass (check m, i_alpha, i_beta, b, rho)"),
-        ),
-        other => Problem::new("airfoil", other.to_string()),
-    })?;
-    finite_state_matrix(s, Some(&params), &model)?;
+    let (mut params, mut modal, mut wing) = (None, None, None);
+    let model = match &s.airfoil {
+        Airfoil::Wing(spec) => {
+            let (model, w) = build_wing(s, spec)?;
+            wing = Some(w);
+            model
+        }
+        Airfoil::Modal(spec) => {
+            let (model, m) = build_modal(s, spec)?;
+            modal = Some(m);
+            model
+        }
+        _ => {
+            let p = section_params(s)?;
+            let top = s.structural_damping.is_some();
+            let section =
+                TypicalSection::new(p.clone()).map_err(|e| param_problem(&s.airfoil, top, e))?;
+            let aero = aero_config(s);
+            aero.validate().map_err(aero_problem)?;
+            let model = AeroelasticModel::from_section(&section, &aero).map_err(|e| match e {
+                DynError::Param(p) => aero_problem(p),
+                DynError::SingularMass => Problem::new(
+                    "airfoil",
+                    format!("{e}: the apparent mass cancels the structural mass (check m, i_alpha, i_beta, b, rho)"),
+                ),
+                other => Problem::new("airfoil", other.to_string()),
+            })?;
+            params = Some(p);
+            model
+        }
+    };
+    // What every model form goes through: a finite state matrix, a piecewise system the
+    // nonlinearities can be put on, and hinge stiffnesses the ELT can divide by.
+    finite_state_matrix(s, params.as_ref(), &model)?;
     let (nonlinearities, index) = nonlinearities(s);
     dynsys::AeroPiecewise::new(&model, 1.0, &nonlinearities)
         .map_err(|e| Problem::new("nonlinearities", e.to_string()))?;
     elt_stiffness(s, &model, &nonlinearities, &index)?;
     Ok(Built {
-        params: Some(params),
-        modal: None,
-        wing: None,
+        params,
+        modal,
+        wing,
         rotation: rotation(&s.airfoil),
-        aero,
+        aero: aero_config(s),
         model,
         nonlinearities,
         index,

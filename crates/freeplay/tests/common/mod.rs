@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Stdio};
 
 /// The repository's `examples/` directory.
 pub fn examples_dir() -> PathBuf {
@@ -37,17 +37,63 @@ pub struct Out {
     pub stderr: String,
 }
 
-/// Runs `freeplay args…`.
-pub fn freeplay(args: &[&str]) -> Out {
-    let o = Command::new(env!("CARGO_BIN_EXE_freeplay"))
-        .args(args)
-        .output()
-        .expect("freeplay runs");
+/// The program with `args`, as a command to adjust before it runs.
+fn command(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_freeplay"));
+    c.args(args);
+    c
+}
+
+fn out(o: std::process::Output) -> Out {
     Out {
         code: o.status.code().unwrap_or(-1),
         stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
         stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
     }
+}
+
+/// Runs `freeplay args…`.
+pub fn freeplay(args: &[&str]) -> Out {
+    out(command(args).output().expect("freeplay runs"))
+}
+
+/// Runs `freeplay args…` in the working directory `cwd`.
+pub fn freeplay_in(cwd: &Path, args: &[&str]) -> Out {
+    out(command(args)
+        .current_dir(cwd)
+        .output()
+        .expect("freeplay runs"))
+}
+
+/// Runs `freeplay args…` with its stdout closed before it writes (a reader that went away,
+/// as `freeplay … | head -0`). `code` is -1 when a signal ended it.
+pub fn freeplay_closed_stdout(args: &[&str]) -> Out {
+    let mut child = command(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("freeplay runs");
+    drop(child.stdout.take());
+    out(child.wait_with_output().expect("freeplay ends"))
+}
+
+/// Runs `freeplay args…` with stdout on a full disk (`/dev/full`: every write fails).
+#[cfg(target_os = "linux")]
+pub fn freeplay_full_stdout(args: &[&str]) -> Out {
+    out(command(args)
+        .stdout(std::fs::File::create("/dev/full").expect("/dev/full"))
+        .output()
+        .expect("freeplay runs"))
+}
+
+/// Every file and directory in `dir`, sorted (hidden temporaries included).
+pub fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
 }
 
 /// Writes `text` as a scenario file named `name` in `dir`.

@@ -237,6 +237,11 @@ def _drop_none(d: Mapping[str, Any]) -> Dict[str, Any]:
     return {k: v for k, v in d.items() if v is not None}
 
 
+def _integration(method: Optional[str], dt: Optional[float]) -> Optional[Dict[str, Any]]:
+    """An analysis' ``integration`` entry, or None when neither field is given."""
+    return _drop_none({"method": method, "dt_s": dt}) or None
+
+
 def freeplay(
     dof: Union[int, str],
     delta_deg: Optional[float] = None,
@@ -519,7 +524,7 @@ class Model:
             "speed_m_s": speed,
             "direction": direction,
             "t_max_s": t_max,
-            "integration": _drop_none({"method": method, "dt_s": dt}) or None,
+            "integration": _integration(method, dt),
             **fields,
         }
         return self._analysis(a, nonlinearities, progress)
@@ -548,7 +553,7 @@ class Model:
             "t_end_s": t_end,
             "t_from_s": t_from,
             "initial_conditions": _initial_conditions(x0),
-            "integration": _drop_none({"method": method, "dt_s": dt}) or None,
+            "integration": _integration(method, dt),
             **fields,
         }
         return self._analysis(a, nonlinearities, progress)
@@ -611,16 +616,7 @@ class Model:
         **fields: Any,
     ) -> Result:
         """The iterative ELT for freeplay with friction (§4.2.2, steps 1–9)."""
-        a = {
-            "kind": "iterative-elt",
-            "v_min_m_s": v_min,
-            "v_max_m_s": v_max,
-            "speed_step_m_s": step,
-            "p_count": p_count,
-            "dof": dof,
-            **fields,
-        }
-        return self._analysis(a, nonlinearities, progress)
+        return self._elt("iterative-elt", nonlinearities, v_min, v_max, step, p_count, dof, progress, fields)
 
     def lco_continuation(
         self,

@@ -501,6 +501,14 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
         self.balance
     }
 
+    /// The balancing `D` of the states (`x̃ = D⁻¹ x`; powers of two) when this step's
+    /// halvings are balanced, `None` otherwise (after the run's first `prepare`). For callers
+    /// that exponentiate the same regions themselves (a periodic orbit's segment Jacobians)
+    /// and want the same well-scaled coordinates.
+    pub fn balancing_scale(&self) -> Option<&[f64]> {
+        self.balance.then(|| &self.scale[..self.n])
+    }
+
     /// The number of cached dyadic levels `L` (after the run's first `prepare`).
     pub fn levels(&self) -> usize {
         self.levels
@@ -557,7 +565,7 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
     }
 
     /// Parlett–Reinsch scale `D` of the element-wise largest `|M_r|` over the regions.
-    fn balancing_scale(&self) -> Vec<f64> {
+    fn compute_balancing(&self) -> Vec<f64> {
         let n = self.n;
         let mut b = Mat::<f64>::zeros(n + 1, n + 1);
         for r in 0..self.sys.n_regions() {
@@ -800,7 +808,7 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
         let (balance, norm) = match self.balancing {
             Balancing::Off => (false, plain),
             Balancing::On | Balancing::Auto => {
-                let d = self.balancing_scale();
+                let d = self.compute_balancing();
                 let balanced = self.max_norm(Some(&d));
                 let on = self.balancing == Balancing::On
                     || depth(plain) >= depth(balanced) + AUTO_BALANCE_MIN_SAVING;

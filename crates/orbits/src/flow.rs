@@ -75,6 +75,9 @@ pub struct FlowMap<'s, S: PiecewiseAffine + ?Sized> {
     /// Segment exponentials `e^{A_r τ₀}` computed by [`henon::expm`], kept for the next
     /// Jacobians of this system (see [`SegmentCache`]).
     segments: SegmentCache,
+    /// The propagator's balancing `D` when it balances (a badly scaled model): the segment
+    /// exponentials are then taken of `D⁻¹ A_r D` and scaled back, as its halvings are.
+    scale: Option<Vec<f64>>,
 }
 
 /// Bases `(r, τ₀, e^{A_r τ₀})` for segment Jacobians.
@@ -182,6 +185,7 @@ impl<'s, S: PiecewiseAffine + ?Sized> FlowMap<'s, S> {
             .with_taylor_norm(henon::MAX_TAYLOR_NORM)?
             .with_auto_balancing();
         exact.prepare(dt)?;
+        let scale = exact.balancing_scale().map(<[f64]>::to_vec);
         Ok(Self {
             sys,
             exact,
@@ -189,6 +193,7 @@ impl<'s, S: PiecewiseAffine + ?Sized> FlowMap<'s, S> {
             divergence_bound,
             n: sys.n_states(),
             segments: SegmentCache::default(),
+            scale,
         })
     }
 
@@ -312,9 +317,21 @@ impl<'s, S: PiecewiseAffine + ?Sized> FlowMap<'s, S> {
             return Ok(());
         }
         let a = self.sys.matrix(region);
-        let E = self
-            .segments
-            .exp(region, a.as_ref(), henon::norm1(a.as_ref()), tau)?;
+        let E = match &self.scale {
+            None => self
+                .segments
+                .exp(region, a.as_ref(), henon::norm1(a.as_ref()), tau)?,
+            Some(d) => {
+                // Why: unbalanced, a wing's ω² entries make ‖A τ‖₁ ~10⁵ for a segment, so
+                // ~17 more squarings, each amplifying the Padé error by the inflated norm.
+                // Powers of two: the similarity is exact.
+                let ab = Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] * d[j] / d[i]);
+                let eb = self
+                    .segments
+                    .exp(region, ab.as_ref(), henon::norm1(ab.as_ref()), tau)?;
+                Mat::from_fn(eb.nrows(), eb.ncols(), |i, j| eb[(i, j)] * d[i] / d[j])
+            }
+        };
         let mut out = Mat::<f64>::zeros(J.nrows(), J.ncols());
         matmul(
             out.as_mut(),

@@ -162,3 +162,45 @@ fn friction_sign_changes_need_their_saltation() {
     let err_plain = max_diff(&without_saltation(&sys, &flow, t), &fd);
     assert!(err_plain > 1e-2, "without saltation: {err_plain:e}");
 }
+
+/// A badly scaled system (undamped oscillators `ẍ = −ω² x`, ω = 10 … 10⁴ rad/s, in `[x, v]`
+/// coordinates: `‖A‖₁ = 10⁸` against a spectral radius of 10⁴) is balanced by the flow's
+/// propagator, and so are its segment exponentials: the flow Jacobian over a time that is no
+/// multiple of any period matches the closed form `[[cos ωt, sin ωt/ω], [−ω sin ωt, cos ωt]]`
+/// per oscillator to 1e-10 of each block's scale `max(1, ω, 1/ω)` (unbalanced, the
+/// exponential of `A t` with `‖A t‖₁ ≈ 10⁶` needs ~22 squarings, each amplifying its error).
+#[test]
+fn badly_scaled_segment_jacobians_are_balanced_and_exact() {
+    use henon::{intervals, Surface};
+    let omegas = [10.0, 100.0, 1000.0, 1e4];
+    let n = 2 * omegas.len();
+    let mut a = Mat::<f64>::zeros(n, n);
+    for (k, w) in omegas.iter().enumerate() {
+        a[(2 * k, 2 * k + 1)] = 1.0;
+        a[(2 * k + 1, 2 * k)] = -w * w;
+    }
+    // One surface far outside the motion: a region of its own that is never entered.
+    let sys = AffineSystem::new(
+        vec![(a.clone(), vec![0.0; n]), (a, vec![0.0; n])],
+        vec![Surface::coordinate(0, 10.0).unwrap()],
+        intervals(),
+    )
+    .unwrap();
+    let mut fm = FlowMap::new(&sys, 2e-3, 1e12).unwrap();
+    let x0: Vec<f64> = (0..n).map(|i| 1e-3 * (i as f64 * 0.7 + 0.3).sin()).collect();
+    let t = 0.0123456;
+    let J = fm.flow(&x0, t, true).unwrap().jacobian.unwrap();
+    let mut worst = 0.0f64;
+    for (k, w) in omegas.iter().enumerate() {
+        let (c, s) = ((w * t).cos(), (w * t).sin());
+        let want = [[c, s / w], [-w * s, c]];
+        let block = 1.0f64.max(*w).max(1.0 / w);
+        for (i, row) in want.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                let got = J[(2 * k + i, 2 * k + j)];
+                worst = worst.max((got - v).abs() / block);
+            }
+        }
+    }
+    assert!(worst < 1e-10, "{worst:e}");
+}

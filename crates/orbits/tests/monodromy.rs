@@ -187,7 +187,9 @@ fn badly_scaled_segment_jacobians_are_balanced_and_exact() {
     )
     .unwrap();
     let mut fm = FlowMap::new(&sys, 2e-3, 1e12).unwrap();
-    let x0: Vec<f64> = (0..n).map(|i| 1e-3 * (i as f64 * 0.7 + 0.3).sin()).collect();
+    let x0: Vec<f64> = (0..n)
+        .map(|i| 1e-3 * (i as f64 * 0.7 + 0.3).sin())
+        .collect();
     let t = 0.0123456;
     let J = fm.flow(&x0, t, true).unwrap().jacobian.unwrap();
     let mut worst = 0.0f64;

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{freeplay, scenario_file, tmp};
+use common::{freeplay, run_ok, scenario_file, tmp};
 use serde_json::json;
 
 /// A valid base scenario with every analysis kind and both nonlinearities, as a JSON value
@@ -528,15 +528,7 @@ fn a_byte_order_mark_is_accepted_by_check_and_run() {
     let f = scenario_file(&dir, "s.json", &format!("\u{feff}{s}"));
     let o = freeplay(&["check", f.to_str().unwrap()]);
     assert_eq!(o.code, 0, "{}", o.stderr);
-    let out = dir.join("out");
-    let o = freeplay(&[
-        "run",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(o.code, 0, "{}", o.stderr);
+    run_ok(&f, &dir.join("out"), &[]);
 }
 
 #[test]

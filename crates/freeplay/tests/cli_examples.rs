@@ -10,7 +10,7 @@ use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, SweepSettings};
 use serde_json::Value;
 
-use common::{examples, examples_dir, freeplay, freeplay_in, scenario_file, tmp};
+use common::{examples, examples_dir, freeplay, freeplay_in, run_ok, scenario_file, tmp};
 
 /// Runs one example with `--json --quiet` into a fresh directory and checks what any run must
 /// satisfy: exit 0, stdout is exactly the results JSON also written to the directory, every
@@ -19,15 +19,7 @@ fn run_example(name: &str) -> Value {
     let path = examples_dir().join(format!("{name}.json"));
     let dir = tmp(&format!("ex-{name}"));
     let out_dir = dir.join("out");
-    let o = freeplay(&[
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-        "--json",
-        "--quiet",
-    ]);
-    assert_eq!(o.code, 0, "{name}: stderr {}", o.stderr);
+    let o = run_ok(&path, &out_dir, &["--json"]);
     assert!(o.stderr.is_empty(), "--quiet printed: {}", o.stderr);
     let r: Value = serde_json::from_str(&o.stdout).expect("stdout is one JSON document");
     let on_disk = std::fs::read_to_string(out_dir.join("results.json")).unwrap();
@@ -339,15 +331,7 @@ fn a1_lco_continuation_reports_the_time_domain_lcos_at_20_30_40() {
     });
     let dir = tmp("cont-vs-simulate");
     let f = scenario_file(&dir, "sim.json", &sim.to_string());
-    let o = freeplay(&[
-        "run",
-        f.to_str().unwrap(),
-        "--json",
-        "--quiet",
-        "--out",
-        dir.join("out").to_str().unwrap(),
-    ]);
-    assert_eq!(o.code, 0, "{}", o.stderr);
+    let o = run_ok(&f, &dir.join("out"), &["--json"]);
     let s: Value = serde_json::from_str(&o.stdout).unwrap();
     let reported = c["reported"].as_array().unwrap();
     assert_eq!(
@@ -660,16 +644,7 @@ fn goland_flutter_is_the_library_wing_and_survives_export_modal() {
     let s = serde_json::json!({"version": 1, "airfoil": {"modal": {"file": "goland.json"}},
         "analyses": [{"kind": "flutter", "v_min_m_s": 20.0, "v_max_m_s": 300.0, "n_points": 281}]});
     let f = scenario_file(&dir, "s.json", &s.to_string());
-    let out = dir.join("out");
-    let o = freeplay(&[
-        "run",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-        "--quiet",
-    ]);
-    assert_eq!(o.code, 0, "{}", o.stderr);
+    let o = run_ok(&f, &dir.join("out"), &["--json"]);
     let m: Value = serde_json::from_str(&o.stdout).unwrap();
     let vm = result(&m, 0)["flutter_speed_m_s"].as_f64().unwrap();
     assert!((vm - cli).abs() < 1e-6, "modal {vm} vs wing {cli}");
@@ -787,14 +762,7 @@ fn output_directory_is_replaced_whole_and_kept_on_failure() {
     let dir = tmp("atomic");
     let out = dir.join("out");
     let flutter = examples_dir().join("a1-flutter.json");
-    let o = freeplay(&[
-        "run",
-        flutter.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(o.code, 0, "{}", o.stderr);
+    run_ok(&flutter, &out, &[]);
     // (A file added by hand would make the directory foreign and the run refused — see
     // cli_output.rs; the older run's own files are the stale ones here.)
     let before = snapshot(&out);
@@ -810,14 +778,7 @@ fn output_directory_is_replaced_whole_and_kept_on_failure() {
     // A run replaces the directory as a whole: the older run's flutter files are gone, nothing
     // half-written is left next to it.
     let sim = examples_dir().join("a1-simulate.json");
-    let o = freeplay(&[
-        "run",
-        sim.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(o.code, 0, "{}", o.stderr);
+    run_ok(&sim, &out, &[]);
     let after = snapshot(&out);
     assert!(after.iter().all(|(n, _)| !n.starts_with("flutter")));
     assert!(before.iter().any(|(n, _)| n.starts_with("flutter")));

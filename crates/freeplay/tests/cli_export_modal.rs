@@ -9,7 +9,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use aeromodel::{Preset, TypicalSection};
-use common::{freeplay, freeplay_closed_stdout, listing, scenario_file, tmp};
+use common::{freeplay, freeplay_closed_stdout, listing, run_ok, scenario_file, tmp};
 use dynsys::exact_flutter_points;
 use serde_json::{json, Value};
 
@@ -29,14 +29,7 @@ fn run(dir: &Path, scenario: &Path) -> Value {
         "out-{}",
         scenario.file_stem().unwrap().to_string_lossy()
     ));
-    let o = freeplay(&[
-        "run",
-        scenario.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(o.code, 0, "{}", o.stderr);
+    run_ok(scenario, &out, &[]);
     serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap()
 }
 

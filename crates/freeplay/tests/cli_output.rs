@@ -12,7 +12,9 @@ use std::process::{Command, Stdio};
 
 #[cfg(target_os = "linux")]
 use common::freeplay_full_stdout;
-use common::{examples_dir, freeplay, freeplay_closed_stdout, freeplay_in, scenario_file, tmp};
+use common::{
+    examples_dir, freeplay, freeplay_closed_stdout, freeplay_in, run_ok, scenario_file, tmp,
+};
 
 /// Runs the program in `cwd`; (exit code, stderr).
 fn run_in(cwd: &Path, args: &[&str]) -> (i32, String) {
@@ -376,14 +378,7 @@ fn index_html_lists_every_figure_and_escapes_scenario_strings() {
     );
     let out = dir.join("res");
     let run = |scenario: &Path| {
-        let o = freeplay(&[
-            "run",
-            scenario.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ]);
-        assert_eq!(o.code, 0, "{}", o.stderr);
+        run_ok(scenario, &out, &[]);
         fs::read_to_string(out.join("index.html")).unwrap()
     };
     let index = run(&s);

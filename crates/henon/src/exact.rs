@@ -216,9 +216,9 @@ fn block<S: Simd, const B: usize>(
     acc
 }
 
-/// `z ← e^{M δ} z` by the Taylor series, summed until a term is below `ε/4` of `z` (both in
-/// the max norm, or with `weights` the max norm of `wᵢ zᵢ`). `term` and `next` are scratch
-/// vectors of the same length as `z`.
+/// `z ← e^{M δ} z` by the Taylor series, summed until a term is below `ε/4` of `z`, both in
+/// the weighted max norm `maxᵢ |wᵢ vᵢ|` (without balancing all `wᵢ = 1`: the plain max norm).
+/// `term` and `next` are scratch vectors of the same length as `z`.
 ///
 /// Why weights: with balancing, `δ` is bounded by the balanced norm `‖D⁻¹ M D‖₁ δ`, far
 /// above what `‖M‖₁ δ` allows, so the series needs its terms measured where they converge
@@ -230,7 +230,7 @@ fn block<S: Simd, const B: usize>(
 struct TaylorOp<'a> {
     aug: &'a Dense,
     delta: f64,
-    weights: Option<&'a [f64]>,
+    weights: &'a [f64],
     z: &'a mut [f64],
     term: &'a mut [f64],
     next: &'a mut [f64],
@@ -242,10 +242,11 @@ impl WithSimd for TaylorOp<'_> {
     #[inline(always)]
     fn with_simd<S: Simd>(self, simd: S) {
         let ld = self.aug.ld;
-        let (z, term, next) = (
+        let (z, term, next, weights) = (
             &mut self.z[..ld],
             &mut self.term[..ld],
             &mut self.next[..ld],
+            &self.weights[..ld],
         );
         term.copy_from_slice(z);
         let mut k = 1.0;
@@ -261,27 +262,21 @@ impl WithSimd for TaylorOp<'_> {
             let (tv, tt) = S::as_mut_simd_f64s(term);
             let (nv, nt) = S::as_simd_f64s(next);
             let (zv, zt) = S::as_mut_simd_f64s(z);
+            let (wv, wt) = S::as_simd_f64s(weights);
             let zero = simd.splat_f64s(0.0);
             let (mut tn, mut zn) = (zero, zero);
-            for ((t, nx), zi) in tv.iter_mut().zip(nv).zip(zv.iter_mut()) {
+            for (((t, nx), zi), w) in tv.iter_mut().zip(nv).zip(zv.iter_mut()).zip(wv) {
                 *t = simd.mul_f64s(fs, *nx);
                 *zi = simd.add_f64s(*zi, *t);
-                tn = simd.max_f64s(tn, simd.abs_f64s(*t));
-                zn = simd.max_f64s(zn, simd.abs_f64s(*zi));
+                tn = simd.max_f64s(tn, simd.abs_f64s(simd.mul_f64s(*t, *w)));
+                zn = simd.max_f64s(zn, simd.abs_f64s(simd.mul_f64s(*zi, *w)));
             }
             let (mut tn, mut zn) = (simd.reduce_max_f64s(tn), simd.reduce_max_f64s(zn));
-            for ((t, nx), zi) in tt.iter_mut().zip(nt).zip(zt.iter_mut()) {
+            for (((t, nx), zi), w) in tt.iter_mut().zip(nt).zip(zt.iter_mut()).zip(wt) {
                 *t = f * nx;
                 *zi += *t;
-                tn = tn.max(t.abs());
-                zn = zn.max(zi.abs());
-            }
-            if let Some(w) = self.weights {
-                (tn, zn) = (0.0, 0.0);
-                for ((t, zi), wi) in term.iter().zip(z.iter()).zip(w) {
-                    tn = tn.max((t * wi).abs());
-                    zn = zn.max((zi * wi).abs());
-                }
+                tn = tn.max((*t * w).abs());
+                zn = zn.max((*zi * w).abs());
             }
             if tn <= f64::EPSILON * 0.25 * zn {
                 break;
@@ -289,6 +284,14 @@ impl WithSimd for TaylorOp<'_> {
             k += 1.0;
         }
     }
+}
+
+/// The Taylor weights without balancing: 1 on the state and the affine component (the plain
+/// max norm; multiplying by 1 is exact), 0 on the padding up to `ld`.
+fn plain_weights(n: usize, ld: usize) -> Aligned {
+    let mut w = Aligned::zeros(ld);
+    w[..=n].fill(1.0);
+    w
 }
 
 /// Default bound on the cached region data, 2 GiB (see [`ExactAffine::with_cache_limit`]).
@@ -351,8 +354,8 @@ pub struct ExactAffine<'s, S: PiecewiseAffine + ?Sized> {
     balance: bool,
     /// The balancing `D` (powers of two, one per augmented state; all 1 without balancing).
     scale: Vec<f64>,
-    /// With balancing, the Taylor series' weights `1/dᵢ` of the state and 0 for the affine
-    /// component and the padding ([`TaylorOp`]).
+    /// The Taylor series' weights ([`TaylorOp`]): with balancing `1/dᵢ` of the state and 0 for
+    /// the affine component, without it 1 for both; 0 on the padding.
     weights: Aligned,
 }
 
@@ -436,7 +439,7 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
             balancing: Balancing::Off,
             balance: false,
             scale: vec![1.0; n + 1],
-            weights: Aligned::zeros(ld),
+            weights: plain_weights(n, ld),
         })
     }
 
@@ -731,7 +734,7 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
         self.arch.dispatch(TaylorOp {
             aug: &self.cache[r].as_ref().expect("built").aug,
             delta,
-            weights: self.balance.then_some(&self.weights[..]),
+            weights: &self.weights,
             z: &mut self.z,
             term: &mut self.term,
             next: &mut self.z2,
@@ -821,6 +824,7 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
                     (true, balanced)
                 } else {
                     self.scale.fill(1.0);
+                    self.weights = plain_weights(self.n, self.weights.len());
                     (false, plain)
                 }
             }
@@ -1002,6 +1006,17 @@ mod tests {
             / scale
     }
 
+    /// Undamped oscillators `ẍ = −ω² x` in `[x, v]` coordinates: `A = diag([[0, 1], [−ω², 0]])`.
+    fn oscillators(omegas: &[f64]) -> Mat<f64> {
+        let n = 2 * omegas.len();
+        let mut a = Mat::<f64>::zeros(n, n);
+        for (k, w) in omegas.iter().enumerate() {
+            a[(2 * k, 2 * k + 1)] = 1.0;
+            a[(2 * k + 1, 2 * k)] = -w * w;
+        }
+        a
+    }
+
     /// Balancing (`with_balancing`) on undamped oscillators `ẍ = −ω² x` with ω from 10 to
     /// 10⁴ rad/s in `[x, v]` coordinates: `‖M‖₁ = ω_max²` while the spectral radius is
     /// `ω_max`, so the balanced depth is at least 8 levels shallower, and the balanced flow
@@ -1012,12 +1027,7 @@ mod tests {
     #[test]
     fn balancing_cuts_the_depth_of_badly_scaled_systems_and_keeps_the_flow() {
         let omegas = [10.0, 100.0, 1000.0, 1e4];
-        let n = 2 * omegas.len();
-        let mut a = Mat::<f64>::zeros(n, n);
-        for (k, w) in omegas.iter().enumerate() {
-            a[(2 * k, 2 * k + 1)] = 1.0;
-            a[(2 * k + 1, 2 * k)] = -w * w;
-        }
+        let (a, n) = (oscillators(&omegas), 2 * omegas.len());
         let sys = AffineSystem::new(vec![(a, vec![0.0; n])], vec![], intervals()).unwrap();
         let x0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7 + 0.3).sin()).collect();
         let dt = 2e-3;
@@ -1075,12 +1085,7 @@ mod tests {
     #[test]
     fn auto_balancing_balances_only_where_it_saves_levels() {
         let omegas = [10.0, 100.0, 1000.0, 1e4];
-        let n = 2 * omegas.len();
-        let mut a = Mat::<f64>::zeros(n, n);
-        for (k, w) in omegas.iter().enumerate() {
-            a[(2 * k, 2 * k + 1)] = 1.0;
-            a[(2 * k + 1, 2 * k)] = -w * w;
-        }
+        let (a, n) = (oscillators(&omegas), 2 * omegas.len());
         let stiff = AffineSystem::new(vec![(a, vec![0.0; n])], vec![], intervals()).unwrap();
         let tame = random_system(6, 50.0, 3);
         let dt = 2e-3;
@@ -1195,7 +1200,7 @@ mod tests {
             f(TaylorOp {
                 aug: &ex.cache[0].as_ref().unwrap().aug,
                 delta,
-                weights: None,
+                weights: &ex.weights,
                 z: &mut z,
                 term: &mut term,
                 next: &mut next,

@@ -57,6 +57,21 @@ pub fn freeplay(args: &[&str]) -> Out {
     out(command(args).output().expect("freeplay runs"))
 }
 
+/// Runs `freeplay run SCENARIO --out OUT --quiet EXTRA…` and asserts that it succeeds.
+pub fn run_ok(scenario: &Path, out: &Path, extra: &[&str]) -> Out {
+    let mut args = vec![
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    let o = freeplay(&args);
+    assert_eq!(o.code, 0, "run {}: {}", scenario.display(), o.stderr);
+    o
+}
+
 /// Runs `freeplay args…` in the working directory `cwd`.
 pub fn freeplay_in(cwd: &Path, args: &[&str]) -> Out {
     out(command(args)

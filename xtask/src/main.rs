@@ -11,20 +11,30 @@
 //!   for 20 s at 30 m/s, `xtask/bench/a1-simulate-20s.json`) and prints the fastest and the
 //!   median wall time of each, and their mean CPU time (user + system, Linux).
 //!
+//! - `cargo xtask golden [--save]`: runs `freeplay run` on every example and thesis scenario
+//!   and compares each output file with the SHA-256 saved in `tests/golden/outputs.sha256`
+//!   (not in the test command: the hashes hold on the machine that saved them); `--save`
+//!   writes the hashes instead ([`golden`]).
+//!
 //! xtask itself is built in debug by the cargo alias; numerics never run in it.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use std::time::{Duration, Instant};
 
+mod golden;
+
 fn usage() -> ExitCode {
     eprintln!(
         "usage: cargo xtask reproduce <linear|integration|ch3|ch4|ch5|continuation|wings|all> [--json]\n\
-         \x20      cargo xtask bench-run [SCENARIO.json] [--runs N]\n\n\
+         \x20      cargo xtask bench-run [SCENARIO.json] [--runs N]\n\
+         \x20      cargo xtask golden [--save]\n\n\
          reproduce: reproduces thesis results; prints one JSON record a line with --json and\n\
          writes target/reproduction/<target>.jsonl, figures/ and data/.\n\
          bench-run: times the whole `freeplay check` and `freeplay run` processes on a scenario\n\
-         (default xtask/bench/a1-simulate-20s.json), N times each (default 10)."
+         (default xtask/bench/a1-simulate-20s.json), N times each (default 10).\n\
+         golden: every output file of every example and thesis scenario against the hashes\n\
+         saved in tests/golden/outputs.sha256 (--save: write them)."
     );
     ExitCode::from(2)
 }
@@ -41,6 +51,7 @@ fn main() -> ExitCode {
     match args.first().map(String::as_str) {
         Some("reproduce") if args.len() > 1 => reproduce(&args[1..]),
         Some("bench-run") => bench_run(&args[1..]),
+        Some("golden") => golden(&args[1..]),
         _ => usage(),
     }
 }
@@ -69,6 +80,26 @@ fn build_release(root: &Path) -> Result<PathBuf, ExitCode> {
         .map(PathBuf::from)
         .map(|p| if p.is_absolute() { p } else { root.join(p) })
         .unwrap_or_else(|| root.join("target")))
+}
+
+/// `cargo xtask golden [--save]` ([`golden::golden`]).
+fn golden(args: &[String]) -> ExitCode {
+    let save = match args {
+        [] => false,
+        [a] if a == "--save" => true,
+        _ => return usage(),
+    };
+    let root = workspace_root();
+    let target_dir = match build_release(&root) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
+    golden::golden(
+        &root,
+        &target_dir.join("release").join("freeplay"),
+        &target_dir.join("golden"),
+        save,
+    )
 }
 
 fn reproduce(args: &[String]) -> ExitCode {

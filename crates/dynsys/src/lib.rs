@@ -12,6 +12,7 @@
 //! assert!((vf.speed - 47.09).abs() < 0.5);
 //! ```
 
+pub mod divergence;
 pub mod eigen;
 pub mod error;
 pub mod exact;
@@ -25,6 +26,7 @@ pub mod sublinear;
 pub mod tracking;
 pub mod wing;
 
+pub use divergence::{divergence_speed, has_divergence_root};
 pub use eigen::{damping_g, eigenpairs, mac, oscillatory_modes, Mode};
 pub use error::DynError;
 pub use exact::{exact_flutter_points, ExactFlutterPoint};

@@ -331,7 +331,7 @@ fn elt_stiffness(
             _ => continue,
         };
         // Validation made sure the freeplay exists; nothing to check otherwise.
-        let Some(j) = crate::validate::elt_freeplay(&s.nonlinearities, dof) else {
+        let Some(j) = crate::analysis::describing::elt_freeplay(&s.nonlinearities, dof) else {
             continue;
         };
         let fp_dof = nl.freeplays[index[j].1].dof;

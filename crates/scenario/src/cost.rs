@@ -25,8 +25,7 @@
 use serde::Serialize;
 
 use crate::build::Built;
-use crate::run::{elt_sweep, flutter_sweep, sweep_values};
-use crate::spec::{Analysis, AnalysisSpec, MethodSpec, Scenario, SweepDirection};
+use crate::spec::{Analysis, Scenario};
 
 /// Seconds per eigen-decomposition of an `n × n` dynamic matrix, per `n³`, MAC tracking and
 /// crossing refinement included: measured with `freeplay run` (release) on the reference
@@ -171,179 +170,44 @@ pub fn human_seconds(s: f64) -> String {
 }
 
 /// Steps of a run of `t` seconds with step `dt` (at least one).
-fn steps(t: f64, dt: f64) -> u64 {
+pub(crate) fn steps(t: f64, dt: f64) -> u64 {
     (t / dt).ceil().max(1.0) as u64
 }
 
 /// The estimate of one analysis of a model with `n` states and `n_modes` structural modes
-/// (the oscillatory modes from which §5.3.2's modal initial conditions start).
+/// (the oscillatory modes from which §5.3.2's modal initial conditions start): its kind's own
+/// count ([`crate::analysis::Kind::estimate`]).
 pub fn estimate_analysis(a: &Analysis, n: usize, n_modes: usize) -> Estimate {
-    use Operation::{EigenDecomposition as Eig, TimeStep as Step};
-    let (op, runs, per_run, count, what, rk) = match &a.spec {
-        AnalysisSpec::Flutter(f) => {
-            let s = flutter_sweep(f).n_points as u64;
-            (Eig, 1, s, s as f64, format!("{s} speeds"), false)
-        }
-        AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => {
-            let s = elt_sweep(e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s).n_points as u64;
-            let p = e.p_count as u64;
-            (
-                Eig,
-                p,
-                s,
-                (p * s) as f64,
-                format!("{p} p values × {s} speeds"),
-                false,
-            )
-        }
-        AnalysisSpec::IterativeElt(e) => {
-            // The ΔV lattice of §4.2.2 (a last, shorter step ends at v_max), scanned once
-            // without friction (step 3) and about once more with the iterated d̂ (steps 6–8).
-            let s = ((e.v_max_m_s - e.v_min_m_s) / e.speed_step_m_s).ceil() as u64 + 1;
-            let p = e.p_count as u64;
-            (
-                Eig,
-                p,
-                s,
-                (2 * p * s) as f64,
-                format!("{p} p values × {s} speeds × 2 scans"),
-                false,
-            )
-        }
-        AnalysisSpec::Simulate(s) => {
-            let k = steps(s.t_end_s, s.integration.dt_s);
-            (
-                Step,
-                2,
-                k,
-                (2 * k) as f64,
-                format!("2 runs (LCO search, history) × {k} steps"),
-                s.integration.method != MethodSpec::Exact,
-            )
-        }
-        AnalysisSpec::Bifurcation(b) => {
-            let v = sweep_values(b).len() as u64;
-            let dirs = if b.direction == SweepDirection::Both {
-                2
-            } else {
-                1
-            };
-            let modal = if b.modal_initial_conditions {
-                v * n_modes as u64
-            } else {
-                0
-            };
-            let r = v * dirs + modal;
-            let k = steps(b.t_max_s, b.integration.dt_s);
-            (
-                Step,
-                r,
-                k,
-                (r * k) as f64,
-                format!("{r} runs × at most {k} steps"),
-                b.integration.method != MethodSpec::Exact,
-            )
-        }
-        AnalysisSpec::Map(m) => {
-            // The inner analysis' estimate, once per selected case.
-            let inner = estimate_analysis(
-                &Analysis {
-                    name: a.name.clone(),
-                    spec: (*m.inner).clone(),
-                },
-                n,
-                n_modes,
-            );
-            let cases = m.selected().len() as u64;
-            let runs = cases.saturating_mul(inner.runs);
-            return Estimate {
-                name: a.name.clone(),
-                kind: a.spec.kind(),
-                runs,
-                count: inner.count * cases as f64,
-                work: inner.work * cases as f64,
-                seconds: inner.seconds * cases as f64,
-                what: format!("{cases} cases × ({})", inner.what),
-                over_threshold: inner.seconds * cases as f64 > WARN_SECONDS,
-                ..inner
-            };
-        }
-        AnalysisSpec::LcoContinuation(k) => {
-            // The start's time run (at most t_settle_s), then every orbit of every branch: an
-            // upper end, each branch using its max_points (both walk directions together)
-            // and, with branch switching, max_branches branches; report_at solves once on
-            // every branch. A branch that reaches the parameter bounds sooner costs less.
-            let settle = match &k.start.describing_function {
-                Some(_) => 0,
-                None => steps(
-                    k.start.t_settle_s.unwrap_or(crate::spec::DEFAULT_T_SETTLE),
-                    k.start.dt_s.unwrap_or(crate::spec::DEFAULT_START_DT),
-                ),
-            };
-            let m = match &k.start.describing_function {
-                Some(_) => DF_START_SEGMENTS,
-                None => k.segments.unwrap_or(1),
-            };
-            let branches = if k.branch_switching {
-                k.max_branches as u64
-            } else {
-                1
-            };
-            let orbits = branches * (k.max_points + k.report_at.len()) as u64;
-            let nf = n as f64;
-            let seconds =
-                settle as f64 * nf * nf * SECONDS_PER_STEP_N2 + orbits as f64 * orbit_seconds(n, m);
-            let what = format!(
-                "a {settle}-step time run and up to {orbits} orbits ({branches} branch{} × ({} points + {} report_at)) of {m} shooting segment{}",
-                if branches == 1 { "" } else { "es" },
-                k.max_points,
-                k.report_at.len(),
-                if m == 1 { "" } else { "s" },
-            );
-            // In step units of SECONDS_PER_STEP_N2 × n², so that `work` and `count` keep their
-            // meaning for a time-domain operation.
-            let count = seconds / (nf * nf * SECONDS_PER_STEP_N2);
-            return Estimate {
-                name: a.name.clone(),
-                kind: a.spec.kind(),
-                operation: Step,
-                runs: 1 + orbits,
-                points_per_run: (seconds / orbits.max(1) as f64 / (nf * nf * SECONDS_PER_STEP_N2))
-                    .round() as u64,
-                count,
-                state_size: n,
-                work: count * nf * nf,
-                seconds,
-                what,
-                over_threshold: seconds > WARN_SECONDS,
-            };
-        }
-        AnalysisSpec::Poincare(p) => {
-            let k = steps(p.t_end_s, p.integration.dt_s);
-            (
-                Step,
-                1,
-                k,
-                k as f64,
-                format!("1 run × {k} steps"),
-                p.integration.method != MethodSpec::Exact,
-            )
-        }
-    };
+    let mut e = a.spec.estimate(&a.name, n, n_modes);
+    e.kind = a.spec.kind();
+    e
+}
+
+/// An estimate of `count` operations `op` in `runs` runs of `per_run` each, described by
+/// `what`, on a model of `n` states (`rk`: Runge–Kutta–Hénon steps, [`RK_STEP_FACTOR`]).
+/// The kind tag is filled in by [`estimate_analysis`].
+pub(crate) fn priced(
+    name: &str,
+    op: Operation,
+    (runs, per_run, count): (u64, u64, f64),
+    what: String,
+    rk: bool,
+    n: usize,
+) -> Estimate {
     let nf = n as f64;
     let (work, seconds) = match op {
-        Eig => {
+        Operation::EigenDecomposition => {
             let w = count * nf.powi(3);
             (w, w * SECONDS_PER_EIG_N3)
         }
-        Step => {
+        Operation::TimeStep => {
             let w = count * nf * nf * if rk { RK_STEP_FACTOR } else { 1.0 };
             (w, w * SECONDS_PER_STEP_N2)
         }
     };
     Estimate {
-        name: a.name.clone(),
-        kind: a.spec.kind(),
+        name: name.to_string(),
+        kind: "",
         operation: op,
         runs,
         points_per_run: per_run,

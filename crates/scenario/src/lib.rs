@@ -9,6 +9,7 @@
 //! analysis) → [`output`] (the whole directory replaced atomically). [`load`] and [`check`]
 //! chain the first stages; [`cost`] estimates each analysis' work before it runs. docs/scenario-reference.md documents the format and the results.
 
+pub mod analysis;
 pub mod build;
 pub mod cost;
 pub mod modal;

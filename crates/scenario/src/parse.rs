@@ -10,9 +10,8 @@ use serde::Deserialize;
 use serde_json::Value;
 
 use super::spec::{
-    Aerodynamics, Airfoil, Analysis, AnalysisSpec, BifurcationSpec, ContinuationSpec, EltSpec,
-    FlutterSpec, FreeplaySpec, FrictionModelSpec, FrictionSpec, IterativeSpec, MapFields, MapSpec,
-    Nonlinearity, PoincareSpec, Scenario, SimulateSpec, ANALYSIS_KINDS, MAP_INNER_KINDS, VERSION,
+    Aerodynamics, Airfoil, Analysis, AnalysisSpec, FreeplaySpec, FrictionModelSpec, FrictionSpec,
+    Nonlinearity, Scenario, ANALYSIS_KINDS, VERSION,
 };
 use super::Problem;
 
@@ -267,7 +266,7 @@ fn plain(message: &str, path: &str) -> String {
 /// Deserializes `v` as `T`, naming problems below `prefix`. Object members that are `null`
 /// are left out first (the reference: null counts as left out), and whole numbers written
 /// as floats (`1.0`) are read as integers, as JSON Schema's `integer` reads them.
-fn section<T: DeserializeOwned>(prefix: &str, mut v: Value) -> Result<T, Problem> {
+pub(crate) fn section<T: DeserializeOwned>(prefix: &str, mut v: Value) -> Result<T, Problem> {
     let mut nulls = Vec::new();
     normalise(&mut v, prefix, &mut nulls);
     serde_path_to_error::deserialize(v).map_err(|e| {
@@ -339,7 +338,7 @@ fn whole(n: &serde_json::Number) -> Option<Value> {
 }
 
 /// Takes the `kind` (and optionally `name`) out of a list item.
-fn tagged(
+pub(crate) fn tagged(
     prefix: &str,
     v: Value,
     allowed: &[&str],
@@ -415,55 +414,8 @@ fn analysis(i: usize, v: Value) -> Result<(Option<String>, AnalysisSpec), Proble
     Ok((name, analysis_spec(&prefix, &kind, rest)?))
 }
 
-/// A `map`: its own fields, and `inner` parsed as an analysis of one of
-/// [`MAP_INNER_KINDS`] (without a name: the cases are named after the map).
-fn map_spec(prefix: &str, v: Value) -> Result<MapSpec, Problem> {
-    let Value::Object(mut m) = v else {
-        return Err(Problem::new(prefix, "invalid type: expected an object"));
-    };
-    let inner_path = format!("{prefix}.inner");
-    let inner = match m.remove("inner") {
-        Some(Value::Null) | None => {
-            return Err(Problem::new(
-                &inner_path,
-                format!(
-                    "missing field `inner`: the analysis run in every case, one of {}",
-                    MAP_INNER_KINDS.join(", ")
-                ),
-            ))
-        }
-        Some(x) => x,
-    };
-    let (kind, _, rest) = tagged(&inner_path, inner, MAP_INNER_KINDS, false)?;
-    let inner = analysis_spec(&inner_path, &kind, rest)?;
-    let f = section::<MapFields>(prefix, Value::Object(m))?;
-    Ok(MapSpec {
-        axes: f.axes,
-        inner: Box::new(inner),
-        speed_limit_m_s: f.speed_limit_m_s,
-        case_files: f.case_files,
-        cases: f.cases,
-    })
-}
-
 fn analysis_spec(prefix: &str, kind: &str, rest: Value) -> Result<AnalysisSpec, Problem> {
-    let prefix = prefix.to_string();
-    let spec = match kind {
-        "flutter" => AnalysisSpec::Flutter(section::<FlutterSpec>(&prefix, rest)?),
-        "simulate" => AnalysisSpec::Simulate(section::<SimulateSpec>(&prefix, rest)?),
-        "bifurcation" => AnalysisSpec::Bifurcation(section::<BifurcationSpec>(&prefix, rest)?),
-        "poincare" => AnalysisSpec::Poincare(section::<PoincareSpec>(&prefix, rest)?),
-        "describing-function" => {
-            AnalysisSpec::DescribingFunction(section::<EltSpec>(&prefix, rest)?)
-        }
-        "hb3" => AnalysisSpec::Hb3(section::<EltSpec>(&prefix, rest)?),
-        "map" => AnalysisSpec::Map(map_spec(&prefix, rest)?),
-        "lco-continuation" => {
-            AnalysisSpec::LcoContinuation(section::<ContinuationSpec>(&prefix, rest)?)
-        }
-        _ => AnalysisSpec::IterativeElt(section::<IterativeSpec>(&prefix, rest)?),
-    };
-    Ok(spec)
+    AnalysisSpec::parse(prefix, kind, rest)
 }
 
 fn keep<T>(r: Result<T, Problem>, problems: &mut Vec<Problem>) -> Option<T> {

@@ -460,8 +460,18 @@ fn analyses() -> Value {
         &["kind", "parameter", "from", "to", "start"],
         "LCO branches by shooting and continuation",
     );
+    let modes = obj(
+        json!({
+            "kind": kind("modes"), "name": name(),
+            "speeds_m_s": {"type": "array", "minItems": 1, "maxItems": 100000,
+                "items": {"type": "number", "minimum": 0, "maximum": 1000},
+                "description": "airspeeds [m/s], each compared with the one before"},
+        }),
+        &["kind", "speeds_m_s"],
+        "eigenvalues and mode shapes of A(V) at given speeds",
+    );
     arr(
-        json!({"oneOf": [flutter, simulate, bifurcation, poincare, df, hb, it, map, continuation]}),
+        json!({"oneOf": [flutter, simulate, bifurcation, poincare, df, hb, it, map, continuation, modes]}),
         "analyses, run in order",
     )
 }

@@ -8,9 +8,7 @@
 use aeromodel::{Preset, StructuralDamping};
 
 use super::spec::{
-    Aerodynamics, Airfoil, AnalysisSpec, BifurcationSpec, ContinuationSpec, EltSpec, FlutterSpec,
-    FreeplaySpec, InitialCondition, Integration, IterativeSpec, LcoDetection, MapParameter,
-    MapSpec, Nonlinearity, ParameterSpec, PoincareSpec, Scenario, SimulateSpec,
+    Aerodynamics, Airfoil, InitialCondition, Integration, LcoDetection, Nonlinearity, Scenario,
 };
 use super::Problem;
 
@@ -56,11 +54,11 @@ pub(crate) struct Checker {
     /// Per physical DOF: an angle (degrees in the file)?
     rotation: Vec<bool>,
     /// Physical DOF names.
-    names: Vec<String>,
+    pub(crate) names: Vec<String>,
     /// A modal model or a wing (DOFs named by the model).
-    modal: bool,
+    pub(crate) modal: bool,
     /// A wing's aileron DOFs (`None`: not a wing).
-    wing_hinges: Option<Vec<usize>>,
+    pub(crate) wing_hinges: Option<Vec<usize>>,
 }
 
 impl Checker {
@@ -84,7 +82,7 @@ impl Checker {
         }
     }
 
-    fn count(&mut self, path: &str, v: usize, lo: usize, hi: usize) -> bool {
+    pub(crate) fn count(&mut self, path: &str, v: usize, lo: usize, hi: usize) -> bool {
         if v < lo || v > hi {
             self.fail(
                 path,
@@ -98,12 +96,12 @@ impl Checker {
 
     /// Whether DOF `dof` takes the metre fields (the plunge, a modal coordinate or hinge of
     /// unit `m` or `-`).
-    fn lin(&self, dof: usize) -> bool {
+    pub(crate) fn lin(&self, dof: usize) -> bool {
         !self.rotation.get(dof).copied().unwrap_or(dof != 0)
     }
 
     /// The file unit of a DOF's displacement.
-    fn unit(&self, dof: usize) -> &'static str {
+    pub(crate) fn unit(&self, dof: usize) -> &'static str {
         if self.lin(dof) {
             "m"
         } else {
@@ -111,7 +109,7 @@ impl Checker {
         }
     }
 
-    fn dof(&mut self, path: &str, dof: usize, n_dof: usize) -> bool {
+    pub(crate) fn dof(&mut self, path: &str, dof: usize, n_dof: usize) -> bool {
         if dof >= n_dof && self.modal {
             let list: Vec<String> = self
                 .names
@@ -162,16 +160,16 @@ pub fn unit(dof: usize) -> &'static str {
     }
 }
 
-fn positive(v: f64) -> bool {
+pub(crate) fn positive(v: f64) -> bool {
     v > 0.0
 }
-fn nonneg(v: f64) -> bool {
+pub(crate) fn nonneg(v: f64) -> bool {
     v >= 0.0
 }
-fn inside(v: f64) -> bool {
+pub(crate) fn inside(v: f64) -> bool {
     v.abs() < 1.0
 }
-fn speed(v: f64) -> bool {
+pub(crate) fn speed(v: f64) -> bool {
     (0.0..=MAX_SPEED).contains(&v)
 }
 
@@ -516,7 +514,7 @@ fn nonlinearities(c: &mut Checker, nl: &[Nonlinearity], n: usize) {
     }
 }
 
-fn integration(c: &mut Checker, prefix: &str, s: &Integration, t_end: f64) {
+pub(crate) fn integration(c: &mut Checker, prefix: &str, s: &Integration, t_end: f64) {
     let dt_ok = c.num(
         &format!("{prefix}.integration.dt_s"),
         s.dt_s,
@@ -558,7 +556,7 @@ pub const MAX_TIME: f64 = 1e4;
 
 /// The DOF the LCO detector watches: the first observed one (default: the first nonlinear
 /// DOF, else the plunge, DOF 0, as the run resolves it).
-fn first_observed(observe: &[usize], nl: &[Nonlinearity]) -> usize {
+pub(crate) fn first_observed(observe: &[usize], nl: &[Nonlinearity]) -> usize {
     observe.first().copied().unwrap_or_else(|| {
         nl.first().map_or(0, |n| match n {
             Nonlinearity::Freeplay(f) => f.dof,
@@ -568,7 +566,7 @@ fn first_observed(observe: &[usize], nl: &[Nonlinearity]) -> usize {
 }
 
 /// `first` is the DOF the detector watches (0 is the plunge): it sets the tolerance's unit.
-fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64, first: usize) {
+pub(crate) fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64, first: usize) {
     c.count(&format!("{prefix}.lco.package"), l.package, 2, 100_000);
     let given: Vec<(&str, f64)> = [
         ("tolerance_deg", l.tolerance_deg),
@@ -632,7 +630,7 @@ fn lco(c: &mut Checker, prefix: &str, l: &LcoDetection, dt: f64, t: f64, first: 
     }
 }
 
-fn initial(c: &mut Checker, prefix: &str, ics: &[InitialCondition], n: usize) {
+pub(crate) fn initial(c: &mut Checker, prefix: &str, ics: &[InitialCondition], n: usize) {
     let mut seen = Vec::new();
     for (i, ic) in ics.iter().enumerate() {
         let p = |s: &str| format!("{prefix}.initial_conditions[{i}].{s}");
@@ -694,7 +692,7 @@ fn initial(c: &mut Checker, prefix: &str, ics: &[InitialCondition], n: usize) {
 /// rad/s, m and m/s; with `scaled` (simulate, bifurcation: studies::sweep::divergence_scale)
 /// it grows with a state larger than DIVERGENCE_SCALE_FROM. `default_dof` carries the 1°
 /// (1 cm on the plunge) start used when no initial condition is given.
-fn initial_vs_bound(
+pub(crate) fn initial_vs_bound(
     c: &mut Checker,
     pre: &str,
     ics: &[InitialCondition],
@@ -787,7 +785,7 @@ fn initial_vs_bound(
     }
 }
 
-fn observe(c: &mut Checker, path: &str, dofs: &[usize], n: usize) {
+pub(crate) fn observe(c: &mut Checker, path: &str, dofs: &[usize], n: usize) {
     for (i, &d) in dofs.iter().enumerate() {
         let p = format!("{path}[{i}]");
         if c.dof(&p, d, n) && dofs[..i].contains(&d) {
@@ -796,455 +794,12 @@ fn observe(c: &mut Checker, path: &str, dofs: &[usize], n: usize) {
     }
 }
 
-fn time(c: &mut Checker, path: &str, t: f64) -> bool {
+pub(crate) fn time(c: &mut Checker, path: &str, t: f64) -> bool {
     c.num(path, t, |v| v > 0.0 && v <= MAX_TIME, "0 < t <= 1e4 s")
 }
 
-fn flutter(c: &mut Checker, pre: &str, f: &FlutterSpec, n: usize) {
-    let a = c.num(
-        &format!("{pre}.v_min_m_s"),
-        f.v_min_m_s,
-        speed,
-        &format!("0 <= v_min <= {MAX_SPEED} m/s"),
-    );
-    let b = c.num(
-        &format!("{pre}.v_max_m_s"),
-        f.v_max_m_s,
-        speed,
-        &format!("0 <= v_max <= {MAX_SPEED} m/s"),
-    );
-    if a && b && f.v_max_m_s <= f.v_min_m_s {
-        c.fail(
-            format!("{pre}.v_max_m_s"),
-            format!(
-                "value {} is out of range: allowed v_max > v_min = {} (the speed range is empty)",
-                f.v_max_m_s, f.v_min_m_s
-            ),
-        );
-    }
-    match f.n_points {
-        Some(np) => {
-            c.count(&format!("{pre}.n_points"), np, 2, MAX_GRID);
-        }
-        None => {
-            if c.num(
-                &format!("{pre}.speed_step_m_s"),
-                f.speed_step_m_s,
-                positive,
-                "step > 0 m/s",
-            ) && a
-                && b
-            {
-                let np = speed_grid_count(f.v_min_m_s, f.v_max_m_s, f.speed_step_m_s);
-                if np > MAX_GRID as f64 {
-                    c.fail(
-                        format!("{pre}.speed_step_m_s"),
-                        format!(
-                            "value {} gives {np:.0} speeds: allowed at most {MAX_GRID} speeds (a larger step or a shorter speed range)",
-                            f.speed_step_m_s
-                        ),
-                    );
-                }
-            }
-        }
-    }
-    c.num(
-        &format!("{pre}.speed_tol_m_s"),
-        f.speed_tol_m_s,
-        |v| v > 0.0 && v <= 1.0,
-        "0 < tol <= 1 m/s",
-    );
-    observe(
-        c,
-        &format!("{pre}.zero_stiffness_dofs"),
-        &f.zero_stiffness_dofs,
-        n,
-    );
-}
-
-fn simulate(c: &mut Checker, pre: &str, s: &SimulateSpec, nl: &[Nonlinearity], n: usize) {
-    c.num(
-        &format!("{pre}.speed_m_s"),
-        s.speed_m_s,
-        speed,
-        &format!("0 <= V <= {MAX_SPEED} m/s"),
-    );
-    time(c, &format!("{pre}.t_end_s"), s.t_end_s);
-    integration(c, pre, &s.integration, s.t_end_s);
-    lco(
-        c,
-        pre,
-        &s.lco,
-        s.integration.dt_s,
-        s.t_end_s,
-        first_observed(&s.observe, nl),
-    );
-    let ok = c.num(
-        &format!("{pre}.sample_dt_s"),
-        s.history_dt(),
-        positive,
-        "> 0 s",
-    );
-    if ok && s.integration.dt_s.is_finite() && s.history_dt() < s.integration.dt_s {
-        c.fail(
-            format!("{pre}.sample_dt_s"),
-            format!(
-                "value {} is out of range: allowed >= integration.dt_s = {}",
-                s.history_dt(),
-                s.integration.dt_s
-            ),
-        );
-    }
-    if ok && s.t_end_s.is_finite() && s.t_end_s / s.history_dt() > 1e6 {
-        c.fail(
-            format!("{pre}.sample_dt_s"),
-            format!(
-                "value {} gives more than 1e6 samples: allowed t_end_s / sample_dt_s <= 1e6",
-                s.history_dt()
-            ),
-        );
-    }
-    initial(c, pre, &s.initial_conditions, n);
-    initial_vs_bound(
-        c,
-        pre,
-        &s.initial_conditions,
-        s.integration.divergence_bound,
-        first_observed(&s.observe, nl),
-        true,
-    );
-    observe(c, &format!("{pre}.observe"), &s.observe, n);
-}
-
-/// Where a bifurcation parameter acts: (needs a nonlinearity of this kind, needs a speed).
-fn bifurcation(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlinearity], n: usize) {
-    let p = |s: &str| format!("{pre}.{s}");
-    let is_fp = |i: usize| matches!(nl.get(i), Some(Nonlinearity::Freeplay(_)));
-    let is_fr = |i: usize| matches!(nl.get(i), Some(Nonlinearity::Friction(_)));
-    let need = |c: &mut Checker, field: &str, idx: Option<usize>, want_fp: bool| match idx {
-        None => c.fail(
-            p(field),
-            format!(
-                "missing: the index in nonlinearities of the {}",
-                match (field, want_fp) {
-                    ("reference", _) => "freeplay whose gap is the reference of the ratio R",
-                    (_, true) => "freeplay this parameter acts on",
-                    (_, false) => "friction this parameter acts on",
-                }
-            ),
-        ),
-        Some(i) if (want_fp && !is_fp(i)) || (!want_fp && !is_fr(i)) => c.fail(
-            p(field),
-            format!(
-                "value {i} is not the index of a {} in nonlinearities (which has {} items)",
-                if want_fp { "freeplay" } else { "friction" },
-                nl.len()
-            ),
-        ),
-        Some(_) => {}
-    };
-    let (lo, hi, unit_s): (f64, f64, &str) = match b.parameter {
-        ParameterSpec::Airspeed => (0.0, MAX_SPEED, "m/s"),
-        ParameterSpec::FreeplaySize => {
-            need(c, "nonlinearity", b.nonlinearity, true);
-            (0.0, 1e4, "deg (m on the plunge)")
-        }
-        ParameterSpec::AsymmetryRatio => {
-            need(c, "nonlinearity", b.nonlinearity, true);
-            // The total gap is in the freeplay DOF's unit: degrees, or metres on the plunge.
-            let plunge = b.nonlinearity.and_then(|k| nl.get(k)).map(|n| match n {
-                Nonlinearity::Freeplay(f) => c.lin(f.dof),
-                Nonlinearity::Friction(f) => c.lin(f.dof),
-            });
-            let (want, other, unit) = if plunge == Some(true) {
-                ("total_m", "total_deg", "m")
-            } else {
-                ("total_deg", "total_m", "deg")
-            };
-            let (given, wrong) = if plunge == Some(true) {
-                (b.total_m, b.total_deg)
-            } else {
-                (b.total_deg, b.total_m)
-            };
-            if wrong.is_some() && plunge.is_some() {
-                c.fail(
-                    p(other),
-                    format!(
-                        "the freeplay is on {}: its total gap is {want} [{unit}]",
-                        if plunge == Some(true) {
-                            "the plunge (DOF 0), in metres"
-                        } else {
-                            "a rotation, in degrees"
-                        }
-                    ),
-                );
-            }
-            match given {
-                Some(t) => {
-                    c.num(
-                        &p(want),
-                        t,
-                        |v| v > 0.0 && v <= 1e4,
-                        &format!("0 < total <= 1e4 {unit}"),
-                    );
-                }
-                None if wrong.is_none() || plunge.is_none() => c.fail(
-                    p(want),
-                    "missing: asymmetry-ratio needs the total gap delta_L + delta_R",
-                ),
-                None => {}
-            }
-            (0.0, 1.0, "(p_R)")
-        }
-        ParameterSpec::FrictionTorque => {
-            need(c, "nonlinearity", b.nonlinearity, false);
-            (0.0, 1e4, "N m/m")
-        }
-        ParameterSpec::FreeplayRatio => {
-            need(c, "nonlinearity", b.nonlinearity, true);
-            need(c, "reference", b.reference, true);
-            if b.reference.is_some() && b.reference == b.nonlinearity {
-                c.fail(
-                    p("reference"),
-                    "is the varied freeplay itself: allowed another freeplay",
-                );
-            }
-            (0.0, 1e4, "(R)")
-        }
-    };
-    for (k, v) in [("total_deg", b.total_deg), ("total_m", b.total_m)] {
-        if b.parameter != ParameterSpec::AsymmetryRatio && v.is_some() {
-            c.fail(p(k), "only allowed with parameter asymmetry-ratio");
-        }
-    }
-    if b.parameter != ParameterSpec::FreeplayRatio && b.reference.is_some() {
-        c.fail(p("reference"), "only allowed with parameter freeplay-ratio");
-    }
-    if b.parameter == ParameterSpec::Airspeed && b.nonlinearity.is_some() {
-        c.fail(p("nonlinearity"), "not used by parameter airspeed");
-    }
-    let allowed = format!("{lo} <= value <= {hi} {unit_s}");
-    let in_range = |v: f64| v >= lo && v <= hi;
-    grid(
-        c,
-        pre,
-        (&b.values, b.from, b.to, b.n_points),
-        &in_range,
-        &allowed,
-        false,
-    );
-    match (b.parameter, b.speed_m_s) {
-        (ParameterSpec::Airspeed, Some(_)) => {
-            c.fail(p("speed_m_s"), "not used when sweeping the airspeed")
-        }
-        (ParameterSpec::Airspeed, None) => {}
-        (_, None) => c.fail(p("speed_m_s"), "missing: the airspeed of the sweep"),
-        (_, Some(v)) => {
-            c.num(
-                &p("speed_m_s"),
-                v,
-                speed,
-                &format!("0 <= V <= {MAX_SPEED} m/s"),
-            );
-        }
-    }
-    time(c, &p("t_max_s"), b.t_max_s);
-    integration(c, pre, &b.integration, b.t_max_s);
-    lco(
-        c,
-        pre,
-        &b.lco,
-        b.integration.dt_s,
-        b.t_max_s,
-        first_observed(&b.observe, nl),
-    );
-    c.num(
-        &p("modal_amplitude"),
-        b.modal_amplitude,
-        |v| v > 0.0 && v <= 1e4,
-        "0 < amplitude <= 1e4 (deg, m on the plunge)",
-    );
-    initial(c, pre, &b.initial_conditions, n);
-    initial_vs_bound(
-        c,
-        pre,
-        &b.initial_conditions,
-        b.integration.divergence_bound,
-        first_observed(&b.observe, nl),
-        true,
-    );
-    observe(c, &p("observe"), &b.observe, n);
-}
-
-fn poincare(c: &mut Checker, pre: &str, s: &PoincareSpec, nl: &[Nonlinearity], n: usize) {
-    let p = |x: &str| format!("{pre}.{x}");
-    c.num(
-        &p("speed_m_s"),
-        s.speed_m_s,
-        speed,
-        &format!("0 <= V <= {MAX_SPEED} m/s"),
-    );
-    c.dof(&p("section.dof"), s.section.dof, n);
-    c.num(
-        &p("section.value"),
-        s.section.value,
-        |v| v.abs() <= 1e4,
-        "|value| <= 1e4",
-    );
-    let end_ok = time(c, &p("t_end_s"), s.t_end_s);
-    if c.num(&p("t_from_s"), s.t_from_s, nonneg, ">= 0 s") && end_ok && s.t_from_s > s.t_end_s {
-        c.fail(
-            p("t_from_s"),
-            format!(
-                "value {} is out of range: allowed 0 <= t_from <= t_end_s = {}",
-                s.t_from_s, s.t_end_s
-            ),
-        );
-    }
-    if let Some(d) = s.plot_dof {
-        c.dof(&p("plot_dof"), d, n);
-    }
-    integration(c, pre, &s.integration, s.t_end_s);
-    initial(c, pre, &s.initial_conditions, n);
-    initial_vs_bound(
-        c,
-        pre,
-        &s.initial_conditions,
-        s.integration.divergence_bound,
-        s.plot_dof.unwrap_or_else(|| first_observed(&[], nl)),
-        false,
-    );
-}
-
-/// The freeplay an ELT acts on: index of the first freeplay on `dof` (or the first freeplay).
-pub fn elt_freeplay(nl: &[Nonlinearity], dof: Option<usize>) -> Option<usize> {
-    nl.iter().position(|x| match x {
-        Nonlinearity::Freeplay(f) => dof.is_none_or(|d| d == f.dof),
-        _ => false,
-    })
-}
-
-fn elt_common(
-    c: &mut Checker,
-    pre: &str,
-    nl: &[Nonlinearity],
-    dof: Option<usize>,
-    n: usize,
-    v: (f64, f64, f64),
-    p_count: usize,
-    iterative: bool,
-) {
-    let p = |x: &str| format!("{pre}.{x}");
-    if let Some(d) = dof {
-        c.dof(&p("dof"), d, n);
-    }
-    match elt_freeplay(nl, dof) {
-        None => c.fail(
-            if dof.is_some() { p("dof") } else { pre.to_string() },
-            "no freeplay on this DOF: the describing function needs one (nonlinearities, kind freeplay)",
-        ),
-        Some(i) => {
-            if let Nonlinearity::Freeplay(f) = &nl[i] {
-                let sides = [f.delta_left_deg.or(f.delta_left_m), f.delta_right_deg.or(f.delta_right_m)];
-                let sym = f.delta_deg.or(f.delta_m);
-                // Bad gap values are the freeplay's own problem, reported there already.
-                let valid = |x: &Option<f64>| x.is_none_or(|v| v.is_finite() && v >= 0.0);
-                if sides.iter().all(valid) && valid(&sym) {
-                    if let [Some(l), Some(r)] = sides {
-                        if l != r {
-                            c.fail(pre, format!("nonlinearities[{i}] is asymmetric ({l}, {r}): Eq. 16's describing function needs delta_left = delta_right"));
-                        }
-                    }
-                    // Zero gap: every given size is zero (δ_L = 0 with δ_R > 0 is an
-                    // asymmetric gap, reported above, not a zero one).
-                    let given: Vec<f64> = [sym, sides[0], sides[1]].into_iter().flatten().collect();
-                    if !given.is_empty() && given.iter().all(|&v| v == 0.0) {
-                        c.fail(pre, format!("nonlinearities[{i}] has zero gap: the describing function needs delta > 0"));
-                    }
-                }
-            }
-        }
-    }
-    let (vmin, vmax, step) = v;
-    let a = c.num(
-        &p("v_min_m_s"),
-        vmin,
-        speed,
-        &format!("0 <= v_min <= {MAX_SPEED} m/s"),
-    );
-    let b = c.num(
-        &p("v_max_m_s"),
-        vmax,
-        speed,
-        &format!("0 <= v_max <= {MAX_SPEED} m/s"),
-    );
-    if a && b && vmax <= vmin {
-        c.fail(p("v_max_m_s"), format!("value {vmax} is out of range: allowed v_max > v_min = {vmin} (the speed range is empty)"));
-    }
-    let s = c.num(&p("speed_step_m_s"), step, positive, "step > 0 m/s");
-    if a && b && s && vmax > vmin {
-        let np = if iterative {
-            lattice_count(vmin, vmax, step)
-        } else {
-            speed_grid_count(vmin, vmax, step)
-        };
-        if np > MAX_GRID as f64 {
-            c.fail(
-                p("speed_step_m_s"),
-                format!("value {step} gives {np:.0} speeds: allowed at most {MAX_GRID} speeds (a larger step or a shorter speed range)"),
-            );
-        }
-        if iterative && step >= vmax - vmin {
-            c.fail(
-                p("speed_step_m_s"),
-                format!(
-                    "value {step} is out of range: allowed step < v_max - v_min = {}",
-                    vmax - vmin
-                ),
-            );
-        }
-    }
-    c.count(&p("p_count"), p_count, 1, 10_000);
-}
-
-fn elt(c: &mut Checker, pre: &str, e: &EltSpec, nl: &[Nonlinearity], n: usize) {
-    elt_common(
-        c,
-        pre,
-        nl,
-        e.dof,
-        n,
-        (e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s),
-        e.p_count,
-        false,
-    );
-}
-
-fn iterative(c: &mut Checker, pre: &str, e: &IterativeSpec, nl: &[Nonlinearity], n: usize) {
-    elt_common(
-        c,
-        pre,
-        nl,
-        e.dof,
-        n,
-        (e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s),
-        e.p_count,
-        true,
-    );
-    c.num(
-        &format!("{pre}.omega_tol_rad_s"),
-        e.omega_tol_rad_s,
-        positive,
-        "> 0 rad/s",
-    );
-    c.count(&format!("{pre}.max_iter"), e.max_iter, 1, 10_000);
-}
-
-/// Most `report_at` values of an `lco-continuation`.
-pub const MAX_REPORT_AT: usize = 1000;
-
 /// The grid fields `(values, from, to, n_points)` of a sweep or a map axis.
-type GridFields<'a> = (
+pub(crate) type GridFields<'a> = (
     &'a Option<Vec<f64>>,
     Option<f64>,
     Option<f64>,
@@ -1254,7 +809,7 @@ type GridFields<'a> = (
 /// A grid at JSON path `base`: `values`, or `from`, `to` and `n_points` (one form), every value
 /// in range. A map axis (`distinct`) also refuses a repeated value and `from == to` with more
 /// than one point (cases that would coincide).
-fn grid(
+pub(crate) fn grid(
     c: &mut Checker,
     base: &str,
     (values, from, to, n_points): GridFields<'_>,
@@ -1304,208 +859,6 @@ fn grid(
             }
         }
     }
-}
-
-/// `lco-continuation`: the parameter fields by the `bifurcation` kind's own rules (through
-/// [`ContinuationSpec::parameter_view`]), the range, the start and the budgets.
-fn continuation(c: &mut Checker, pre: &str, k: &ContinuationSpec, nl: &[Nonlinearity], n: usize) {
-    let p = |s: &str| format!("{pre}.{s}");
-    let mut sweep = Checker::default();
-    bifurcation(&mut sweep, pre, &k.parameter_view(), nl, n);
-    let shared = [
-        "nonlinearity",
-        "reference",
-        "total_deg",
-        "total_m",
-        "from",
-        "to",
-    ];
-    let mut range_ok = true;
-    for q in sweep.problems {
-        let field = q.path.strip_prefix(pre).and_then(|r| r.strip_prefix('.'));
-        if field.is_some_and(|f| shared.iter().any(|s| f.starts_with(s))) {
-            range_ok &= !matches!(field, Some("from") | Some("to"));
-            c.problems.push(q);
-        }
-    }
-    range_ok &= k.from.is_finite() && k.to.is_finite();
-    if range_ok && k.from == k.to {
-        c.fail(
-            p("to"),
-            format!(
-                "value {} equals from: allowed a parameter range of nonzero length",
-                k.to
-            ),
-        );
-        range_ok = false;
-    }
-    let (lo, hi) = (k.from.min(k.to), k.from.max(k.to));
-    let inside = |v: f64| v >= lo && v <= hi;
-    let range = format!("from {} to {} (the continuation's range)", k.from, k.to);
-    let airspeed = k.parameter == ParameterSpec::Airspeed;
-    let st = &k.start;
-    let sp = |s: &str| format!("{pre}.start.{s}");
-    match &st.describing_function {
-        Some(df) => {
-            for (name, given) in [
-                ("speed_m_s", st.speed_m_s.is_some()),
-                ("initial_conditions", !st.initial_conditions.is_empty()),
-                ("t_settle_s", st.t_settle_s.is_some()),
-                ("dt_s", st.dt_s.is_some()),
-            ] {
-                if given {
-                    c.fail(
-                        sp(name),
-                        "not allowed with start.describing_function: give a time-run start or a describing-function start",
-                    );
-                }
-            }
-            if k.segments.is_some() {
-                c.fail(
-                    p("segments"),
-                    format!(
-                        "not allowed with a describing-function start (it always uses {} segments, sampled from the ELT mode)",
-                        studies::continuation::DF_SEGMENTS
-                    ),
-                );
-            }
-            let dp = format!("{pre}.start.describing_function.speed_m_s");
-            let ok = c.num(
-                &dp,
-                df.speed_m_s,
-                speed,
-                &format!("0 <= V <= {MAX_SPEED} m/s"),
-            );
-            if ok && df.speed_m_s <= 0.0 {
-                c.fail(
-                    dp.clone(),
-                    "value 0 is out of range: allowed V > 0 m/s (the ELT needs a flow)",
-                );
-            }
-            if ok && airspeed && range_ok && !inside(df.speed_m_s) {
-                c.fail(
-                    dp,
-                    format!("value {} is out of range: allowed {range}", df.speed_m_s),
-                );
-            }
-            let freeplays: Vec<&FreeplaySpec> = nl
-                .iter()
-                .filter_map(|x| match x {
-                    Nonlinearity::Freeplay(f) => Some(f),
-                    Nonlinearity::Friction(_) => None,
-                })
-                .collect();
-            let frictions = nl.len() - freeplays.len();
-            let symmetric = |f: &FreeplaySpec| {
-                f.delta_deg.or(f.delta_m).is_some()
-                    || f.delta_left_deg.or(f.delta_left_m) == f.delta_right_deg.or(f.delta_right_m)
-            };
-            let why = match (freeplays.as_slice(), frictions) {
-                ([f], 0) if symmetric(f) => None,
-                ([_], 0) => Some("its freeplay is asymmetric".to_string()),
-                ([_], _) => Some(format!("it has {frictions} friction(s)")),
-                (f, _) => Some(format!("it has {} freeplays", f.len())),
-            };
-            if let Some(why) = why {
-                c.fail(
-                    format!("{pre}.start.describing_function"),
-                    format!("{why}: a describing-function start (Eq. 16) needs exactly one symmetric freeplay and no friction; start from a time run instead"),
-                );
-            }
-            if k.parameter == ParameterSpec::AsymmetryRatio {
-                c.fail(
-                    format!("{pre}.start.describing_function"),
-                    "not allowed with parameter asymmetry-ratio (the describing function needs a symmetric freeplay); start from a time run instead",
-                );
-            }
-        }
-        None => {
-            match st.speed_m_s {
-                None => c.fail(
-                    sp("speed_m_s"),
-                    "missing: the airspeed of the time run (or give start.describing_function)",
-                ),
-                Some(v) => {
-                    if c.num(
-                        &sp("speed_m_s"),
-                        v,
-                        speed,
-                        &format!("0 <= V <= {MAX_SPEED} m/s"),
-                    ) && airspeed
-                        && range_ok
-                        && !inside(v)
-                    {
-                        c.fail(
-                            sp("speed_m_s"),
-                            format!("value {v} is out of range: allowed {range}"),
-                        );
-                    }
-                }
-            }
-            let t = st.t_settle_s.unwrap_or(crate::spec::DEFAULT_T_SETTLE);
-            let t_ok = time(c, &sp("t_settle_s"), t);
-            let dt = st.dt_s.unwrap_or(crate::spec::DEFAULT_START_DT);
-            if c.num(&sp("dt_s"), dt, positive, "dt > 0 s") && t_ok {
-                if dt > t {
-                    c.fail(
-                        sp("dt_s"),
-                        format!("value {dt} s is out of range: allowed dt_s <= t_settle_s = {t} s"),
-                    );
-                } else if t / dt > MAX_STEPS {
-                    c.fail(sp("dt_s"), format!("value {dt} gives {:.3e} steps: allowed at most {MAX_STEPS:e} steps per run", t / dt));
-                }
-            }
-            initial(c, &format!("{pre}.start"), &st.initial_conditions, n);
-            if let Some(m) = k.segments {
-                c.count(&p("segments"), m, 1, 64);
-            }
-        }
-    }
-    match (st.value, airspeed) {
-        (Some(_), true) => c.fail(
-            sp("value"),
-            "not used by parameter airspeed: the start value is the start's speed_m_s",
-        ),
-        (Some(v), false) => {
-            if c.num(&sp("value"), v, |x| x.abs() <= 1e4, "|value| <= 1e4")
-                && range_ok
-                && !inside(v)
-            {
-                c.fail(
-                    sp("value"),
-                    format!("value {v} is out of range: allowed {range}"),
-                );
-            }
-        }
-        (None, _) => {}
-    }
-    if k.report_at.len() > MAX_REPORT_AT {
-        c.fail(
-            p("report_at"),
-            format!(
-                "has {} entries: allowed at most {MAX_REPORT_AT}",
-                k.report_at.len()
-            ),
-        );
-    }
-    for (i, &v) in k.report_at.iter().enumerate() {
-        if range_ok {
-            c.num(&format!("{pre}.report_at[{i}]"), v, inside, &range);
-        } else if !v.is_finite() {
-            c.fail(
-                format!("{pre}.report_at[{i}]"),
-                format!("value {v} is not a finite number"),
-            );
-        }
-    }
-    c.count(
-        &p("max_points"),
-        k.max_points,
-        2,
-        crate::spec::MAX_CONTINUATION_POINTS,
-    );
-    c.count(&p("max_branches"), k.max_branches, 1, 64);
-    observe(c, &p("observe"), &k.observe, n);
 }
 
 /// Every problem of a parsed scenario (empty: valid).
@@ -1606,290 +959,7 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
             );
         }
         names.push(&a.name);
-        match &a.spec {
-            AnalysisSpec::Flutter(f) => flutter(&mut c, &pre, f, n),
-            AnalysisSpec::Simulate(x) => simulate(&mut c, &pre, x, &s.nonlinearities, n),
-            AnalysisSpec::Bifurcation(b) => bifurcation(&mut c, &pre, b, &s.nonlinearities, n),
-            AnalysisSpec::Poincare(p) => poincare(&mut c, &pre, p, &s.nonlinearities, n),
-            AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => {
-                elt(&mut c, &pre, e, &s.nonlinearities, n)
-            }
-            AnalysisSpec::IterativeElt(e) => iterative(&mut c, &pre, e, &s.nonlinearities, n),
-            AnalysisSpec::Map(m) => map(&mut c, &pre, m, &s.nonlinearities, n),
-            AnalysisSpec::LcoContinuation(k) => continuation(&mut c, &pre, k, &s.nonlinearities, n),
-        }
+        a.spec.validate(&mut c, &pre, &s.nonlinearities, n);
     }
     c.problems
-}
-
-/// Most outer axes of a `map`.
-pub const MAX_MAP_AXES: usize = 8;
-/// Most cases of a `map` (the product of its axes' lengths).
-pub const MAX_MAP_CASES: usize = 10_000_000;
-
-/// A `map`: its axes (each acting on an existing freeplay, friction or DOF, with values in
-/// range), its case list, and its inner analysis, validated as that kind is at
-/// `{pre}.inner`.
-fn map(c: &mut Checker, pre: &str, m: &MapSpec, nl: &[Nonlinearity], n: usize) {
-    let p = |x: &str| format!("{pre}.{x}");
-    if m.axes.is_empty() || m.axes.len() > MAX_MAP_AXES {
-        c.fail(
-            p("axes"),
-            format!(
-                "has {} entries: allowed 1 to {MAX_MAP_AXES} axes",
-                m.axes.len()
-            ),
-        );
-    }
-    let kind_at = |i: usize| nl.get(i).map(|x| matches!(x, Nonlinearity::Freeplay(_)));
-    let dof_of = |i: usize| {
-        nl.get(i).map(|x| match x {
-            Nonlinearity::Freeplay(f) => f.dof,
-            Nonlinearity::Friction(f) => f.dof,
-        })
-    };
-    let mut targets: Vec<((&str, usize), usize)> = Vec::new();
-    for (k, a) in m.axes.iter().enumerate() {
-        let ap = |x: &str| format!("{pre}.axes[{k}].{x}");
-        let want_nl = !matches!(
-            a.parameter,
-            MapParameter::HingeStiffness
-                | MapParameter::StructuralDamping
-                | MapParameter::AirDensity
-        );
-        let want_dof = matches!(
-            a.parameter,
-            MapParameter::HingeStiffness | MapParameter::StructuralDamping
-        );
-        let name = serde_json::to_value(a.parameter)
-            .ok()
-            .and_then(|v| v.as_str().map(String::from))
-            .unwrap_or_default();
-        // Which freeplay/friction or DOF the axis acts on.
-        let mut target = None;
-        if want_nl {
-            let want_fp = a.parameter != MapParameter::FrictionTorque;
-            let what = if want_fp { "freeplay" } else { "friction" };
-            match a.nonlinearity {
-                None => c.fail(
-                    ap("nonlinearity"),
-                    format!("missing: the index in nonlinearities of the {what} {name} acts on"),
-                ),
-                Some(i) if kind_at(i) != Some(want_fp) => c.fail(
-                    ap("nonlinearity"),
-                    format!(
-                        "value {i} is not the index of a {what} in nonlinearities (which has {} items)",
-                        nl.len()
-                    ),
-                ),
-                Some(i) => target = Some(i),
-            }
-        } else if a.nonlinearity.is_some() {
-            c.fail(ap("nonlinearity"), format!("not used by parameter {name}"));
-        }
-        if want_dof {
-            match a.dof {
-                None => c.fail(ap("dof"), format!("missing: the DOF whose {name} varies")),
-                Some(d) => {
-                    if !c.dof(&ap("dof"), d, n) {
-                    } else if c.wing_hinges.as_ref().is_some_and(|h| !h.contains(&d)) {
-                        // A wing's only springs and dampers of their own are the hinges'.
-                        let names: Vec<String> = c
-                            .wing_hinges
-                            .iter()
-                            .flatten()
-                            .map(|&h| {
-                                format!("{h} ({})", c.names.get(h).map_or("", |s| s.as_str()))
-                            })
-                            .collect();
-                        c.fail(
-                            ap("dof"),
-                            format!(
-                                "value {d} is not an aileron of this wing ({name} sets an aileron's k_beta or d_beta): allowed {}",
-                                if names.is_empty() { "none (the wing has no ailerons)".to_string() } else { names.join(", ") }
-                            ),
-                        );
-                    } else {
-                        target = Some(d);
-                    }
-                }
-            }
-        } else if a.dof.is_some() {
-            c.fail(ap("dof"), format!("not used by parameter {name}"));
-        }
-        if a.parameter == MapParameter::FreeplayRatio {
-            match a.reference {
-                None => c.fail(
-                    ap("reference"),
-                    "missing: the index in nonlinearities of the freeplay whose gap is the reference of the ratio R",
-                ),
-                Some(r) if kind_at(r) != Some(true) => c.fail(
-                    ap("reference"),
-                    format!("value {r} is not the index of a freeplay in nonlinearities"),
-                ),
-                Some(r) if Some(r) == a.nonlinearity => c.fail(
-                    ap("reference"),
-                    "is the varied freeplay itself: allowed another freeplay",
-                ),
-                Some(_) => {}
-            }
-        } else if a.reference.is_some() {
-            c.fail(
-                ap("reference"),
-                "only allowed with parameter freeplay-ratio",
-            );
-        }
-        let plunge = target
-            .and_then(|i| if want_nl { dof_of(i) } else { Some(i) })
-            .is_some_and(|d| c.lin(d));
-        if a.parameter == MapParameter::AsymmetryRatio {
-            let (want, other, unit) = if plunge {
-                ("total_m", "total_deg", "m")
-            } else {
-                ("total_deg", "total_m", "deg")
-            };
-            let (given, wrong) = if plunge {
-                (a.total_m, a.total_deg)
-            } else {
-                (a.total_deg, a.total_m)
-            };
-            if wrong.is_some() {
-                c.fail(
-                    ap(other),
-                    format!("the freeplay's total gap is {want} [{unit}]"),
-                );
-            }
-            match given {
-                Some(t) => {
-                    c.num(
-                        &ap(want),
-                        t,
-                        |v| v > 0.0 && v <= 1e4,
-                        &format!("0 < total <= 1e4 {unit}"),
-                    );
-                }
-                None if wrong.is_none() => c.fail(
-                    ap(want),
-                    "missing: asymmetry-ratio needs the total gap delta_L + delta_R",
-                ),
-                None => {}
-            }
-        } else {
-            for (f, v) in [("total_deg", a.total_deg), ("total_m", a.total_m)] {
-                if v.is_some() {
-                    c.fail(ap(f), "only allowed with parameter asymmetry-ratio");
-                }
-            }
-        }
-        // What the axis writes: a freeplay's gap, a friction level, a DOF's stiffness or
-        // damping, the density. Two axes writing the same quantity would overwrite each other.
-        let written = match a.parameter {
-            MapParameter::FreeplaySize
-            | MapParameter::AsymmetryRatio
-            | MapParameter::FreeplayRatio => target.map(|t| ("the gap of freeplay", t)),
-            MapParameter::FrictionTorque => target.map(|t| ("friction", t)),
-            MapParameter::HingeStiffness => target.map(|t| ("the hinge stiffness of DOF", t)),
-            MapParameter::StructuralDamping => target.map(|t| ("the damping of DOF", t)),
-            MapParameter::AirDensity => Some(("the air density", usize::MAX)),
-        };
-        if let Some(w) = written {
-            if let Some(&(_, j)) = targets.iter().find(|x| x.0 == w) {
-                let what = if w.1 == usize::MAX {
-                    w.0.to_string()
-                } else {
-                    format!("{} {}", w.0, w.1)
-                };
-                c.fail(
-                    ap("parameter"),
-                    format!("{name} sets {what}, which axes[{j}] already varies: allowed one axis per quantity"),
-                );
-            }
-            targets.push((w, k));
-        }
-        let (lo, hi, unit): (f64, f64, &str) = match a.parameter {
-            MapParameter::FreeplaySize => (0.0, 1e4, if plunge { "m" } else { "deg" }),
-            MapParameter::AsymmetryRatio => (0.0, 1.0, "(p_R)"),
-            MapParameter::FrictionTorque => (0.0, 1e4, if plunge { "N/m" } else { "N m/m" }),
-            MapParameter::FreeplayRatio => (0.0, 1e4, "(R)"),
-            MapParameter::HingeStiffness => (0.0, 1e9, if plunge { "N/m/m" } else { "N m/rad/m" }),
-            MapParameter::StructuralDamping => {
-                (0.0, 1e6, if plunge { "N s/m/m" } else { "N m s/rad/m" })
-            }
-            MapParameter::AirDensity => (MIN_DENSITY, MAX_DENSITY, "kg/m^3"),
-        };
-        let allowed = format!(
-            "{} <= value <= {} {unit}",
-            crate::fmt_num(lo),
-            crate::fmt_num(hi)
-        );
-        let in_range = |v: f64| v >= lo && v <= hi;
-        grid(
-            c,
-            &format!("{pre}.axes[{k}]"),
-            (&a.values, a.from, a.to, a.n_points),
-            &in_range,
-            &allowed,
-            true,
-        );
-    }
-    let total = m.n_cases();
-    if total > MAX_MAP_CASES {
-        c.fail(
-            p("axes"),
-            format!("give {total} cases: allowed at most {MAX_MAP_CASES} cases per map"),
-        );
-    }
-    if let Some(list) = &m.cases {
-        if list.is_empty() {
-            c.fail(
-                p("cases"),
-                "is empty: allowed 1 or more case indices (or leave it out: every case)",
-            );
-        }
-        for (i, &k) in list.iter().enumerate() {
-            if k >= total {
-                c.fail(
-                    format!("{pre}.cases[{i}]"),
-                    format!(
-                        "value {k} is out of range: allowed 0 <= case < {total} (the map's cases)"
-                    ),
-                );
-            } else if list[..i].contains(&k) {
-                c.fail(
-                    format!("{pre}.cases[{i}]"),
-                    format!("value {k}: case given twice"),
-                );
-            }
-        }
-    }
-    if let Some(v) = m.speed_limit_m_s {
-        c.num(
-            &p("speed_limit_m_s"),
-            v,
-            speed,
-            &format!("0 <= V <= {MAX_SPEED} m/s"),
-        );
-    }
-    let ip = p("inner");
-    match m.inner.as_ref() {
-        AnalysisSpec::Bifurcation(b) => {
-            if b.parameter != ParameterSpec::Airspeed {
-                c.fail(
-                    format!("{ip}.parameter"),
-                    "a map's inner bifurcation sweeps the airspeed: allowed \"airspeed\" (the outer axes vary the rest)",
-                );
-            }
-            bifurcation(c, &ip, b, nl, n)
-        }
-        AnalysisSpec::Simulate(x) => simulate(c, &ip, x, nl, n),
-        AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => elt(c, &ip, e, nl, n),
-        other => c.fail(
-            format!("{ip}.kind"),
-            format!(
-                "unknown kind {:?}: allowed {}",
-                other.kind(),
-                super::spec::MAP_INNER_KINDS.join(", ")
-            ),
-        ),
-    }
 }

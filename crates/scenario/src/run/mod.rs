@@ -13,20 +13,10 @@
 //! `lco-continuation`); this module holds what
 //! they share and the dispatch in [`run`]. A new kind is one new file and one match arm.
 
-mod bifurcation;
-mod continuation;
-mod describing;
-mod flutter;
-mod iterative;
-pub mod map;
-mod poincare;
-mod simulate;
-
-pub(crate) use bifurcation::sweep_values;
-pub use continuation::{exploration, start_problems};
-pub(crate) use describing::elt_sweep;
-pub use flutter::flutter_sweep;
-pub use simulate::{simulate_run, SimulateRun};
+pub use crate::analysis::continuation::{exploration, start_problems};
+pub use crate::analysis::flutter::flutter_sweep;
+pub use crate::analysis::map;
+pub use crate::analysis::simulate::{simulate_run, SimulateRun};
 
 use std::fmt::Write as _;
 
@@ -136,24 +126,36 @@ pub struct RunOutput {
     pub files: Vec<(String, Vec<u8>)>,
 }
 
-/// What one analysis produced.
-struct Produced {
-    result: Value,
-    warnings: Vec<String>,
-    files: Vec<(String, Vec<u8>)>,
+/// What one analysis produced: its result (typed, or the JSON of `results.json`), its warnings
+/// and its files.
+pub(crate) struct Produced<T = Value> {
+    pub result: T,
+    pub warnings: Vec<String>,
+    pub files: Vec<(String, Vec<u8>)>,
 }
 
-type Res<T> = Result<T, String>;
+impl<T: Serialize> Produced<T> {
+    /// The result as the JSON value of `results.json`.
+    pub(crate) fn into_json(self) -> Res<Produced<Value>> {
+        Ok(Produced {
+            result: serde_json::to_value(self.result).map_err(err)?,
+            warnings: self.warnings,
+            files: self.files,
+        })
+    }
+}
+
+pub(crate) type Res<T> = Result<T, String>;
 
 /// Most samples drawn in one time-history figure (each is a marker in the SVG).
-const FIGURE_POINTS: usize = 1500;
+pub(crate) const FIGURE_POINTS: usize = 1500;
 
-fn err<E: std::fmt::Display>(e: E) -> String {
+pub(crate) fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
 /// A number for CSV: empty when not finite (no NaN in any output).
-fn c(x: f64) -> String {
+pub(crate) fn c(x: f64) -> String {
     if x.is_finite() {
         format!("{x}")
     } else {
@@ -162,7 +164,7 @@ fn c(x: f64) -> String {
 }
 
 /// A number for JSON: `null` when not finite.
-fn j(x: f64) -> Value {
+pub(crate) fn j(x: f64) -> Value {
     if x.is_finite() {
         json!(x)
     } else {
@@ -214,7 +216,7 @@ fn modal_json(m: &crate::build::ModalBuilt, model: &dynsys::AeroelasticModel) ->
 
 /// A modal model's warning when a motion at `freq_hz` and airspeed `speed` has a reduced
 /// frequency `k = 2π f b_ref / V` outside the GAF table (the fit extrapolates there).
-fn table_warning(ctx: &Ctx, what: &str, speed: f64, freq_hz: f64) -> Option<String> {
+pub(crate) fn table_warning(ctx: &Ctx, what: &str, speed: f64, freq_hz: f64) -> Option<String> {
     let m = ctx.built.modal.as_ref()?;
     let (lo, hi) = (*m.model.k.first()?, *m.model.k.last()?);
     if !(speed > 0.0 && freq_hz > 0.0) {
@@ -230,7 +232,7 @@ fn table_warning(ctx: &Ctx, what: &str, speed: f64, freq_hz: f64) -> Option<Stri
 
 /// Internal units (radians, metres, a modal coordinate's own) to the scenario's unit of a
 /// DOF (degrees for angles).
-fn to_user(rotation: bool, x: f64) -> f64 {
+pub(crate) fn to_user(rotation: bool, x: f64) -> f64 {
     if rotation {
         x.to_degrees()
     } else {
@@ -238,7 +240,7 @@ fn to_user(rotation: bool, x: f64) -> f64 {
     }
 }
 
-fn to_internal(rotation: bool, x: f64) -> f64 {
+pub(crate) fn to_internal(rotation: bool, x: f64) -> f64 {
     if rotation {
         x.to_radians()
     } else {
@@ -248,7 +250,7 @@ fn to_internal(rotation: bool, x: f64) -> f64 {
 
 /// The file unit of a DOF's displacement: `deg`, or `m` (also for a modal coordinate,
 /// whose `_m` fields carry its own unit).
-fn unit_of(rotation: bool) -> &'static str {
+pub(crate) fn unit_of(rotation: bool) -> &'static str {
     if rotation {
         "deg"
     } else {
@@ -256,11 +258,11 @@ fn unit_of(rotation: bool) -> &'static str {
     }
 }
 
-struct Ctx<'a> {
-    built: &'a Built,
-    scenario: &'a Scenario,
-    progress: &'a dyn Progress,
-    options: &'a RunOptions<'a>,
+pub(crate) struct Ctx<'a> {
+    pub built: &'a Built,
+    pub scenario: &'a Scenario,
+    pub progress: &'a dyn Progress,
+    pub options: &'a RunOptions<'a>,
 }
 
 /// How [`run_with`] obtains the cases of `map` analyses.
@@ -276,7 +278,7 @@ pub struct RunOptions<'a> {
 
 impl Ctx<'_> {
     /// Figure title prefix: the scenario's name (when given and short) and the analysis'.
-    fn title(&self, a: &Analysis) -> String {
+    pub(crate) fn title(&self, a: &Analysis) -> String {
         match &self.scenario.name {
             // Long names would be cut off at the figure's edge.
             Some(n) if !n.is_empty() && n.chars().count() <= 28 => format!("{n} ({})", a.name),
@@ -286,7 +288,7 @@ impl Ctx<'_> {
 
     /// What case a figure shows, its second title line: the section and every nonlinearity
     /// with its size (in the scenario's units), e.g. `A1 · beta freeplay ±0.5 deg`.
-    fn case_label(&self) -> String {
+    pub(crate) fn case_label(&self) -> String {
         let mut parts = vec![match &self.scenario.airfoil {
             crate::spec::Airfoil::Preset(p) => p.clone(),
             crate::spec::Airfoil::Table1(_) => "custom section (table1)".into(),
@@ -339,31 +341,31 @@ impl Ctx<'_> {
         parts.join(" · ")
     }
 
-    fn model(&self) -> &AeroelasticModel {
+    pub(crate) fn model(&self) -> &AeroelasticModel {
         &self.built.model
     }
 
     /// Whether DOF `l` is an angle.
-    fn rot(&self, l: usize) -> bool {
+    pub(crate) fn rot(&self, l: usize) -> bool {
         self.built.rotation.get(l).copied().unwrap_or(l != 0)
     }
 
     /// The file unit of DOF `l`.
-    fn unit(&self, l: usize) -> &'static str {
+    pub(crate) fn unit(&self, l: usize) -> &'static str {
         unit_of(self.rot(l))
     }
 
     /// Internal value of DOF `l` in the file's unit.
-    fn to_user(&self, l: usize, x: f64) -> f64 {
+    pub(crate) fn to_user(&self, l: usize, x: f64) -> f64 {
         to_user(self.rot(l), x)
     }
 
     /// File value of DOF `l` in internal units.
-    fn to_internal(&self, l: usize, x: f64) -> f64 {
+    pub(crate) fn to_internal(&self, l: usize, x: f64) -> f64 {
         to_internal(self.rot(l), x)
     }
 
-    fn name(&self, l: usize) -> String {
+    pub(crate) fn name(&self, l: usize) -> String {
         self.model()
             .dof_names()
             .get(l)
@@ -372,24 +374,24 @@ impl Ctx<'_> {
     }
 
     /// `<name>_<unit>` column label of a DOF displacement.
-    fn col(&self, l: usize) -> String {
+    pub(crate) fn col(&self, l: usize) -> String {
         format!("{}_{}", self.name(l), self.unit(l))
     }
 
-    fn disp(&self, l: usize) -> Res<usize> {
+    pub(crate) fn disp(&self, l: usize) -> Res<usize> {
         self.model()
             .displacement_index(l)
             .ok_or_else(|| format!("DOF {l} is not a state of the model"))
     }
 
-    fn vel(&self, l: usize) -> Res<usize> {
+    pub(crate) fn vel(&self, l: usize) -> Res<usize> {
         self.model()
             .velocity_index(l)
             .ok_or_else(|| format!("DOF {l} is not a state of the model"))
     }
 
     /// The nonlinear DOFs in scenario order (each once); all DOFs for a linear scenario.
-    fn default_observe(&self) -> Vec<usize> {
+    pub(crate) fn default_observe(&self) -> Vec<usize> {
         let mut v = Vec::new();
         for n in &self.scenario.nonlinearities {
             let d = match n {
@@ -406,7 +408,7 @@ impl Ctx<'_> {
         v
     }
 
-    fn observe(&self, given: &[usize]) -> Vec<usize> {
+    pub(crate) fn observe(&self, given: &[usize]) -> Vec<usize> {
         if given.is_empty() {
             self.default_observe()
         } else {
@@ -415,7 +417,7 @@ impl Ctx<'_> {
     }
 
     /// The initial state: the given conditions, or 1° (1 cm on the plunge) on `default_dof`.
-    fn x0(&self, ics: &[InitialCondition], default_dof: usize) -> Res<Vec<f64>> {
+    pub(crate) fn x0(&self, ics: &[InitialCondition], default_dof: usize) -> Res<Vec<f64>> {
         let mut x = vec![0.0; self.model().n_states()];
         if ics.is_empty() {
             let v = if self.rot(default_dof) { 1.0 } else { 0.01 };
@@ -434,7 +436,7 @@ impl Ctx<'_> {
         Ok(x)
     }
 
-    fn case(&self, speed: f64, observe: Vec<usize>) -> Case {
+    pub(crate) fn case(&self, speed: f64, observe: Vec<usize>) -> Case {
         Case {
             model: self.model().clone(),
             speed,
@@ -444,7 +446,7 @@ impl Ctx<'_> {
     }
 }
 
-fn method(m: MethodSpec) -> Method {
+pub(crate) fn method(m: MethodSpec) -> Method {
     match m {
         MethodSpec::Exact => Method::Exact,
         MethodSpec::Rk4Henon => Method::Rk4Henon,
@@ -452,7 +454,7 @@ fn method(m: MethodSpec) -> Method {
     }
 }
 
-fn run_settings(i: &Integration, l: &LcoDetection, t_max: f64) -> RunSettings {
+pub(crate) fn run_settings(i: &Integration, l: &LcoDetection, t_max: f64) -> RunSettings {
     RunSettings {
         dt: i.dt_s,
         t_max,
@@ -467,7 +469,7 @@ fn run_settings(i: &Integration, l: &LcoDetection, t_max: f64) -> RunSettings {
     }
 }
 
-fn class_name(c: Classification) -> &'static str {
+pub(crate) fn class_name(c: Classification) -> &'static str {
     match c {
         Classification::Decay => "decay",
         Classification::Lco => "lco",
@@ -479,7 +481,7 @@ fn class_name(c: Classification) -> &'static str {
     }
 }
 
-fn svg_file(
+pub(crate) fn svg_file(
     name: &str,
     svg: Result<String, studies::plot::PlotError>,
     warnings: &mut Vec<String>,
@@ -495,7 +497,7 @@ fn svg_file(
 // ---------------------------------------------------------------- flutter
 
 /// Per observed DOF: extremes (inversion points) and their range, in the DOF's unit.
-fn dof_summaries(ctx: &Ctx, observe: &[usize], p: &Point) -> Vec<Value> {
+pub(crate) fn dof_summaries(ctx: &Ctx, observe: &[usize], p: &Point) -> Vec<Value> {
     observe
         .iter()
         .zip(&p.extremes)
@@ -522,7 +524,7 @@ fn dof_summaries(ctx: &Ctx, observe: &[usize], p: &Point) -> Vec<Value> {
         .collect()
 }
 
-fn point_json(ctx: &Ctx, observe: &[usize], p: &Point, value: f64) -> Value {
+pub(crate) fn point_json(ctx: &Ctx, observe: &[usize], p: &Point, value: f64) -> Value {
     let l0 = observe[0];
     let u = ctx.unit(l0);
     let mut m = serde_json::Map::new();
@@ -552,7 +554,7 @@ fn point_json(ctx: &Ctx, observe: &[usize], p: &Point, value: f64) -> Value {
 
 /// What a reader of a point's numbers must know: an undetermined, growing or drifting motion,
 /// a spectrum sampled more finely than asked, an f₁ that is not the detector's frequency.
-fn point_notes(p: &Point, sample_dt: f64) -> Vec<String> {
+pub(crate) fn point_notes(p: &Point, sample_dt: f64) -> Vec<String> {
     let mut v = Vec::new();
     if p.chattered {
         v.push(format!(
@@ -616,7 +618,7 @@ fn point_notes(p: &Point, sample_dt: f64) -> Vec<String> {
 /// (time histories and Poincaré points): `u = T u_model` (a DOF that is a state is read
 /// exactly; an elastic coordinate of an MGCS model, or a coordinate replaced by a hinge, is
 /// reconstructed through the basis).
-fn state_csv<'a>(ctx: &Ctx, rows: impl Iterator<Item = (f64, &'a [f64])>) -> String {
+pub(crate) fn state_csv<'a>(ctx: &Ctx, rows: impl Iterator<Item = (f64, &'a [f64])>) -> String {
     let m = ctx.model();
     let (n, np) = (m.n(), m.n_phys());
     let t = m.basis();
@@ -664,68 +666,53 @@ pub fn step_problems(scenario: &Scenario, built: &Built) -> Vec<crate::Problem> 
     };
     let mut out = Vec::new();
     for (i, a) in scenario.analyses.iter().enumerate() {
-        let (integ, cases, label): (&Integration, Res<Vec<(f64, Case)>>, String) = match &a.spec {
-            AnalysisSpec::Simulate(x) => (
-                &x.integration,
-                Ok(vec![(
-                    x.speed_m_s,
-                    ctx.case(x.speed_m_s, ctx.observe(&x.observe)),
-                )]),
-                "V".into(),
-            ),
-            AnalysisSpec::Poincare(x) => (
-                &x.integration,
-                Ok(vec![(x.speed_m_s, ctx.case(x.speed_m_s, ctx.observe(&[])))]),
-                "V".into(),
-            ),
-            AnalysisSpec::Bifurcation(b) => (
-                &b.integration,
-                bifurcation::step_cases(&ctx, b),
-                match b.parameter {
-                    crate::spec::ParameterSpec::Airspeed => "V".into(),
-                    _ => format!(
-                        "the swept value (at V = {} m/s)",
-                        b.speed_m_s.unwrap_or(0.0)
-                    ),
-                },
-            ),
-            _ => continue,
-        };
-        if integ.method == MethodSpec::Exact {
-            continue;
-        }
-        // A case the model layer rejects is the run's to report, with its own message.
-        let Ok(cases) = cases else { continue };
-        let mut worst: Option<(f64, henon::StepLimit)> = None;
-        for (v, case) in &cases {
-            if let Ok(Some(l)) = studies::sweep::step_limit(case, method(integ.method)) {
-                if worst.as_ref().is_none_or(|w| l.dt < w.1.dt) {
-                    worst = Some((*v, l));
-                }
-            }
-        }
-        let Some((v, l)) = worst else { continue };
-        if let Some(e) = studies::sweep::unstable_step(method(integ.method), integ.dt_s, &l) {
-            let at = if label == "V" {
-                format!("V = {v} m/s")
-            } else {
-                format!("{label} {v}")
-            };
-            let whole = if cases.len() > 1 {
-                format!(
-                    " (the smallest limit over the {} values of the sweep)",
-                    cases.len()
-                )
-            } else {
-                String::new()
-            };
-            out.push(crate::Problem::new(
-                format!("analyses[{i}].integration.dt_s"),
-                format!("{e}; at {at}{whole}"),
-            ));
-        }
+        out.extend(a.spec.check(&ctx, i));
     }
     out
+}
+
+/// The time-step check of one time-domain analysis (`analyses[i]`, integrating with
+/// `integ`): the stability limit of its explicit method over `cases` (the swept values `v`
+/// labelled `label`, `V` for airspeeds), one problem at `integration.dt_s` where the step is
+/// beyond the smallest limit.
+pub(crate) fn step_problem(
+    i: usize,
+    integ: &Integration,
+    cases: Res<Vec<(f64, Case)>>,
+    label: &str,
+) -> Option<crate::Problem> {
+    if integ.method == MethodSpec::Exact {
+        return None;
+    }
+    // A case the model layer rejects is the run's to report, with its own message.
+    let cases = cases.ok()?;
+    let mut worst: Option<(f64, henon::StepLimit)> = None;
+    for (v, case) in &cases {
+        if let Ok(Some(l)) = studies::sweep::step_limit(case, method(integ.method)) {
+            if worst.as_ref().is_none_or(|w| l.dt < w.1.dt) {
+                worst = Some((*v, l));
+            }
+        }
+    }
+    let (v, l) = worst?;
+    let e = studies::sweep::unstable_step(method(integ.method), integ.dt_s, &l)?;
+    let at = if label == "V" {
+        format!("V = {v} m/s")
+    } else {
+        format!("{label} {v}")
+    };
+    let whole = if cases.len() > 1 {
+        format!(
+            " (the smallest limit over the {} values of the sweep)",
+            cases.len()
+        )
+    } else {
+        String::new()
+    };
+    Some(crate::Problem::new(
+        format!("analyses[{i}].integration.dt_s"),
+        format!("{e}; at {at}{whole}"),
+    ))
 }
 
 /// Slip-only friction taken literally (Eq. 2, `sign(β̇)` with no stick phase) on a time-domain
@@ -734,10 +721,7 @@ pub fn step_problems(scenario: &Scenario, built: &Built) -> Vec<crate::Problem> 
 /// at 10 deg/s; at 30 m/s a C = 1 N m/m friction alone gave a ±12.6° "oscillation"). The
 /// warning says so on every such result; the stick model has no such artefact.
 fn slip_only_warning(scenario: &Scenario, spec: &AnalysisSpec) -> Option<String> {
-    let time_domain = matches!(
-        spec,
-        AnalysisSpec::Simulate(_) | AnalysisSpec::Bifurcation(_) | AnalysisSpec::Poincare(_)
-    );
+    let time_domain = spec.time_domain();
     let acts = scenario.nonlinearities.iter().any(|n| match n {
         Nonlinearity::Friction(f) => f.torque_nm_per_m.or(f.force_n_per_m).unwrap_or(0.0) > 0.0,
         Nonlinearity::Freeplay(_) => false,
@@ -888,8 +872,7 @@ pub fn run_with(
     // so it runs after them; the results keep the file's order.
     for second in [false, true] {
         for (i, a) in scenario.analyses.iter().enumerate() {
-            let is_continuation = matches!(a.spec, AnalysisSpec::LcoContinuation(_));
-            if is_continuation != second {
+            if a.spec.runs_last() != second {
                 continue;
             }
             let others: Vec<(&Analysis, &Value)> = scenario
@@ -898,17 +881,9 @@ pub fn run_with(
                 .zip(&slots)
                 .filter_map(|(a, r)| Some((a, r.as_ref()?.result.as_ref()?)))
                 .collect();
-            let produced = match &a.spec {
-                _ if invalid.is_some() => Err(invalid.clone().unwrap_or_default()),
-                AnalysisSpec::Flutter(f) => flutter::flutter(&ctx, a, f),
-                AnalysisSpec::Simulate(s) => simulate::simulate(&ctx, a, s),
-                AnalysisSpec::Bifurcation(b) => bifurcation::bifurcation(&ctx, a, b),
-                AnalysisSpec::Poincare(p) => poincare::poincare(&ctx, a, p),
-                AnalysisSpec::DescribingFunction(e) => describing::elt(&ctx, a, e, false),
-                AnalysisSpec::Hb3(e) => describing::elt(&ctx, a, e, true),
-                AnalysisSpec::IterativeElt(e) => iterative::iterative(&ctx, a, e),
-                AnalysisSpec::Map(m) => map::map(&ctx, a, m),
-                AnalysisSpec::LcoContinuation(k) => continuation::continuation(&ctx, a, k, &others),
+            let produced = match &invalid {
+                Some(e) => Err(e.clone()),
+                None => a.spec.run(&ctx, a, &others),
             };
             progress.finish();
             let slip_warning = slip_only_warning(scenario, &a.spec);

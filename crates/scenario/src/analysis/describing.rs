@@ -9,9 +9,62 @@ use freqdomain::{classic_elt, hb3, EltSettings, NewtonSettings};
 use serde_json::{json, Value};
 
 use super::flutter::direction_name;
-use super::{c, err, j, svg_file, Ctx, Produced, Res};
-use crate::spec::{Analysis, EltSpec};
-use crate::validate::elt_freeplay;
+use crate::run::{c, err, j, svg_file, Ctx, Produced, Res};
+use serde::{Deserialize, Serialize};
+
+use super::Earlier;
+use crate::cost::{priced, Estimate, Operation};
+use crate::spec::{Analysis, Nonlinearity};
+use crate::validate::{
+    lattice_count, positive, speed, speed_grid_count, Checker, MAX_GRID, MAX_SPEED,
+};
+use crate::Problem;
+
+/// The `describing-function` kind: the classic ELT with Eq. 16's amplitudes.
+pub(crate) struct DescribingFunction;
+/// The `hb3` kind: the same ELT with HB3's amplitudes (Eq. 17–19).
+pub(crate) struct Hb3;
+
+/// One eigen-decomposition per `p` value and grid speed (both kinds).
+fn estimate_elt(name: &str, e: &EltSpec, n: usize) -> Estimate {
+    let s = elt_sweep(e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s).n_points as u64;
+    let p = e.p_count as u64;
+    priced(
+        name,
+        Operation::EigenDecomposition,
+        (p, s, (p * s) as f64),
+        format!("{p} p values × {s} speeds"),
+        false,
+        n,
+    )
+}
+
+macro_rules! elt_kind {
+    ($kind:ty, $with_hb3:expr) => {
+        impl super::Kind for $kind {
+            type Spec = EltSpec;
+            type Output = Value;
+
+            fn parse(prefix: &str, rest: Value) -> Result<EltSpec, Problem> {
+                crate::parse::section(prefix, rest)
+            }
+
+            fn validate(c: &mut Checker, pre: &str, e: &EltSpec, nl: &[Nonlinearity], n: usize) {
+                validate_elt(c, pre, e, nl, n)
+            }
+
+            fn estimate(name: &str, e: &EltSpec, n: usize, _: usize) -> Estimate {
+                estimate_elt(name, e, n)
+            }
+
+            fn run(ctx: &Ctx, a: &Analysis, e: &EltSpec, _: &Earlier) -> Res<Produced> {
+                elt(ctx, a, e, $with_hb3)
+            }
+        }
+    };
+}
+elt_kind!(DescribingFunction, false);
+elt_kind!(Hb3, true);
 use studies::plot::{Plot, Series, Style};
 
 /// The freeplay (DOF, symmetric δ in the library unit) an ELT acts on, the friction torque on
@@ -83,8 +136,8 @@ pub(super) fn lco_point(
     let mut m = serde_json::Map::new();
     m.insert("speed_m_s".into(), j(speed));
     m.insert(
-        format!("amplitude_{}", super::unit_of(rot)),
-        j(super::to_user(rot, u1)),
+        format!("amplitude_{}", crate::run::unit_of(rot)),
+        j(crate::run::to_user(rot, u1)),
     );
     m.insert("frequency_hz".into(), j(f));
     for (k, v) in extra {
@@ -151,7 +204,7 @@ pub(super) fn lco_files(
     rows: &[Row],
     warnings: &mut Vec<String>,
 ) -> Vec<(String, Vec<u8>)> {
-    let u = super::unit_of(rot);
+    let u = crate::run::unit_of(rot);
     let mut csv = format!("branch,speed_m_s,amplitude_{u},frequency_hz,stable\n");
     for &Row {
         branch: b,
@@ -217,7 +270,7 @@ pub(super) fn lco_files(
 
 /// §4.1.2 (Fig. 19–21): the classic ELT, amplitudes from the inverse of Eq. 16 or, with
 /// `with_hb3`, from HB3's first harmonic at the same `p` (§4.2.1, Eq. 17–19).
-pub(super) fn elt(ctx: &Ctx, a: &Analysis, e: &EltSpec, with_hb3: bool) -> Res<Produced> {
+fn elt(ctx: &Ctx, a: &Analysis, e: &EltSpec, with_hb3: bool) -> Res<Produced> {
     let (dof, delta, _, mut warnings) = elt_target(ctx, e.dof, false)?;
     let settings = EltSettings::new(dof, elt_sweep(e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s))
         .with_p_count(e.p_count)
@@ -322,4 +375,140 @@ pub(super) fn elt(ctx: &Ctx, a: &Analysis, e: &EltSpec, with_hb3: bool) -> Res<P
         warnings,
         files,
     })
+}
+
+/// `describing-function` and `hb3`: the ELT on the freeplay of one DOF (§4.1.2, §4.2.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EltSpec {
+    /// DOF with the freeplay (default: the first freeplay's).
+    #[serde(default)]
+    pub dof: Option<usize>,
+    /// First speed [m/s].
+    #[serde(default = "default_elt_v_min")]
+    pub v_min_m_s: f64,
+    /// Last speed [m/s].
+    pub v_max_m_s: f64,
+    /// Sweep step [m/s].
+    #[serde(default = "default_elt_step")]
+    pub speed_step_m_s: f64,
+    /// Number of `p = k̂/k` values, `p_i = i/(n+1)`.
+    #[serde(default = "default_p_count")]
+    pub p_count: usize,
+}
+
+pub(super) fn default_elt_v_min() -> f64 {
+    0.5
+}
+
+pub(super) fn default_elt_step() -> f64 {
+    0.5
+}
+
+pub(super) fn default_p_count() -> usize {
+    freqdomain::elt::DEFAULT_P_COUNT
+}
+
+/// The freeplay an ELT acts on: index of the first freeplay on `dof` (or the first freeplay).
+pub fn elt_freeplay(nl: &[Nonlinearity], dof: Option<usize>) -> Option<usize> {
+    nl.iter().position(|x| match x {
+        Nonlinearity::Freeplay(f) => dof.is_none_or(|d| d == f.dof),
+        _ => false,
+    })
+}
+
+pub(super) fn elt_common(
+    c: &mut Checker,
+    pre: &str,
+    nl: &[Nonlinearity],
+    dof: Option<usize>,
+    n: usize,
+    v: (f64, f64, f64),
+    p_count: usize,
+    iterative: bool,
+) {
+    let p = |x: &str| format!("{pre}.{x}");
+    if let Some(d) = dof {
+        c.dof(&p("dof"), d, n);
+    }
+    match elt_freeplay(nl, dof) {
+        None => c.fail(
+            if dof.is_some() { p("dof") } else { pre.to_string() },
+            "no freeplay on this DOF: the describing function needs one (nonlinearities, kind freeplay)",
+        ),
+        Some(i) => {
+            if let Nonlinearity::Freeplay(f) = &nl[i] {
+                let sides = [f.delta_left_deg.or(f.delta_left_m), f.delta_right_deg.or(f.delta_right_m)];
+                let sym = f.delta_deg.or(f.delta_m);
+                // Bad gap values are the freeplay's own problem, reported there already.
+                let valid = |x: &Option<f64>| x.is_none_or(|v| v.is_finite() && v >= 0.0);
+                if sides.iter().all(valid) && valid(&sym) {
+                    if let [Some(l), Some(r)] = sides {
+                        if l != r {
+                            c.fail(pre, format!("nonlinearities[{i}] is asymmetric ({l}, {r}): Eq. 16's describing function needs delta_left = delta_right"));
+                        }
+                    }
+                    // Zero gap: every given size is zero (δ_L = 0 with δ_R > 0 is an
+                    // asymmetric gap, reported above, not a zero one).
+                    let given: Vec<f64> = [sym, sides[0], sides[1]].into_iter().flatten().collect();
+                    if !given.is_empty() && given.iter().all(|&v| v == 0.0) {
+                        c.fail(pre, format!("nonlinearities[{i}] has zero gap: the describing function needs delta > 0"));
+                    }
+                }
+            }
+        }
+    }
+    let (vmin, vmax, step) = v;
+    let a = c.num(
+        &p("v_min_m_s"),
+        vmin,
+        speed,
+        &format!("0 <= v_min <= {MAX_SPEED} m/s"),
+    );
+    let b = c.num(
+        &p("v_max_m_s"),
+        vmax,
+        speed,
+        &format!("0 <= v_max <= {MAX_SPEED} m/s"),
+    );
+    if a && b && vmax <= vmin {
+        c.fail(p("v_max_m_s"), format!("value {vmax} is out of range: allowed v_max > v_min = {vmin} (the speed range is empty)"));
+    }
+    let s = c.num(&p("speed_step_m_s"), step, positive, "step > 0 m/s");
+    if a && b && s && vmax > vmin {
+        let np = if iterative {
+            lattice_count(vmin, vmax, step)
+        } else {
+            speed_grid_count(vmin, vmax, step)
+        };
+        if np > MAX_GRID as f64 {
+            c.fail(
+                p("speed_step_m_s"),
+                format!("value {step} gives {np:.0} speeds: allowed at most {MAX_GRID} speeds (a larger step or a shorter speed range)"),
+            );
+        }
+        if iterative && step >= vmax - vmin {
+            c.fail(
+                p("speed_step_m_s"),
+                format!(
+                    "value {step} is out of range: allowed step < v_max - v_min = {}",
+                    vmax - vmin
+                ),
+            );
+        }
+    }
+    c.count(&p("p_count"), p_count, 1, 10_000);
+}
+
+pub(super) fn validate_elt(c: &mut Checker, pre: &str, e: &EltSpec, nl: &[Nonlinearity], n: usize) {
+    elt_common(
+        c,
+        pre,
+        nl,
+        e.dof,
+        n,
+        (e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s),
+        e.p_count,
+        false,
+    );
 }

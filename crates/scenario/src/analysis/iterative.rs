@@ -7,11 +7,53 @@ use serde_json::{json, Value};
 
 use super::describing::{elt_target, lco_files, lco_point, Kind, Row};
 use super::flutter::direction_name;
-use super::{err, j, Ctx, Produced, Res};
-use crate::spec::{Analysis, IterativeSpec};
+use crate::run::{err, j, Ctx, Produced, Res};
+use serde::{Deserialize, Serialize};
+
+use super::describing::{default_elt_step, default_elt_v_min, default_p_count, elt_common};
+use super::Earlier;
+use crate::cost::{priced, Estimate, Operation};
+use crate::spec::{Analysis, Nonlinearity};
+use crate::validate::{positive, Checker};
+use crate::Problem;
+
+/// The `iterative-elt` kind (§4.2.2).
+pub(crate) struct IterativeElt;
+
+impl super::Kind for IterativeElt {
+    type Spec = IterativeSpec;
+    type Output = Value;
+
+    fn parse(prefix: &str, rest: Value) -> Result<IterativeSpec, Problem> {
+        crate::parse::section(prefix, rest)
+    }
+
+    fn validate(c: &mut Checker, pre: &str, e: &IterativeSpec, nl: &[Nonlinearity], n: usize) {
+        validate_iterative(c, pre, e, nl, n)
+    }
+
+    /// The ΔV lattice of §4.2.2 (a last, shorter step ends at v_max), scanned once without
+    /// friction (step 3) and about once more with the iterated d̂ (steps 6–8).
+    fn estimate(name: &str, e: &IterativeSpec, n: usize, _: usize) -> Estimate {
+        let s = ((e.v_max_m_s - e.v_min_m_s) / e.speed_step_m_s).ceil() as u64 + 1;
+        let p = e.p_count as u64;
+        priced(
+            name,
+            Operation::EigenDecomposition,
+            (p, s, (2 * p * s) as f64),
+            format!("{p} p values × {s} speeds × 2 scans"),
+            false,
+            n,
+        )
+    }
+
+    fn run(ctx: &Ctx, a: &Analysis, e: &IterativeSpec, _: &Earlier) -> Res<Produced> {
+        iterative(ctx, a, e)
+    }
+}
 
 /// §4.2.2 steps 1–9: the iterative ELT with the friction DF of Eq. 20 on the freeplay DOF.
-pub(super) fn iterative(ctx: &Ctx, a: &Analysis, e: &IterativeSpec) -> Res<Produced> {
+fn iterative(ctx: &Ctx, a: &Analysis, e: &IterativeSpec) -> Res<Produced> {
     let (dof, delta, torque, mut warnings) = elt_target(ctx, e.dof, true)?;
     let mut s = IterativeSettings::new(
         dof,
@@ -192,4 +234,64 @@ pub(super) fn link(per_p: &[Vec<freqdomain::IterativePoint>]) -> Vec<Vec<(usize,
         open = next_open;
     }
     chains
+}
+
+/// `iterative-elt`: freeplay with friction on one DOF (§4.2.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IterativeSpec {
+    /// DOF with the freeplay (default: the first freeplay's); its friction, if any, is used.
+    #[serde(default)]
+    pub dof: Option<usize>,
+    /// `V_sta` [m/s].
+    #[serde(default = "default_elt_v_min")]
+    pub v_min_m_s: f64,
+    /// `V_sto` [m/s].
+    pub v_max_m_s: f64,
+    /// Scan step `ΔV` [m/s].
+    #[serde(default = "default_elt_step")]
+    pub speed_step_m_s: f64,
+    /// Number of `p` values.
+    #[serde(default = "default_p_count")]
+    pub p_count: usize,
+    /// Frequency tolerance of step 9 [rad/s].
+    #[serde(default = "default_omega_tol")]
+    pub omega_tol_rad_s: f64,
+    /// Frequency updates per crossing.
+    #[serde(default = "default_max_iter")]
+    pub max_iter: usize,
+}
+
+fn default_omega_tol() -> f64 {
+    1e-6
+}
+
+fn default_max_iter() -> usize {
+    50
+}
+
+fn validate_iterative(
+    c: &mut Checker,
+    pre: &str,
+    e: &IterativeSpec,
+    nl: &[Nonlinearity],
+    n: usize,
+) {
+    elt_common(
+        c,
+        pre,
+        nl,
+        e.dof,
+        n,
+        (e.v_min_m_s, e.v_max_m_s, e.speed_step_m_s),
+        e.p_count,
+        true,
+    );
+    c.num(
+        &format!("{pre}.omega_tol_rad_s"),
+        e.omega_tol_rad_s,
+        positive,
+        "> 0 rad/s",
+    );
+    c.count(&format!("{pre}.max_iter"), e.max_iter, 1, 10_000);
 }

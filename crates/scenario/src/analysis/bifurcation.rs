@@ -6,10 +6,82 @@ use std::fmt::Write as _;
 
 use serde_json::{json, Value};
 
-use super::{
+use crate::run::{
     c, class_name, err, j, point_json, point_notes, run_settings, svg_file, Ctx, Produced, Res,
 };
-use crate::spec::{Analysis, BifurcationSpec, Nonlinearity, ParameterSpec, SweepDirection};
+use serde::{Deserialize, Serialize};
+
+use super::{Earlier, Kind};
+use crate::cost::{priced, steps, Estimate, Operation};
+use crate::spec::{
+    Analysis, InitialCondition, Integration, LcoDetection, MethodSpec, Nonlinearity, ParameterSpec,
+    SweepDirection,
+};
+use crate::validate::{
+    first_observed, grid, initial, initial_vs_bound, integration, lco, observe, speed, time,
+    Checker, MAX_SPEED,
+};
+use crate::Problem;
+
+/// The `bifurcation` kind.
+pub(crate) struct Bifurcation;
+
+impl Kind for Bifurcation {
+    type Spec = BifurcationSpec;
+    type Output = Value;
+    const TIME_DOMAIN: bool = true;
+
+    fn parse(prefix: &str, rest: Value) -> Result<BifurcationSpec, Problem> {
+        crate::parse::section(prefix, rest)
+    }
+
+    fn validate(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlinearity], n: usize) {
+        validate_bifurcation(c, pre, b, nl, n)
+    }
+
+    /// A run of at most `t_max / dt` steps per value and direction, and per mode with modal
+    /// initial conditions.
+    fn estimate(name: &str, b: &BifurcationSpec, n: usize, n_modes: usize) -> Estimate {
+        let v = sweep_values(b).len() as u64;
+        let dirs = if b.direction == SweepDirection::Both {
+            2
+        } else {
+            1
+        };
+        let modal = if b.modal_initial_conditions {
+            v * n_modes as u64
+        } else {
+            0
+        };
+        let r = v * dirs + modal;
+        let k = steps(b.t_max_s, b.integration.dt_s);
+        priced(
+            name,
+            Operation::TimeStep,
+            (r, k, (r * k) as f64),
+            format!("{r} runs × at most {k} steps"),
+            b.integration.method != MethodSpec::Exact,
+            n,
+        )
+    }
+
+    fn run(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec, _: &Earlier) -> Res<Produced> {
+        bifurcation(ctx, a, b)
+    }
+
+    fn check(ctx: &Ctx, i: usize, b: &BifurcationSpec) -> Vec<Problem> {
+        let label = match b.parameter {
+            ParameterSpec::Airspeed => "V".into(),
+            _ => format!(
+                "the swept value (at V = {} m/s)",
+                b.speed_m_s.unwrap_or(0.0)
+            ),
+        };
+        crate::run::step_problem(i, &b.integration, step_cases(ctx, b), &label)
+            .into_iter()
+            .collect()
+    }
+}
 
 use studies::plot::{Mark, Plot, Series};
 use studies::sweep::{independent_runs, sweep, sweep_both, Parameter, Point};
@@ -39,7 +111,7 @@ pub(super) fn parameter(
                 Parameter::FreeplaySize { index: k },
                 {
                     let r = ctx.rot(dof);
-                    Box::new(move |v| super::to_internal(r, v))
+                    Box::new(move |v| crate::run::to_internal(r, v))
                 },
                 ctx.unit(dof),
             )
@@ -77,7 +149,7 @@ pub(super) fn parameter(
 }
 
 /// Every case the sweep integrates (its grid applied to the scenario's case), with its value
-/// in the scenario's unit: what the step-limit check of [`super::step_problems`] scans.
+/// in the scenario's unit: what the step-limit check of [`crate::run::step_problems`] scans.
 pub(super) fn step_cases(ctx: &Ctx, b: &BifurcationSpec) -> Res<Vec<(f64, studies::sweep::Case)>> {
     let (param, conv, _) = parameter(ctx, b)?;
     let values = sweep_values(b);
@@ -111,7 +183,7 @@ pub(crate) fn sweep_values(b: &BifurcationSpec) -> Vec<f64> {
 /// Notes on single points listed in a sweep's warnings before they are counted instead.
 const MAX_POINT_NOTES: usize = 20;
 
-pub(super) fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<Produced> {
+fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<Produced> {
     let observe = ctx.observe(&b.observe);
     let (param, conv, param_unit) = parameter(ctx, b)?;
     let values = sweep_values(b);
@@ -310,4 +382,238 @@ pub(super) fn bifurcation(ctx: &Ctx, a: &Analysis, b: &BifurcationSpec) -> Res<P
         warnings,
         files,
     })
+}
+
+/// `bifurcation`: a continuation sweep (§3.3) in a parameter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BifurcationSpec {
+    /// The swept quantity.
+    pub parameter: ParameterSpec,
+    /// Index in `nonlinearities` of the freeplay/friction the parameter acts on (the varied
+    /// freeplay for `freeplay-ratio`).
+    #[serde(default)]
+    pub nonlinearity: Option<usize>,
+    /// Index of the reference freeplay of `freeplay-ratio`.
+    #[serde(default)]
+    pub reference: Option<usize>,
+    /// Total gap `δ_L + δ_R` of `asymmetry-ratio` on a rotation \[deg\].
+    #[serde(default)]
+    pub total_deg: Option<f64>,
+    /// Total gap `δ_L + δ_R` of `asymmetry-ratio` on the plunge \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub total_m: Option<f64>,
+    /// Explicit values (instead of `from`/`to`/`n_points`).
+    #[serde(default)]
+    pub values: Option<Vec<f64>>,
+    /// First value of a uniform grid.
+    #[serde(default)]
+    pub from: Option<f64>,
+    /// Last value of a uniform grid.
+    #[serde(default)]
+    pub to: Option<f64>,
+    /// Number of grid values.
+    #[serde(default)]
+    pub n_points: Option<usize>,
+    /// Airspeed [m/s] when the parameter is not the airspeed.
+    #[serde(default)]
+    pub speed_m_s: Option<f64>,
+    /// Direction(s).
+    #[serde(default)]
+    pub direction: SweepDirection,
+    /// Maximum time per point \[s\].
+    #[serde(default = "default_t_max")]
+    pub t_max_s: f64,
+    /// Initial conditions of the first point (default: 1° on the first observed DOF).
+    #[serde(default)]
+    pub initial_conditions: Vec<InitialCondition>,
+    /// Also run from every mode of `A(V)` at every value (§5.3.2).
+    #[serde(default)]
+    pub modal_initial_conditions: bool,
+    /// Amplitude of the modal initial conditions on the first observed DOF [deg or m].
+    #[serde(default = "default_modal_amplitude")]
+    pub modal_amplitude: f64,
+    /// Observed DOFs (the first drives the LCO detector).
+    #[serde(default)]
+    pub observe: Vec<usize>,
+    /// Integration settings.
+    #[serde(default)]
+    pub integration: Integration,
+    /// LCO detection settings.
+    #[serde(default)]
+    pub lco: LcoDetection,
+}
+
+pub(super) fn default_t_max() -> f64 {
+    30.0
+}
+
+pub(super) fn default_modal_amplitude() -> f64 {
+    0.5
+}
+
+/// Where a bifurcation parameter acts: (needs a nonlinearity of this kind, needs a speed).
+pub(super) fn validate_bifurcation(
+    c: &mut Checker,
+    pre: &str,
+    b: &BifurcationSpec,
+    nl: &[Nonlinearity],
+    n: usize,
+) {
+    let p = |s: &str| format!("{pre}.{s}");
+    let is_fp = |i: usize| matches!(nl.get(i), Some(Nonlinearity::Freeplay(_)));
+    let is_fr = |i: usize| matches!(nl.get(i), Some(Nonlinearity::Friction(_)));
+    let need = |c: &mut Checker, field: &str, idx: Option<usize>, want_fp: bool| match idx {
+        None => c.fail(
+            p(field),
+            format!(
+                "missing: the index in nonlinearities of the {}",
+                match (field, want_fp) {
+                    ("reference", _) => "freeplay whose gap is the reference of the ratio R",
+                    (_, true) => "freeplay this parameter acts on",
+                    (_, false) => "friction this parameter acts on",
+                }
+            ),
+        ),
+        Some(i) if (want_fp && !is_fp(i)) || (!want_fp && !is_fr(i)) => c.fail(
+            p(field),
+            format!(
+                "value {i} is not the index of a {} in nonlinearities (which has {} items)",
+                if want_fp { "freeplay" } else { "friction" },
+                nl.len()
+            ),
+        ),
+        Some(_) => {}
+    };
+    let (lo, hi, unit_s): (f64, f64, &str) = match b.parameter {
+        ParameterSpec::Airspeed => (0.0, MAX_SPEED, "m/s"),
+        ParameterSpec::FreeplaySize => {
+            need(c, "nonlinearity", b.nonlinearity, true);
+            (0.0, 1e4, "deg (m on the plunge)")
+        }
+        ParameterSpec::AsymmetryRatio => {
+            need(c, "nonlinearity", b.nonlinearity, true);
+            // The total gap is in the freeplay DOF's unit: degrees, or metres on the plunge.
+            let plunge = b.nonlinearity.and_then(|k| nl.get(k)).map(|n| match n {
+                Nonlinearity::Freeplay(f) => c.lin(f.dof),
+                Nonlinearity::Friction(f) => c.lin(f.dof),
+            });
+            let (want, other, unit) = if plunge == Some(true) {
+                ("total_m", "total_deg", "m")
+            } else {
+                ("total_deg", "total_m", "deg")
+            };
+            let (given, wrong) = if plunge == Some(true) {
+                (b.total_m, b.total_deg)
+            } else {
+                (b.total_deg, b.total_m)
+            };
+            if wrong.is_some() && plunge.is_some() {
+                c.fail(
+                    p(other),
+                    format!(
+                        "the freeplay is on {}: its total gap is {want} [{unit}]",
+                        if plunge == Some(true) {
+                            "the plunge (DOF 0), in metres"
+                        } else {
+                            "a rotation, in degrees"
+                        }
+                    ),
+                );
+            }
+            match given {
+                Some(t) => {
+                    c.num(
+                        &p(want),
+                        t,
+                        |v| v > 0.0 && v <= 1e4,
+                        &format!("0 < total <= 1e4 {unit}"),
+                    );
+                }
+                None if wrong.is_none() || plunge.is_none() => c.fail(
+                    p(want),
+                    "missing: asymmetry-ratio needs the total gap delta_L + delta_R",
+                ),
+                None => {}
+            }
+            (0.0, 1.0, "(p_R)")
+        }
+        ParameterSpec::FrictionTorque => {
+            need(c, "nonlinearity", b.nonlinearity, false);
+            (0.0, 1e4, "N m/m")
+        }
+        ParameterSpec::FreeplayRatio => {
+            need(c, "nonlinearity", b.nonlinearity, true);
+            need(c, "reference", b.reference, true);
+            if b.reference.is_some() && b.reference == b.nonlinearity {
+                c.fail(
+                    p("reference"),
+                    "is the varied freeplay itself: allowed another freeplay",
+                );
+            }
+            (0.0, 1e4, "(R)")
+        }
+    };
+    for (k, v) in [("total_deg", b.total_deg), ("total_m", b.total_m)] {
+        if b.parameter != ParameterSpec::AsymmetryRatio && v.is_some() {
+            c.fail(p(k), "only allowed with parameter asymmetry-ratio");
+        }
+    }
+    if b.parameter != ParameterSpec::FreeplayRatio && b.reference.is_some() {
+        c.fail(p("reference"), "only allowed with parameter freeplay-ratio");
+    }
+    if b.parameter == ParameterSpec::Airspeed && b.nonlinearity.is_some() {
+        c.fail(p("nonlinearity"), "not used by parameter airspeed");
+    }
+    let allowed = format!("{lo} <= value <= {hi} {unit_s}");
+    let in_range = |v: f64| v >= lo && v <= hi;
+    grid(
+        c,
+        pre,
+        (&b.values, b.from, b.to, b.n_points),
+        &in_range,
+        &allowed,
+        false,
+    );
+    match (b.parameter, b.speed_m_s) {
+        (ParameterSpec::Airspeed, Some(_)) => {
+            c.fail(p("speed_m_s"), "not used when sweeping the airspeed")
+        }
+        (ParameterSpec::Airspeed, None) => {}
+        (_, None) => c.fail(p("speed_m_s"), "missing: the airspeed of the sweep"),
+        (_, Some(v)) => {
+            c.num(
+                &p("speed_m_s"),
+                v,
+                speed,
+                &format!("0 <= V <= {MAX_SPEED} m/s"),
+            );
+        }
+    }
+    time(c, &p("t_max_s"), b.t_max_s);
+    integration(c, pre, &b.integration, b.t_max_s);
+    lco(
+        c,
+        pre,
+        &b.lco,
+        b.integration.dt_s,
+        b.t_max_s,
+        first_observed(&b.observe, nl),
+    );
+    c.num(
+        &p("modal_amplitude"),
+        b.modal_amplitude,
+        |v| v > 0.0 && v <= 1e4,
+        "0 < amplitude <= 1e4 (deg, m on the plunge)",
+    );
+    initial(c, pre, &b.initial_conditions, n);
+    initial_vs_bound(
+        c,
+        pre,
+        &b.initial_conditions,
+        b.integration.divergence_bound,
+        first_observed(&b.observe, nl),
+        true,
+    );
+    observe(c, &p("observe"), &b.observe, n);
 }

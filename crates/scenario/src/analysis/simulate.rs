@@ -3,11 +3,66 @@
 
 use serde_json::{json, Value};
 
-use super::{
+use crate::run::{
     err, j, method, point_json, point_notes, run_settings, state_csv, svg_file, Ctx, Produced, Res,
     FIGURE_POINTS,
 };
-use crate::spec::{Analysis, SimulateSpec};
+use serde::{Deserialize, Serialize};
+
+use super::{Earlier, Kind};
+use crate::cost::{priced, steps, Estimate, Operation};
+use crate::spec::{
+    Analysis, InitialCondition, Integration, LcoDetection, MethodSpec, Nonlinearity,
+};
+use crate::validate::{
+    first_observed, initial, initial_vs_bound, integration, lco, observe, positive, speed, time,
+    Checker, MAX_SPEED,
+};
+use crate::Problem;
+
+/// The `simulate` kind.
+pub(crate) struct Simulate;
+
+impl Kind for Simulate {
+    type Spec = SimulateSpec;
+    type Output = Value;
+    const TIME_DOMAIN: bool = true;
+
+    fn parse(prefix: &str, rest: Value) -> Result<SimulateSpec, Problem> {
+        crate::parse::section(prefix, rest)
+    }
+
+    fn validate(c: &mut Checker, pre: &str, s: &SimulateSpec, nl: &[Nonlinearity], n: usize) {
+        validate_simulate(c, pre, s, nl, n)
+    }
+
+    /// Two runs (the LCO search and the history) of `t_end / dt` steps.
+    fn estimate(name: &str, s: &SimulateSpec, n: usize, _: usize) -> Estimate {
+        let k = steps(s.t_end_s, s.integration.dt_s);
+        priced(
+            name,
+            Operation::TimeStep,
+            (2, k, (2 * k) as f64),
+            format!("2 runs (LCO search, history) × {k} steps"),
+            s.integration.method != MethodSpec::Exact,
+            n,
+        )
+    }
+
+    fn run(ctx: &Ctx, a: &Analysis, s: &SimulateSpec, _: &Earlier) -> Res<Produced> {
+        simulate(ctx, a, s)
+    }
+
+    fn check(ctx: &Ctx, i: usize, x: &SimulateSpec) -> Vec<Problem> {
+        let cases = Ok(vec![(
+            x.speed_m_s,
+            ctx.case(x.speed_m_s, ctx.observe(&x.observe)),
+        )]);
+        crate::run::step_problem(i, &x.integration, cases, "V")
+            .into_iter()
+            .collect()
+    }
+}
 
 use studies::plot::{Mark, Plot, Series};
 
@@ -43,14 +98,14 @@ pub fn simulate_run(
     scenario: &crate::Scenario,
     built: &crate::Built,
     index: usize,
-    progress: &dyn super::Progress,
+    progress: &dyn crate::run::Progress,
     record_events: bool,
 ) -> Res<SimulateRun> {
     let ctx = Ctx {
         built,
         scenario,
         progress,
-        options: &super::RunOptions::default(),
+        options: &crate::run::RunOptions::default(),
     };
     match scenario.analyses.get(index).map(|a| (a, &a.spec)) {
         Some((a, crate::spec::AnalysisSpec::Simulate(s))) => compute(&ctx, a, s, record_events),
@@ -172,7 +227,7 @@ fn history_end(stop: &henon::StopReason) -> &'static str {
     }
 }
 
-pub(super) fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
+fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
     let SimulateRun {
         observe,
         summary,
@@ -183,7 +238,7 @@ pub(super) fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produce
     } = compute(ctx, a, s, false)?;
     let csv = state_csv(ctx, out.samples.iter().map(|q| (q.t, q.x.as_slice())));
     let f_motion = summary.lco_frequency_hz.unwrap_or(summary.f1_hz);
-    if let Some(w) = super::table_warning(ctx, "the motion", s.speed_m_s, f_motion) {
+    if let Some(w) = crate::run::table_warning(ctx, "the motion", s.speed_m_s, f_motion) {
         warnings.push(w);
     }
     let mut files = vec![(format!("{}.history.csv", a.name), csv.into_bytes())];
@@ -281,4 +336,101 @@ pub(super) fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produce
         warnings,
         files,
     })
+}
+
+/// `simulate`: one time history at one speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulateSpec {
+    /// Airspeed [m/s].
+    pub speed_m_s: f64,
+    /// End time of the time history \[s\]; also the LCO search limit.
+    #[serde(default = "default_t_end")]
+    pub t_end_s: f64,
+    /// Time-history sampling interval \[s\] (default: 5 ms, or the time step if longer).
+    #[serde(default)]
+    pub sample_dt_s: Option<f64>,
+    /// Initial conditions (default: 1° on the first observed DOF).
+    #[serde(default)]
+    pub initial_conditions: Vec<InitialCondition>,
+    /// Observed DOFs (default: the nonlinear DOFs, else all).
+    #[serde(default)]
+    pub observe: Vec<usize>,
+    /// Integration settings.
+    #[serde(default)]
+    pub integration: Integration,
+    /// LCO detection settings.
+    #[serde(default)]
+    pub lco: LcoDetection,
+}
+
+fn default_t_end() -> f64 {
+    20.0
+}
+
+impl SimulateSpec {
+    /// The time-history sampling interval: as given, or 5 ms (the time step if longer).
+    pub fn history_dt(&self) -> f64 {
+        self.sample_dt_s.unwrap_or(self.integration.dt_s.max(5e-3))
+    }
+}
+
+pub(super) fn validate_simulate(
+    c: &mut Checker,
+    pre: &str,
+    s: &SimulateSpec,
+    nl: &[Nonlinearity],
+    n: usize,
+) {
+    c.num(
+        &format!("{pre}.speed_m_s"),
+        s.speed_m_s,
+        speed,
+        &format!("0 <= V <= {MAX_SPEED} m/s"),
+    );
+    time(c, &format!("{pre}.t_end_s"), s.t_end_s);
+    integration(c, pre, &s.integration, s.t_end_s);
+    lco(
+        c,
+        pre,
+        &s.lco,
+        s.integration.dt_s,
+        s.t_end_s,
+        first_observed(&s.observe, nl),
+    );
+    let ok = c.num(
+        &format!("{pre}.sample_dt_s"),
+        s.history_dt(),
+        positive,
+        "> 0 s",
+    );
+    if ok && s.integration.dt_s.is_finite() && s.history_dt() < s.integration.dt_s {
+        c.fail(
+            format!("{pre}.sample_dt_s"),
+            format!(
+                "value {} is out of range: allowed >= integration.dt_s = {}",
+                s.history_dt(),
+                s.integration.dt_s
+            ),
+        );
+    }
+    if ok && s.t_end_s.is_finite() && s.t_end_s / s.history_dt() > 1e6 {
+        c.fail(
+            format!("{pre}.sample_dt_s"),
+            format!(
+                "value {} gives more than 1e6 samples: allowed t_end_s / sample_dt_s <= 1e6",
+                s.history_dt()
+            ),
+        );
+    }
+    initial(c, pre, &s.initial_conditions, n);
+    initial_vs_bound(
+        c,
+        pre,
+        &s.initial_conditions,
+        s.integration.divergence_bound,
+        first_observed(&s.observe, nl),
+        true,
+    );
+    observe(c, &format!("{pre}.observe"), &s.observe, n);
 }

@@ -15,7 +15,9 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use aeromodel::Preset;
-use scenario::spec::{Airfoil, Analysis, AnalysisSpec, FlutterSpec, Scenario};
+use scenario::analysis::flutter::FlutterSpec;
+use scenario::analysis::{Analysis, AnalysisSpec, Scenario};
+use scenario::spec::Airfoil;
 use scenario::{self, output, Problem, Progress, RunOutput};
 
 /// `eprintln!` that never panics: a closed or full stderr loses the message, nothing more.
@@ -178,7 +180,7 @@ struct Bars {
     /// Whether stderr is a terminal: progress lines go above the bar, else one per line.
     terminal: bool,
     bar: Mutex<Option<ProgressBar>>,
-    /// `(analysis name, estimated seconds)` from `scenario::cost::estimate`.
+    /// `(analysis name, estimated seconds)` from `scenario::analysis::estimate`.
     estimates: Vec<(String, f64)>,
 }
 
@@ -537,7 +539,7 @@ fn execute(
             return ExitCode::from(1);
         }
     }
-    let estimates = scenario::cost::estimate(s, &built);
+    let estimates = scenario::analysis::estimate(s, &built);
     if !quiet {
         for w in estimates
             .iter()
@@ -848,7 +850,7 @@ fn main() -> ExitCode {
             };
             match scenario::check_at(&text, Some(base_dir(&path))) {
                 Ok((s, b)) => {
-                    let estimates = scenario::cost::estimate(&s, &b);
+                    let estimates = scenario::analysis::estimate(&s, &b);
                     let warnings: Vec<String> = estimates
                         .iter()
                         .filter_map(scenario::cost::Estimate::warning)

@@ -170,7 +170,7 @@ pub fn simulate(text: &str, progress: &dyn Progress) -> Result<SimArrays, Failur
 
 fn speed_of(s: &Scenario) -> f64 {
     match s.analyses.first().map(|a| &a.spec) {
-        Some(scenario::spec::AnalysisSpec::Simulate(x)) => x.speed_m_s,
+        Some(scenario::analysis::AnalysisSpec::Simulate(x)) => x.speed_m_s,
         _ => 0.0,
     }
 }
@@ -180,7 +180,7 @@ fn speed_of(s: &Scenario) -> f64 {
 pub fn flutter(text: &str) -> Result<(Built, dynsys::FlutterAnalysis), Failure> {
     let (s, b) = prepare(text)?;
     let f = match s.analyses.first().map(|a| &a.spec) {
-        Some(scenario::spec::AnalysisSpec::Flutter(f)) => f.clone(),
+        Some(scenario::analysis::AnalysisSpec::Flutter(f)) => f.clone(),
         _ => {
             return Err(Failure::Analysis(
                 "analyses[0] is not a flutter analysis".into(),

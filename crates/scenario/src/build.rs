@@ -16,8 +16,9 @@ use dynsys::{
     ReductionInfo,
 };
 
-use super::spec::{Airfoil, AnalysisSpec, FrictionModelSpec, Nonlinearity, Scenario};
-use super::Problem;
+use super::spec::{Airfoil, FrictionModelSpec, Nonlinearity, ScenarioOf};
+pub use crate::dof::rotation;
+use crate::problem::Problem;
 
 /// The library objects of a scenario.
 #[derive(Debug, Clone)]
@@ -132,7 +133,7 @@ fn aero_problem(e: ParamError) -> Problem {
 }
 
 /// Table 1 parameters of the scenario's airfoil (Table 2 presets; Eq. 26–30 for parts).
-pub fn section_params(s: &Scenario) -> Result<SectionParams, Problem> {
+pub fn section_params<A>(s: &ScenarioOf<A>) -> Result<SectionParams, Problem> {
     let top = s.structural_damping.is_some();
     let err = |e| param_problem(&s.airfoil, top, e);
     let mut p = match &s.airfoil {
@@ -194,7 +195,7 @@ pub fn section_params(s: &Scenario) -> Result<SectionParams, Problem> {
 }
 
 /// The aerodynamic configuration.
-pub fn aero_config(s: &Scenario) -> AeroConfig {
+pub fn aero_config<A>(s: &ScenarioOf<A>) -> AeroConfig {
     let a = &s.aerodynamics;
     AeroConfig {
         rho: a.rho_kg_m3,
@@ -209,7 +210,7 @@ pub fn aero_config(s: &Scenario) -> AeroConfig {
 }
 
 /// The scenario's nonlinearities in radians (metres on the plunge) and their index map.
-pub fn nonlinearities(s: &Scenario) -> (Nonlinearities, Vec<(bool, usize)>) {
+pub fn nonlinearities<A>(s: &ScenarioOf<A>) -> (Nonlinearities, Vec<(bool, usize)>) {
     let rotation = rotation(&s.airfoil);
     let rad = |dof: usize, v: f64| {
         if rotation.get(dof).copied().unwrap_or(dof != 0) {
@@ -251,23 +252,11 @@ pub fn nonlinearities(s: &Scenario) -> (Nonlinearities, Vec<(bool, usize)>) {
     (nl, index)
 }
 
-/// Per physical DOF of the airfoil: whether it is an angle (the section's `alpha, beta,
-/// gamma`; a modal coordinate or hinge of unit `rad`).
-pub fn rotation(airfoil: &Airfoil) -> Vec<bool> {
-    match airfoil {
-        Airfoil::Modal(m) => crate::modal::dof_rotation(m),
-        Airfoil::Wing(w) => crate::wing::dof_rotation(w),
-        other => (0..crate::validate::n_dof(other).unwrap_or(4))
-            .map(|d| d != 0)
-            .collect(),
-    }
-}
-
 /// The state matrix `A(V)` of Eq. 22 must be finite over the whole speed range: a stiffness or
 /// damping so large that `M⁻¹K` overflows (`k_beta = 1e308`) builds a model no analysis can
 /// use. The largest such parameter is named.
-fn finite_state_matrix(
-    s: &Scenario,
+fn finite_state_matrix<A>(
+    s: &ScenarioOf<A>,
     params: Option<&SectionParams>,
     model: &AeroelasticModel,
 ) -> Result<(), Problem> {
@@ -277,7 +266,7 @@ fn finite_state_matrix(
             .map(|a| (0..a.nrows()).all(|i| (0..a.ncols()).all(|j| a[(i, j)].is_finite())))
             .unwrap_or(false)
     };
-    if finite(0.0) && finite(crate::validate::MAX_SPEED) {
+    if finite(0.0) && finite(crate::check::MAX_SPEED) {
         return Ok(());
     }
     let Some(params) = params else {
@@ -311,27 +300,37 @@ fn finite_state_matrix(
         param_path(&s.airfoil, s.structural_damping.is_some(), field),
         format!(
             "value {} is too large: the state matrix A(V) of Eq. 22 (M^-1 K, M^-1 D) overflows a 64-bit float; allowed values whose ratios to the inertias stay finite",
-            crate::fmt_num(value)
+            crate::problem::fmt_num(value)
         ),
     ))
 }
 
+/// What the model build needs to know of an analysis: whether it replaces a freeplay DOF's
+/// hinge stiffness `k` by `p·k` (the describing-function methods), so that the build can refuse
+/// `k = 0` there with the parameter's path. Implemented by [`crate::analysis::Analysis`]; the
+/// build knows no analysis kind.
+pub trait ScaledHinge {
+    /// `Some(dof)` when the analysis scales the hinge of the freeplay on `dof` (`None`: the
+    /// scenario's only freeplay); `None` when it scales none.
+    fn scaled_hinge(&self) -> Option<Option<usize>>;
+    /// The analysis' kind tag, for the message.
+    fn kind(&self) -> &'static str;
+}
+
 /// The describing-function methods replace the freeplay DOF's hinge stiffness `k` by `p·k`:
 /// they need `k > 0` there (what `run` would otherwise fail on, caught by `check`).
-fn elt_stiffness(
-    s: &Scenario,
+fn elt_stiffness<A: ScaledHinge>(
+    s: &ScenarioOf<A>,
     model: &AeroelasticModel,
     nl: &Nonlinearities,
     index: &[(bool, usize)],
 ) -> Result<(), Problem> {
     for (i, a) in s.analyses.iter().enumerate() {
-        let dof = match &a.spec {
-            AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => e.dof,
-            AnalysisSpec::IterativeElt(e) => e.dof,
-            _ => continue,
+        let Some(dof) = a.scaled_hinge() else {
+            continue;
         };
         // Validation made sure the freeplay exists; nothing to check otherwise.
-        let Some(j) = crate::analysis::describing::elt_freeplay(&s.nonlinearities, dof) else {
+        let Some(j) = elt_freeplay(&s.nonlinearities, dof) else {
             continue;
         };
         let fp_dof = nl.freeplays[index[j].1].dof;
@@ -349,8 +348,8 @@ fn elt_stiffness(
                     format!("airfoil.wing.ailerons[{l}].k_beta"),
                     format!(
                         "value {} is out of range: allowed k_beta > 0 for analyses[{i}] ({}), which scales the stiffness of the freeplay DOF {fp_dof} by p",
-                        crate::fmt_num(k),
-                        a.spec.kind()
+                        crate::problem::fmt_num(k),
+                        a.kind()
                     ),
                 ));
             }
@@ -372,8 +371,8 @@ fn elt_stiffness(
                     path,
                     format!(
                         "value {} is out of range: allowed a spring > 0 for analyses[{i}] ({}), which scales the stiffness of the freeplay DOF {fp_dof} by p",
-                        crate::fmt_num(k),
-                        a.spec.kind()
+                        crate::problem::fmt_num(k),
+                        a.kind()
                     ),
                 ));
             }
@@ -389,9 +388,9 @@ fn elt_stiffness(
                 path,
                 format!(
                     "value {} is out of range: allowed {} > 0 for analyses[{i}] ({}), which scales the stiffness of the freeplay DOF {fp_dof} by p",
-                    crate::fmt_num(k),
+                    crate::problem::fmt_num(k),
                     field.trim_start_matches("tab."),
-                    a.spec.kind()
+                    a.kind()
                 ),
             ));
         }
@@ -402,8 +401,8 @@ fn elt_stiffness(
 /// A modal model's library objects: the model validated, the fit of `aerodynamics.rfa`
 /// (Roger or minimum-state) over its table with the scenario's lags, the state space (reduced
 /// by MGCS when asked for).
-fn build_modal(
-    s: &Scenario,
+fn build_modal<A>(
+    s: &ScenarioOf<A>,
     spec: &crate::spec::ModalSpec,
 ) -> Result<(AeroelasticModel, ModalBuilt), Problem> {
     let modal = crate::modal::to_model(spec)?;
@@ -424,7 +423,7 @@ fn build_modal(
         ),
         DynError::OutOfRange { field, value, allowed } if spec.mgcs.is_some() => Problem::new(
             format!("airfoil.modal.mgcs.{}", if field == "n_modes" { "modes" } else { "hinges" }),
-            format!("value {} is out of range: allowed {allowed}", crate::fmt_num(value)),
+            format!("value {} is out of range: allowed {allowed}", crate::problem::fmt_num(value)),
         ),
         other => Problem::new("airfoil.modal", other.to_string()),
     }
@@ -491,8 +490,8 @@ fn build_modal(
 /// A wing's library objects: the validated wing (strip integrals, docs/theory/strip-wing.md)
 /// and its state space by Roger's fit (Eq. 7) of `Q(ik)` on the scenario's grid
 /// (`AeroelasticModel::from_wing`).
-fn build_wing(
-    s: &Scenario,
+fn build_wing<A>(
+    s: &ScenarioOf<A>,
     spec: &crate::spec::WingSpec,
 ) -> Result<(AeroelasticModel, Wing), Problem> {
     let params = crate::wing::validate(spec)?;
@@ -519,7 +518,7 @@ fn build_wing(
 /// Builds everything `check` needs to call the scenario runnable: the validated section, the
 /// Roger fit and the state space (so `M_a` singular, a rank-deficient fit, … are caught), and
 /// the piecewise system at one speed (so the nonlinearities fit the model).
-pub fn build(s: &Scenario) -> Result<Built, Problem> {
+pub fn build<A: ScaledHinge>(s: &ScenarioOf<A>) -> Result<Built, Problem> {
     let (mut params, mut modal, mut wing) = (None, None, None);
     let model = match &s.airfoil {
         Airfoil::Wing(spec) => {
@@ -567,5 +566,13 @@ pub fn build(s: &Scenario) -> Result<Built, Problem> {
         model,
         nonlinearities,
         index,
+    })
+}
+
+/// The freeplay an ELT acts on: index of the first freeplay on `dof` (or the first freeplay).
+pub fn elt_freeplay(nl: &[Nonlinearity], dof: Option<usize>) -> Option<usize> {
+    nl.iter().position(|x| match x {
+        Nonlinearity::Freeplay(f) => dof.is_none_or(|d| d == f.dof),
+        _ => false,
     })
 }

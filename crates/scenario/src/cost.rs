@@ -24,9 +24,6 @@
 
 use serde::Serialize;
 
-use crate::build::Built;
-use crate::spec::{Analysis, Scenario};
-
 /// Seconds per eigen-decomposition of an `n × n` dynamic matrix, per `n³`, MAC tracking and
 /// crossing refinement included: measured with `freeplay run` (release) on the reference
 /// machine — 2 cores, shared (load average 5–6 at the time) — A1 (n = 27), a
@@ -174,18 +171,9 @@ pub(crate) fn steps(t: f64, dt: f64) -> u64 {
     (t / dt).ceil().max(1.0) as u64
 }
 
-/// The estimate of one analysis of a model with `n` states and `n_modes` structural modes
-/// (the oscillatory modes from which §5.3.2's modal initial conditions start): its kind's own
-/// count ([`crate::analysis::Kind::estimate`]).
-pub fn estimate_analysis(a: &Analysis, n: usize, n_modes: usize) -> Estimate {
-    let mut e = a.spec.estimate(&a.name, n, n_modes);
-    e.kind = a.spec.kind();
-    e
-}
-
 /// An estimate of `count` operations `op` in `runs` runs of `per_run` each, described by
 /// `what`, on a model of `n` states (`rk`: Runge–Kutta–Hénon steps, [`RK_STEP_FACTOR`]).
-/// The kind tag is filled in by [`estimate_analysis`].
+/// The kind tag is filled in by `analysis::estimate_analysis`.
 pub(crate) fn priced(
     name: &str,
     op: Operation,
@@ -218,15 +206,4 @@ pub(crate) fn priced(
         what,
         over_threshold: seconds > WARN_SECONDS,
     }
-}
-
-/// The estimate of every analysis of a built scenario, in order.
-pub fn estimate(scenario: &Scenario, built: &Built) -> Vec<Estimate> {
-    let n = built.model.n_states();
-    let modes = built.model.n_phys();
-    scenario
-        .analyses
-        .iter()
-        .map(|a| estimate_analysis(a, n, modes))
-        .collect()
 }

@@ -16,7 +16,7 @@ use num_complex::Complex64;
 use serde_json::{json, Value};
 
 use super::spec::{GafParts, GafSource, HingeSpec, MatrixSource, ModalSpec, VectorSource};
-use super::Problem;
+use crate::problem::Problem;
 
 /// Path prefix of the modal model in a scenario.
 pub const PREFIX: &str = "airfoil.modal";

@@ -442,8 +442,8 @@ fn analyses() -> Value {
             "start": obj(json!({
                 "speed_m_s": nonneg("airspeed of the time run [m/s] (the start value of an airspeed continuation)"),
                 "initial_conditions": initial_conditions(),
-                "t_settle_s": pos_d("longest time run before it settles on an LCO [s]", crate::spec::DEFAULT_T_SETTLE),
-                "dt_s": pos_d("time step of the time run [s] (exact propagator)", crate::spec::DEFAULT_START_DT),
+                "t_settle_s": pos_d("longest time run before it settles on an LCO [s]", crate::analysis::continuation::DEFAULT_T_SETTLE),
+                "dt_s": pos_d("time step of the time run [s] (exact propagator)", crate::analysis::continuation::DEFAULT_START_DT),
                 "value": num("start parameter value when the parameter is not the airspeed (default: from)"),
                 "describing_function": obj(json!({
                     "speed_m_s": pos("airspeed of the ELT root [m/s]"),
@@ -451,7 +451,7 @@ fn analyses() -> Value {
                 }), &["speed_m_s"], "start from a describing-function (ELT, Eq. 16) root instead of a time run"),
             }), &[], "where the first branch starts: a time run (speed_m_s, initial_conditions, t_settle_s) or describing_function"),
             "report_at": arr(num("parameter value"), "values at which every branch is solved exactly"),
-            "max_points": {"type": "integer", "minimum": 2, "maximum": crate::spec::MAX_CONTINUATION_POINTS, "default": 200, "description": "largest number of points per branch"},
+            "max_points": {"type": "integer", "minimum": 2, "maximum": crate::analysis::continuation::MAX_CONTINUATION_POINTS, "default": 200, "description": "largest number of points per branch"},
             "max_branches": {"type": "integer", "minimum": 1, "maximum": 64, "default": 8, "description": "largest number of branches"},
             "branch_switching": {"type": "boolean", "default": true, "description": "start branches at period doublings and symmetry-breaking pitchforks"},
             "segments": {"type": "integer", "minimum": 1, "maximum": 64, "description": "shooting segments of a time-run start (default 1)"},
@@ -517,7 +517,7 @@ pub fn schema() -> Value {
             ]},
             "structural_damping": damping(),
             "aerodynamics": obj(json!({
-                "rho_kg_m3": json!({"type": "number", "minimum": crate::validate::MIN_DENSITY, "maximum": crate::validate::MAX_DENSITY, "description": "air density [kg/m^3]", "default": 1.225}),
+                "rho_kg_m3": json!({"type": "number", "minimum": crate::check::MIN_DENSITY, "maximum": crate::check::MAX_DENSITY, "description": "air density [kg/m^3]", "default": 1.225}),
                 "rfa": strs(&["roger", "minimum-state"], "rational function fit: Roger's Eq. 7 ((n_lag + 2)·n states) or Karpel's minimum-state form (2n + n_lag states)", Some("roger")),
                 "lags": arr(pos("lag"), "lag parameters of the fit, Roger's or minimum-state (default the seven of §2.4)"),
                 "k_max": pos_d("largest reduced frequency of the fit", 2.0),

@@ -21,8 +21,9 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{json, Value};
 
+use crate::analysis::AnalysisSpec;
+use crate::analysis::Scenario;
 use crate::run::map::{hash_text, CaseRecord, CaseRecords};
-use crate::spec::{AnalysisSpec, Scenario};
 
 /// The manifest of a shard directory.
 pub const MANIFEST: &str = "manifest.json";

@@ -12,26 +12,15 @@ use aeromodel::{
 };
 use serde::{Deserialize, Serialize};
 
-pub use crate::analysis::bifurcation::BifurcationSpec;
-pub use crate::analysis::continuation::{
-    ContinuationSpec, ContinuationStart, DfStart, DEFAULT_START_DT, DEFAULT_T_SETTLE,
-    MAX_CONTINUATION_POINTS,
-};
-pub use crate::analysis::describing::EltSpec;
-pub use crate::analysis::flutter::{FlutterSpec, DEFAULT_FLUTTER_STEP};
-pub use crate::analysis::iterative::IterativeSpec;
-pub use crate::analysis::map::{MapAxis, MapFields, MapParameter, MapSpec, MAP_INNER_KINDS};
-pub use crate::analysis::modes::ModesSpec;
-pub use crate::analysis::poincare::{CrossingSpec, PoincareSpec, SectionQuantity, SectionSpec};
-pub use crate::analysis::simulate::SimulateSpec;
-pub use crate::analysis::{AnalysisSpec, ANALYSIS_KINDS};
-
 /// The only scenario format version this program reads.
 pub const VERSION: u32 = 1;
 
-/// A parsed scenario (not yet validated: see [`super::validate`]).
+/// A parsed scenario (not yet validated: see `validate`) with its analyses of type `A`:
+/// [`crate::Scenario`] is `ScenarioOf<crate::analysis::Analysis>`. The format of the case (the
+/// section, its nonlinearities, the air) knows that a scenario holds analyses, not which kinds
+/// exist: the kinds live in [`crate::analysis`], above this module.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Scenario {
+pub struct ScenarioOf<A> {
     /// Format version, must be [`VERSION`].
     pub version: u32,
     /// Free-text name, copied to the results.
@@ -49,7 +38,7 @@ pub struct Scenario {
     /// Friction behaviour at `u̇ = 0`.
     pub friction_model: FrictionModelSpec,
     /// Analyses, run in file order.
-    pub analyses: Vec<Analysis>,
+    pub analyses: Vec<A>,
 }
 
 /// The airfoil: a Table 2 preset, every Table 1 parameter, or parts (App. A.2–A.3).
@@ -356,16 +345,6 @@ pub struct FrictionSpec {
     /// Friction force [N/m] (plunge).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub force_n_per_m: Option<f64>,
-}
-
-/// An analysis with its name (output file prefix).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Analysis {
-    /// Name, unique in the scenario, `[A-Za-z0-9_-]+`; default from the kind.
-    pub name: String,
-    /// What to compute (serialised flat, with its `kind` tag, as in the scenario file).
-    #[serde(flatten)]
-    pub spec: AnalysisSpec,
 }
 
 /// Integration method (studies::sweep::Method).

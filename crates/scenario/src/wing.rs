@@ -10,7 +10,7 @@
 use aeromodel::{ParamError, Wing, WingParams};
 
 use super::spec::WingSpec;
-use super::Problem;
+use crate::problem::Problem;
 
 /// Path prefix of a wing in a scenario.
 pub const PREFIX: &str = "airfoil.wing";

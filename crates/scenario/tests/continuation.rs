@@ -110,7 +110,7 @@ fn a1_results_are_the_library_calls_bit_for_bit() {
     }
     // The analysis' own library entry point gives the same exploration.
     let k = match &s.analyses[0].spec {
-        scenario::spec::AnalysisSpec::LcoContinuation(k) => k,
+        scenario::analysis::AnalysisSpec::LcoContinuation(k) => k,
         _ => unreachable!(),
     };
     let (_, again) = scenario::run::exploration(&s, &b, k).unwrap();

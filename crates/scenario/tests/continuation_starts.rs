@@ -6,7 +6,8 @@
 //! branch), not from the code under test.
 
 use orbits::Family;
-use scenario::spec::{AnalysisSpec, ContinuationSpec};
+use scenario::analysis::continuation::ContinuationSpec;
+use scenario::analysis::AnalysisSpec;
 use scenario::{self, output, NoProgress};
 use serde_json::{json, Value};
 use studies::sweep::Method;

@@ -222,7 +222,7 @@ fn continuation_estimate_is_within_a_factor_3_of_measured_runs() {
     ];
     for (what, s) in cases {
         let (s, b) = checked(&s);
-        let est = scenario::cost::estimate(&s, &b).remove(0);
+        let est = scenario::analysis::estimate(&s, &b).remove(0);
         let Some(t0) = cpu_seconds() else { return };
         let out = scenario::run::run(&s, &b, &NoProgress);
         let t = cpu_seconds().unwrap() - t0;
@@ -254,7 +254,7 @@ fn continuation_estimate_scales_with_branches_points_and_segments() {
     let _g = serial();
     let est = |s: Value| {
         let (s, b) = checked(&s);
-        scenario::cost::estimate(&s, &b).remove(0)
+        scenario::analysis::estimate(&s, &b).remove(0)
     };
     let with = |k: &str, v: Value| {
         let mut s = a1_continuation(1, 100);

@@ -166,7 +166,7 @@ fn every_bifurcation_parameter_runs() {
 /// analyses naming the problem, not a panic.
 #[test]
 fn run_revalidates_a_scenario_edited_after_loading() {
-    use scenario::spec::AnalysisSpec;
+    use scenario::analysis::AnalysisSpec;
     let text = json!({
         "version": 1, "airfoil": {"preset": "A1"},
         "nonlinearities": [{"kind": "freeplay", "dof": 2, "delta_deg": 0.5}],

@@ -3,9 +3,9 @@
 //! serial bit for bit, resume from a case store without recomputing finished cases, and the
 //! shard plan plus a library-level merge equal to a single run.
 
+use scenario::analysis::AnalysisSpec;
 use scenario::run::map::{case_name, case_scenario, CaseRecord, CaseRecords};
 use scenario::run::RunOptions;
-use scenario::spec::AnalysisSpec;
 use scenario::{output, NoProgress};
 use serde_json::{json, Value};
 

@@ -2,7 +2,8 @@
 //! (ξ_eq ≥ 1) a stable LCO, the ELT warnings name only the nonlinearities that act and are not
 //! modelled, and every analysis' work is estimated before it runs (scenario::cost).
 
-use scenario::cost::{estimate, estimate_analysis, Operation, WARN_SECONDS};
+use scenario::analysis::{estimate, estimate_analysis};
+use scenario::cost::{Operation, WARN_SECONDS};
 use scenario::{self, NoProgress};
 use serde_json::{json, Value};
 

@@ -6,22 +6,23 @@ use std::fmt::Write as _;
 
 use serde_json::{json, Value};
 
-use crate::run::{
+use super::context::{
     c, class_name, err, j, point_json, point_notes, run_settings, svg_file, Ctx, Produced, Res,
 };
 use serde::{Deserialize, Serialize};
 
 use super::{Earlier, Kind};
-use crate::cost::{priced, steps, Estimate, Operation};
-use crate::spec::{
-    Analysis, InitialCondition, Integration, LcoDetection, MethodSpec, Nonlinearity, ParameterSpec,
-    SweepDirection,
-};
-use crate::validate::{
+use crate::analysis::Analysis;
+use crate::check::{
     first_observed, grid, initial, initial_vs_bound, integration, lco, observe, speed, time,
     Checker, MAX_SPEED,
 };
-use crate::Problem;
+use crate::cost::{priced, steps, Estimate, Operation};
+use crate::problem::Problem;
+use crate::spec::{
+    InitialCondition, Integration, LcoDetection, MethodSpec, Nonlinearity, ParameterSpec,
+    SweepDirection,
+};
 
 /// The `bifurcation` kind.
 pub(crate) struct Bifurcation;
@@ -32,7 +33,7 @@ impl Kind for Bifurcation {
     const TIME_DOMAIN: bool = true;
 
     fn parse(prefix: &str, rest: Value) -> Result<BifurcationSpec, Problem> {
-        crate::parse::section(prefix, rest)
+        crate::fields::section(prefix, rest)
     }
 
     fn validate(c: &mut Checker, pre: &str, b: &BifurcationSpec, nl: &[Nonlinearity], n: usize) {
@@ -77,7 +78,7 @@ impl Kind for Bifurcation {
                 b.speed_m_s.unwrap_or(0.0)
             ),
         };
-        crate::run::step_problem(i, &b.integration, step_cases(ctx, b), &label)
+        crate::analysis::context::step_problem(i, &b.integration, step_cases(ctx, b), &label)
             .into_iter()
             .collect()
     }
@@ -111,7 +112,7 @@ pub(super) fn parameter(
                 Parameter::FreeplaySize { index: k },
                 {
                     let r = ctx.rot(dof);
-                    Box::new(move |v| crate::run::to_internal(r, v))
+                    Box::new(move |v| crate::dof::to_internal(r, v))
                 },
                 ctx.unit(dof),
             )
@@ -149,7 +150,7 @@ pub(super) fn parameter(
 }
 
 /// Every case the sweep integrates (its grid applied to the scenario's case), with its value
-/// in the scenario's unit: what the step-limit check of [`crate::run::step_problems`] scans.
+/// in the scenario's unit: what the step-limit check of [`crate::analysis::context::step_problems`] scans.
 pub(super) fn step_cases(ctx: &Ctx, b: &BifurcationSpec) -> Res<Vec<(f64, studies::sweep::Case)>> {
     let (param, conv, _) = parameter(ctx, b)?;
     let values = sweep_values(b);

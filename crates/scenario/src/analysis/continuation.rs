@@ -23,18 +23,18 @@ use studies::continuation::{
 use studies::plot::{Mark, Plot, Series, Style};
 use studies::sweep::Parameter;
 
-use crate::run::{c, err, j, svg_file, Ctx, Produced, Res};
+use super::context::{c, err, j, svg_file, Ctx, Produced, Res};
 use serde::{Deserialize, Serialize};
 
 use super::bifurcation::{default_modal_amplitude, default_t_max, BifurcationSpec};
 use super::{AnalysisSpec, Earlier, Kind};
+use crate::analysis::Analysis;
+use crate::check::{initial, observe, positive, speed, time, Checker, MAX_SPEED, MAX_STEPS};
 use crate::cost::{Estimate, Operation};
+use crate::problem::Problem;
 use crate::spec::{
-    Analysis, InitialCondition, Integration, LcoDetection, Nonlinearity, ParameterSpec,
-    SweepDirection,
+    InitialCondition, Integration, LcoDetection, Nonlinearity, ParameterSpec, SweepDirection,
 };
-use crate::validate::{initial, observe, positive, speed, time, Checker, MAX_SPEED, MAX_STEPS};
-use crate::Problem;
 
 /// The `lco-continuation` kind.
 pub(crate) struct LcoContinuation;
@@ -46,7 +46,7 @@ impl Kind for LcoContinuation {
     const RUNS_LAST: bool = true;
 
     fn parse(prefix: &str, rest: Value) -> Result<ContinuationSpec, Problem> {
-        crate::parse::section(prefix, rest)
+        crate::fields::section(prefix, rest)
     }
 
     fn validate(c: &mut Checker, pre: &str, k: &ContinuationSpec, nl: &[Nonlinearity], n: usize) {
@@ -202,12 +202,16 @@ fn solve(ctx: &Ctx, k: &ContinuationSpec, s: &Setup) -> Res<(Start, StartSolve)>
 /// own first step and cheap (tens of milliseconds for A1). Describing-function starts are not
 /// built here (their ELT roots cost hundreds of eigen-decompositions): a root index beyond the
 /// roots at that speed fails the analysis when it runs, naming `start.describing_function.branch`.
-pub fn start_problems(scenario: &crate::Scenario, built: &crate::Built) -> Vec<crate::Problem> {
+pub fn start_problems(
+    scenario: &crate::Scenario,
+    built: &crate::Built,
+) -> Vec<crate::problem::Problem> {
     let ctx = Ctx {
         built,
         scenario,
-        progress: &crate::run::NoProgress,
-        options: &crate::run::RunOptions::default(),
+        progress: &crate::progress::NoProgress,
+        options: &crate::analysis::context::RunOptions::default(),
+        validate: None,
     };
     let mut out = Vec::new();
     for (i, a) in scenario.analyses.iter().enumerate() {
@@ -243,7 +247,7 @@ pub fn start_problems(scenario: &crate::Scenario, built: &crate::Built) -> Vec<c
         } else {
             format!("the time-run start cannot be built: {e}")
         };
-        out.push(crate::Problem::new(path, message));
+        out.push(crate::problem::Problem::new(path, message));
     }
     out
 }
@@ -291,7 +295,7 @@ fn solved(s: &Setup, value: f64, lib: f64, orbit: Orbit, symmetric: bool) -> Res
         .zip(ext)
         .map(|(&l, (lo, hi))| {
             let r = s.rotation.get(l).copied().unwrap_or(l != 0);
-            (crate::run::to_user(r, lo), crate::run::to_user(r, hi))
+            (crate::dof::to_user(r, lo), crate::dof::to_user(r, hi))
         })
         .collect();
     Ok(Solved {
@@ -309,7 +313,7 @@ fn point_json(s: &Setup, p: &Solved) -> Value {
         .iter()
         .zip(&p.extremes)
         .map(|(&l, &(lo, hi))| {
-            let u = crate::run::unit_of(s.rotation.get(l).copied().unwrap_or(l != 0));
+            let u = crate::dof::unit_of(s.rotation.get(l).copied().unwrap_or(l != 0));
             let mut m = serde_json::Map::new();
             m.insert("dof".into(), json!(l));
             m.insert(format!("max_{u}"), j(hi));
@@ -368,7 +372,7 @@ fn end_json(e: &EndReason) -> Value {
 /// from its progress hook, as the Python module does, stops the walk there), counted so that
 /// the bar can be completed when the exploration used less than its budget.
 struct Points<'a> {
-    progress: &'a dyn crate::run::Progress,
+    progress: &'a dyn crate::progress::Progress,
     done: AtomicU64,
 }
 
@@ -447,8 +451,9 @@ pub fn exploration(
     let ctx = Ctx {
         built,
         scenario,
-        progress: &crate::run::NoProgress,
-        options: &crate::run::RunOptions::default(),
+        progress: &crate::progress::NoProgress,
+        options: &crate::analysis::context::RunOptions::default(),
+        validate: None,
     };
     let s = setup(&ctx, k)?;
     let (_, _, ex) = run_exploration(&ctx, k, &s)?;
@@ -1207,9 +1212,13 @@ fn validate_continuation(
                     }
                 }
             }
-            let t = st.t_settle_s.unwrap_or(crate::spec::DEFAULT_T_SETTLE);
+            let t = st
+                .t_settle_s
+                .unwrap_or(crate::analysis::continuation::DEFAULT_T_SETTLE);
             let t_ok = time(c, &sp("t_settle_s"), t);
-            let dt = st.dt_s.unwrap_or(crate::spec::DEFAULT_START_DT);
+            let dt = st
+                .dt_s
+                .unwrap_or(crate::analysis::continuation::DEFAULT_START_DT);
             if c.num(&sp("dt_s"), dt, positive, "dt > 0 s") && t_ok {
                 if dt > t {
                     c.fail(
@@ -1267,7 +1276,7 @@ fn validate_continuation(
         &p("max_points"),
         k.max_points,
         2,
-        crate::spec::MAX_CONTINUATION_POINTS,
+        crate::analysis::continuation::MAX_CONTINUATION_POINTS,
     );
     c.count(&p("max_branches"), k.max_branches, 1, 64);
     observe(c, &p("observe"), &k.observe, n);

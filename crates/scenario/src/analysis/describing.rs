@@ -8,17 +8,19 @@ use dynsys::SweepSettings;
 use freqdomain::{classic_elt, hb3, EltSettings, NewtonSettings};
 use serde_json::{json, Value};
 
+use super::context::{c, err, j, svg_file, Ctx, Produced, Res};
 use super::flutter::direction_name;
-use crate::run::{c, err, j, svg_file, Ctx, Produced, Res};
 use serde::{Deserialize, Serialize};
 
 use super::Earlier;
-use crate::cost::{priced, Estimate, Operation};
-use crate::spec::{Analysis, Nonlinearity};
-use crate::validate::{
+use crate::analysis::Analysis;
+use crate::build::elt_freeplay;
+use crate::check::{
     lattice_count, positive, speed, speed_grid_count, Checker, MAX_GRID, MAX_SPEED,
 };
-use crate::Problem;
+use crate::cost::{priced, Estimate, Operation};
+use crate::problem::Problem;
+use crate::spec::Nonlinearity;
 
 /// The `describing-function` kind: the classic ELT with Eq. 16's amplitudes.
 pub(crate) struct DescribingFunction;
@@ -46,7 +48,7 @@ macro_rules! elt_kind {
             type Output = Value;
 
             fn parse(prefix: &str, rest: Value) -> Result<EltSpec, Problem> {
-                crate::parse::section(prefix, rest)
+                crate::fields::section(prefix, rest)
             }
 
             fn validate(c: &mut Checker, pre: &str, e: &EltSpec, nl: &[Nonlinearity], n: usize) {
@@ -121,7 +123,7 @@ pub(super) fn elt_target(
 }
 
 pub(crate) fn elt_sweep(v_min: f64, v_max: f64, step: f64) -> SweepSettings {
-    let n = crate::validate::speed_grid_count(v_min, v_max, step) as usize;
+    let n = crate::check::speed_grid_count(v_min, v_max, step) as usize;
     SweepSettings::new(v_min, v_max, n)
 }
 
@@ -136,8 +138,8 @@ pub(super) fn lco_point(
     let mut m = serde_json::Map::new();
     m.insert("speed_m_s".into(), j(speed));
     m.insert(
-        format!("amplitude_{}", crate::run::unit_of(rot)),
-        j(crate::run::to_user(rot, u1)),
+        format!("amplitude_{}", crate::dof::unit_of(rot)),
+        j(crate::dof::to_user(rot, u1)),
     );
     m.insert("frequency_hz".into(), j(f));
     for (k, v) in extra {
@@ -204,7 +206,7 @@ pub(super) fn lco_files(
     rows: &[Row],
     warnings: &mut Vec<String>,
 ) -> Vec<(String, Vec<u8>)> {
-    let u = crate::run::unit_of(rot);
+    let u = crate::dof::unit_of(rot);
     let mut csv = format!("branch,speed_m_s,amplitude_{u},frequency_hz,stable\n");
     for &Row {
         branch: b,
@@ -407,14 +409,6 @@ pub(super) fn default_elt_step() -> f64 {
 
 pub(super) fn default_p_count() -> usize {
     freqdomain::elt::DEFAULT_P_COUNT
-}
-
-/// The freeplay an ELT acts on: index of the first freeplay on `dof` (or the first freeplay).
-pub fn elt_freeplay(nl: &[Nonlinearity], dof: Option<usize>) -> Option<usize> {
-    nl.iter().position(|x| match x {
-        Nonlinearity::Freeplay(f) => dof.is_none_or(|d| d == f.dof),
-        _ => false,
-    })
 }
 
 pub(super) fn elt_common(

@@ -8,12 +8,13 @@ use serde_json::Value;
 
 use serde::{Deserialize, Serialize};
 
+use super::context::{c, err, svg_file, Ctx, Produced, Res};
 use super::{Earlier, Kind};
+use crate::analysis::Analysis;
+use crate::check::{observe, positive, speed, speed_grid_count, Checker, MAX_GRID, MAX_SPEED};
 use crate::cost::{priced, Estimate, Operation};
-use crate::run::{c, err, svg_file, Ctx, Produced, Res};
-use crate::spec::{Analysis, Nonlinearity};
-use crate::validate::{observe, positive, speed, speed_grid_count, Checker, MAX_GRID, MAX_SPEED};
-use crate::Problem;
+use crate::problem::Problem;
+use crate::spec::Nonlinearity;
 use studies::plot::{vgf_svg, VgfFigure};
 
 /// The `flutter` kind.
@@ -24,7 +25,7 @@ impl Kind for Flutter {
     type Output = FlutterResult;
 
     fn parse(prefix: &str, rest: Value) -> Result<FlutterSpec, Problem> {
-        crate::parse::section(prefix, rest)
+        crate::fields::section(prefix, rest)
     }
 
     fn validate(c: &mut Checker, pre: &str, f: &FlutterSpec, _: &[Nonlinearity], n: usize) {
@@ -54,7 +55,7 @@ impl Kind for Flutter {
 /// (reproduce::linear), so a preset scenario takes the same code path as Table 5.
 pub fn flutter_sweep(f: &FlutterSpec) -> SweepSettings {
     let n = f.n_points.unwrap_or_else(|| {
-        crate::validate::speed_grid_count(f.v_min_m_s, f.v_max_m_s, f.speed_step_m_s) as usize
+        crate::check::speed_grid_count(f.v_min_m_s, f.v_max_m_s, f.speed_step_m_s) as usize
     });
     SweepSettings::new(f.v_min_m_s, f.v_max_m_s, n.max(2))
 }

@@ -5,17 +5,18 @@ use dynsys::Direction;
 use freqdomain::{iterative_elt, IterativeSettings};
 use serde_json::{json, Value};
 
+use super::context::{err, j, Ctx, Produced, Res};
 use super::describing::{elt_target, lco_files, lco_point, Kind, Row};
 use super::flutter::direction_name;
-use crate::run::{err, j, Ctx, Produced, Res};
 use serde::{Deserialize, Serialize};
 
 use super::describing::{default_elt_step, default_elt_v_min, default_p_count, elt_common};
 use super::Earlier;
+use crate::analysis::Analysis;
+use crate::check::{positive, Checker};
 use crate::cost::{priced, Estimate, Operation};
-use crate::spec::{Analysis, Nonlinearity};
-use crate::validate::{positive, Checker};
-use crate::Problem;
+use crate::problem::Problem;
+use crate::spec::Nonlinearity;
 
 /// The `iterative-elt` kind (§4.2.2).
 pub(crate) struct IterativeElt;
@@ -25,7 +26,7 @@ impl super::Kind for IterativeElt {
     type Output = Value;
 
     fn parse(prefix: &str, rest: Value) -> Result<IterativeSpec, Problem> {
-        crate::parse::section(prefix, rest)
+        crate::fields::section(prefix, rest)
     }
 
     fn validate(c: &mut Checker, pre: &str, e: &IterativeSpec, nl: &[Nonlinearity], n: usize) {

@@ -7,7 +7,7 @@
 //!
 //! Cases run in parallel (rayon) and are collected in index order, so nothing depends on the
 //! thread count. Each finished case is a *record* (its JSON entry and its files); with a case
-//! store ([`crate::run::RunOptions::case_store`]) every record is written atomically as it
+//! store ([`crate::analysis::context::RunOptions::case_store`]) every record is written atomically as it
 //! finishes and a valid one (same case scenario, same program) is read back instead of being
 //! recomputed: an interrupted run resumes. Merging shards ([`crate::shard`]) supplies the
 //! records instead. The envelope table and its figures are computed from the records alone,
@@ -21,12 +21,15 @@ use serde_json::{json, Value};
 
 use serde::{Deserialize, Serialize};
 
+use super::context::{c, j, Ctx, Produced, Res, RunOptions};
 use super::{AnalysisSpec, Earlier, Kind};
+use crate::analysis::Analysis;
+use crate::analysis::Scenario;
+use crate::check::{grid, speed, Checker, MAX_DENSITY, MAX_SPEED, MIN_DENSITY};
 use crate::cost::Estimate;
-use crate::run::{c, j, Ctx, NoProgress, Produced, Res};
-use crate::spec::{Airfoil, Analysis, Nonlinearity, ParameterSpec, Scenario};
-use crate::validate::{grid, speed, Checker, MAX_DENSITY, MAX_SPEED, MIN_DENSITY};
-use crate::Problem;
+use crate::problem::Problem;
+use crate::progress::NoProgress;
+use crate::spec::{Airfoil, Nonlinearity, ParameterSpec};
 
 /// The `map` kind.
 pub(crate) struct Map;
@@ -118,7 +121,7 @@ fn nl_dof(n: &Nonlinearity) -> usize {
 
 /// Whether DOF `dof` of the scenario's airfoil takes the metre fields (not an angle).
 fn lin(s: &Scenario, dof: usize) -> bool {
-    !crate::build::rotation(&s.airfoil)
+    !crate::dof::rotation(&s.airfoil)
         .get(dof)
         .copied()
         .unwrap_or(dof != 0)
@@ -239,7 +242,7 @@ pub fn case_scenario(
     values: &[f64],
 ) -> Result<Scenario, String> {
     let mut s = base.clone();
-    let rot = crate::build::rotation(&base.airfoil);
+    let rot = crate::dof::rotation(&base.airfoil);
     let is_lin = |d: usize| !rot.get(d).copied().unwrap_or(d != 0);
     s.analyses = vec![Analysis {
         name: name.to_string(),
@@ -370,7 +373,13 @@ fn case_hash(case: &Scenario, case_files: bool) -> String {
 }
 
 /// Runs case `index` from scratch: its scenario built and run as a scenario of its own.
-fn compute(base: &Scenario, a: &Analysis, m: &MapSpec, index: usize) -> CaseRecord {
+fn compute(
+    base: &Scenario,
+    validate: Option<fn(&Scenario) -> Vec<Problem>>,
+    a: &Analysis,
+    m: &MapSpec,
+    index: usize,
+) -> CaseRecord {
     let values = m.case_values(index);
     let name = case_name(&a.name, index, m.n_cases());
     let failed = |e: String| -> Value {
@@ -382,16 +391,23 @@ fn compute(base: &Scenario, a: &Analysis, m: &MapSpec, index: usize) -> CaseReco
         Ok(cs) => match crate::build::build(&cs) {
             Err(p) => (failed(format!("this case's model: {p}")), Vec::new()),
             Ok(b) => {
-                let unstable = crate::run::step_problems(&cs, &b);
+                let unstable = super::step_problems(&cs, &b);
                 if unstable.is_empty() {
-                    let mut out = crate::run::run(&cs, &b, &NoProgress);
-                    let r = out
-                        .results
-                        .analyses
+                    // As `crate::run::run` runs a scenario: validated again, then its analyses.
+                    let case_ctx = Ctx {
+                        built: &b,
+                        scenario: &cs,
+                        progress: &NoProgress,
+                        options: &RunOptions::default(),
+                        validate,
+                    };
+                    let invalid = validate.and_then(|v| super::invalid_message(&v(&cs)));
+                    let (mut analyses, files) = super::run_all(&case_ctx, invalid);
+                    let r = analyses
                         .pop()
                         .and_then(|r| serde_json::to_value(r).ok())
                         .unwrap_or(Value::Null);
-                    (r, out.files)
+                    (r, files)
                 } else {
                     let list: Vec<String> = unstable.iter().map(ToString::to_string).collect();
                     (failed(list.join("; ")), Vec::new())
@@ -515,7 +531,7 @@ fn records(ctx: &Ctx, a: &Analysis, m: &MapSpec) -> Res<Vec<CaseRecord>> {
             match stored {
                 Some(r) => (r, "reused"),
                 None => {
-                    let r = compute(ctx.scenario, a, m, index);
+                    let r = compute(ctx.scenario, ctx.validate, a, m, index);
                     if let (Some(d), Some(h)) = (&store, &hash) {
                         store_record(d, index, h, &r)
                             .map_err(|e| format!("writing the record of case {index}: {e}"))?;
@@ -890,7 +906,7 @@ fn figures(
                 z_label: what.clone(),
                 empty_label: "no LCO".into(),
             };
-            crate::run::svg_file(
+            crate::analysis::context::svg_file(
                 &format!("{}.{file}-map.svg", a.name),
                 h.svg(),
                 warnings,
@@ -948,7 +964,7 @@ fn figures(
                 .join(", ");
             plot = plot.with(Series::new(name, pts).mark(Mark::LineMarkers));
         }
-        crate::run::svg_file(
+        crate::analysis::context::svg_file(
             &format!("{}.onset-vs-axis{k}.svg", a.name),
             plot.svg(),
             warnings,
@@ -1331,8 +1347,8 @@ fn validate_map(c: &mut Checker, pre: &str, m: &MapSpec, nl: &[Nonlinearity], n:
         };
         let allowed = format!(
             "{} <= value <= {} {unit}",
-            crate::fmt_num(lo),
-            crate::fmt_num(hi)
+            crate::problem::fmt_num(lo),
+            crate::problem::fmt_num(hi)
         );
         let in_range = |v: f64| v >= lo && v <= hi;
         grid(
@@ -1429,9 +1445,9 @@ fn map_spec(prefix: &str, v: Value) -> Result<MapSpec, Problem> {
         }
         Some(x) => x,
     };
-    let (kind, _, rest) = crate::parse::tagged(&inner_path, inner, MAP_INNER_KINDS, false)?;
+    let (kind, _, rest) = crate::fields::tagged(&inner_path, inner, MAP_INNER_KINDS, false)?;
     let inner = AnalysisSpec::parse(&inner_path, &kind, rest)?;
-    let f = crate::parse::section::<MapFields>(prefix, Value::Object(m))?;
+    let f = crate::fields::section::<MapFields>(prefix, Value::Object(m))?;
     Ok(MapSpec {
         axes: f.axes,
         inner: Box::new(inner),

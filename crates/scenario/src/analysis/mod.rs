@@ -13,13 +13,18 @@
 
 use serde_json::Value;
 
+pub use context::RunOptions;
+
+use crate::build::Built;
+use crate::check::Checker;
 use crate::cost::Estimate;
-use crate::run::{Ctx, Produced, Res};
-use crate::spec::{Analysis, Nonlinearity};
-use crate::validate::Checker;
-use crate::Problem;
+use crate::problem::Problem;
+use crate::progress::NoProgress;
+use crate::spec::{FrictionModelSpec, Nonlinearity};
+pub(crate) use context::{Ctx, Produced, Res};
 
 pub mod bifurcation;
+pub(crate) mod context;
 pub mod continuation;
 pub mod describing;
 pub mod flutter;
@@ -28,6 +33,33 @@ pub mod map;
 pub mod modes;
 pub mod poincare;
 pub mod simulate;
+
+/// An analysis with its name (output file prefix).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Analysis {
+    /// Name, unique in the scenario, `[A-Za-z0-9_-]+`; default from the kind.
+    pub name: String,
+    /// What to compute (serialised flat, with its `kind` tag, as in the scenario file).
+    #[serde(flatten)]
+    pub spec: AnalysisSpec,
+}
+
+/// A parsed scenario with its analyses (see [`crate::spec::ScenarioOf`]).
+pub type Scenario = crate::spec::ScenarioOf<Analysis>;
+
+impl crate::build::ScaledHinge for Analysis {
+    fn scaled_hinge(&self) -> Option<Option<usize>> {
+        match &self.spec {
+            AnalysisSpec::DescribingFunction(e) | AnalysisSpec::Hb3(e) => Some(e.dof),
+            AnalysisSpec::IterativeElt(e) => Some(e.dof),
+            _ => None,
+        }
+    }
+
+    fn kind(&self) -> &'static str {
+        self.spec.kind()
+    }
+}
 
 /// The results of the analyses that ran before this one, with their analysis (what an
 /// `lco-continuation` overlays on its figures).
@@ -179,6 +211,267 @@ registry! {
     LcoContinuation(continuation::ContinuationSpec) = "lco-continuation" by continuation::LcoContinuation,
     /// The eigenvalues and mode shapes of `A(V)` at given speeds.
     Modes(modes::ModesSpec) = "modes" by modes::Modes,
+}
+
+/// Outcome of one analysis in the results file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    /// Completed.
+    Ok,
+    /// Could not be computed; see `error`.
+    Failed,
+}
+
+/// One analysis in the results file.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct AnalysisResult {
+    /// The analysis name (prefix of its files).
+    pub name: String,
+    /// Its kind tag.
+    pub kind: String,
+    /// Ok or failed.
+    pub status: Status,
+    /// Why it failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Things the user should know about the result (e.g. a nonlinearity a method ignores).
+    pub warnings: Vec<String>,
+    /// Files written for it, relative to the output directory.
+    pub files: Vec<String>,
+    /// The computed quantities (per kind; docs/scenario-reference.md).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub result: Option<Value>,
+}
+
+/// The explicit-method steps of `scenario` beyond their stability limit (issue 11, item 7):
+/// one problem at `analyses[i].integration.dt_s` per such analysis, naming the value of the
+/// swept parameter (or the speed) where the limit is smallest. `run` refuses the same steps
+/// point by point; this lets `check` refuse them before anything runs.
+pub fn step_problems(scenario: &Scenario, built: &Built) -> Vec<crate::problem::Problem> {
+    let ctx = Ctx {
+        built,
+        scenario,
+        progress: &NoProgress,
+        options: &RunOptions::default(),
+        validate: None,
+    };
+    let mut out = Vec::new();
+    for (i, a) in scenario.analyses.iter().enumerate() {
+        out.extend(a.spec.check(&ctx, i));
+    }
+    out
+}
+
+/// Slip-only friction taken literally (Eq. 2, `sign(β̇)` with no stick phase) on a time-domain
+/// analysis: wherever the friction torque exceeds the restoring torque the sign law chatters
+/// and the stepped solution can gain energy (a campaign run at rest crept against its spring
+/// at 10 deg/s; at 30 m/s a C = 1 N m/m friction alone gave a ±12.6° "oscillation"). The
+/// warning says so on every such result; the stick model has no such artefact.
+fn slip_only_warning(scenario: &Scenario, spec: &AnalysisSpec) -> Option<String> {
+    let time_domain = spec.time_domain();
+    let acts = scenario.nonlinearities.iter().any(|n| match n {
+        Nonlinearity::Friction(f) => f.torque_nm_per_m.or(f.force_n_per_m).unwrap_or(0.0) > 0.0,
+        Nonlinearity::Freeplay(_) => false,
+    });
+    (time_domain && acts && scenario.friction_model == FrictionModelSpec::SlipOnly).then(|| {
+        "friction_model slip-only (Eq. 2 literally, no stick phase): where the friction \
+             exceeds the restoring force its sign chatters and the stepped solution can gain \
+             energy, so amplitudes and classes may be numerical artefacts; friction_model \
+             stick (the default) has a stick phase and no such artefact"
+            .to_string()
+    })
+}
+
+/// Largest angle \[deg\] of a DOF in a result before it carries a warning: the equations of
+/// motion are linearised for small angles (§2.2.1, Eq. 4: `sin θ ≈ θ`, `cos θ ≈ 1`, `θ²`
+/// neglected) and the aerodynamics are Theodorsen's thin-airfoil attached flow (§2.2.2). At
+/// 15° `cos θ ≈ 1` is already 3.4 % off and `sin θ ≈ θ` 1.1 %, and real sections stall at
+/// about 12–16° angle of attack: an LCO this large (a 10⁴° freeplay gave a 30 947° "LCO")
+/// is a number of the model far outside the range where it describes an airfoil.
+pub const SMALL_ANGLE_LIMIT_DEG: f64 = 15.0;
+
+/// The result fields that hold angles the motion reaches (in `_deg` for a rotation DOF; the
+/// inputs such as `delta_deg` are not among them).
+const REACHED_ANGLE_KEYS: [&str; 8] = [
+    "amplitude_deg",
+    "df_amplitude_deg",
+    "u3_deg",
+    "max_amplitude_deg",
+    "harmonics_deg",
+    "max_deg",
+    "min_deg",
+    "extremes_deg",
+];
+
+/// The warning for a result whose angles go beyond [`SMALL_ANGLE_LIMIT_DEG`], naming the
+/// largest one, its place in the result and its DOF; `None` when every angle is within it.
+/// Applied to every analysis' result (time runs, sweeps, DF/HB3/iterative branches,
+/// continuation orbits, a map's envelope and cases alike); points classified `divergent` are
+/// skipped (their size is the divergence bound, and their class already says it).
+pub(crate) fn large_angle_warning(result: &Value, dof_names: &[String]) -> Option<String> {
+    type Worst = Option<(f64, String, Option<u64>)>;
+    fn keep(worst: &mut Worst, x: f64, at: String, dof: Option<u64>) {
+        if x.is_finite() && worst.as_ref().is_none_or(|w| x.abs() > w.0) {
+            *worst = Some((x.abs(), at, dof));
+        }
+    }
+    fn walk(v: &Value, path: &str, dof: Option<u64>, worst: &mut Worst) {
+        match v {
+            Value::Object(o) => {
+                if o.get("classification").and_then(Value::as_str) == Some("divergent") {
+                    return;
+                }
+                let dof = o
+                    .get("dof")
+                    .or_else(|| o.get("harmonics_dof"))
+                    .or_else(|| o.get("amplitude_dof"))
+                    .and_then(Value::as_u64)
+                    .or(dof);
+                for (k, x) in o {
+                    let at = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    if REACHED_ANGLE_KEYS.contains(&k.as_str()) {
+                        match x {
+                            Value::Array(a) => {
+                                for (i, y) in a.iter().enumerate() {
+                                    if let Some(y) = y.as_f64() {
+                                        keep(worst, y, format!("{at}[{i}]"), dof);
+                                    }
+                                }
+                            }
+                            _ => {
+                                if let Some(y) = x.as_f64() {
+                                    keep(worst, y, at, dof);
+                                }
+                            }
+                        }
+                    } else if x.is_object() || x.is_array() {
+                        walk(x, &at, dof, worst);
+                    }
+                }
+            }
+            Value::Array(a) => {
+                for (i, x) in a.iter().enumerate() {
+                    walk(x, &format!("{path}[{i}]"), dof, worst);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut worst = None;
+    walk(result, "", None, &mut worst);
+    let (x, at, dof) = worst?;
+    if x <= SMALL_ANGLE_LIMIT_DEG {
+        return None;
+    }
+    let name = dof
+        .and_then(|d| {
+            dof_names
+                .get(d as usize)
+                .map(|n| format!(" of DOF {d} ({n})"))
+        })
+        .unwrap_or_default();
+    Some(format!(
+        "angles beyond the small-angle range: {}°{name} at result.{at}; the model linearises the motion for small angles (thesis Eq. 4: sin θ ≈ θ, cos θ ≈ 1) and its aerodynamics are thin-airfoil attached flow (Theodorsen), valid to about {SMALL_ANGLE_LIMIT_DEG}°: amplitudes this large are outside the model's validity, not a prediction for a real section",
+        if x < 1e6 {
+            format!("{x:.2}")
+        } else {
+            format!("{x:.3e}")
+        }
+    ))
+}
+
+/// Runs every analysis of `ctx`'s scenario, or fails each with `invalid` (the scenario's
+/// problems, when it did not validate): one result per analysis in file order, and every
+/// analysis' files. Two passes: an `lco-continuation` overlays the results of the scenario's
+/// other analyses (its bifurcation sweeps and describing-function branches) wherever they are
+/// in the file, so it runs after them ([`Kind::RUNS_LAST`]).
+pub(crate) fn run_all(
+    ctx: &Ctx,
+    invalid: Option<String>,
+) -> (Vec<AnalysisResult>, Vec<(String, Vec<u8>)>) {
+    let scenario = ctx.scenario;
+    let mut slots: Vec<Option<AnalysisResult>> = vec![None; scenario.analyses.len()];
+    let mut files = Vec::new();
+    for second in [false, true] {
+        for (i, a) in scenario.analyses.iter().enumerate() {
+            if a.spec.runs_last() != second {
+                continue;
+            }
+            let others: Vec<(&Analysis, &Value)> = scenario
+                .analyses
+                .iter()
+                .zip(&slots)
+                .filter_map(|(a, r)| Some((a, r.as_ref()?.result.as_ref()?)))
+                .collect();
+            let produced = match &invalid {
+                Some(e) => Err(e.clone()),
+                None => a.spec.run(ctx, a, &others),
+            };
+            ctx.progress.finish();
+            let slip_warning = slip_only_warning(scenario, &a.spec);
+            slots[i] = Some(match produced {
+                Ok(mut p) => {
+                    p.warnings.extend(slip_warning);
+                    p.warnings
+                        .extend(large_angle_warning(&p.result, ctx.built.model.dof_names()));
+                    let names = p.files.iter().map(|f| f.0.clone()).collect();
+                    files.extend(p.files);
+                    AnalysisResult {
+                        name: a.name.clone(),
+                        kind: a.spec.kind().into(),
+                        status: Status::Ok,
+                        error: None,
+                        warnings: p.warnings,
+                        files: names,
+                        result: Some(p.result),
+                    }
+                }
+                Err(e) => AnalysisResult {
+                    name: a.name.clone(),
+                    kind: a.spec.kind().into(),
+                    status: Status::Failed,
+                    error: Some(e),
+                    warnings: Vec::new(),
+                    files: Vec::new(),
+                    result: None,
+                },
+            });
+        }
+    }
+    (slots.into_iter().flatten().collect(), files)
+}
+
+/// The message that fails every analysis of a scenario with `problems` (`None`: valid).
+pub(crate) fn invalid_message(problems: &[Problem]) -> Option<String> {
+    (!problems.is_empty()).then(|| {
+        let list: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
+        format!("invalid scenario: {}", list.join("; "))
+    })
+}
+
+/// The estimate of one analysis of a model with `n` states and `n_modes` structural modes
+/// (the oscillatory modes from which §5.3.2's modal initial conditions start): its kind's own
+/// count ([`Kind::estimate`]).
+pub fn estimate_analysis(a: &Analysis, n: usize, n_modes: usize) -> Estimate {
+    let mut e = a.spec.estimate(&a.name, n, n_modes);
+    e.kind = a.spec.kind();
+    e
+}
+
+/// The estimate of every analysis of a built scenario, in order ([`crate::cost`]).
+pub fn estimate(scenario: &Scenario, built: &Built) -> Vec<Estimate> {
+    let n = built.model.n_states();
+    let modes = built.model.n_phys();
+    scenario
+        .analyses
+        .iter()
+        .map(|a| estimate_analysis(a, n, modes))
+        .collect()
 }
 
 #[cfg(test)]

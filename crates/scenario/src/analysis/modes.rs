@@ -17,12 +17,13 @@ use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use super::context::{c, err, Ctx, Produced, Res};
 use super::{Earlier, Kind};
+use crate::analysis::Analysis;
+use crate::check::{speed, Checker, MAX_GRID, MAX_SPEED};
 use crate::cost::{priced, Estimate, Operation};
-use crate::run::{c, err, Ctx, Produced, Res};
-use crate::spec::{Analysis, Nonlinearity};
-use crate::validate::{speed, Checker, MAX_GRID, MAX_SPEED};
-use crate::Problem;
+use crate::problem::Problem;
+use crate::spec::Nonlinearity;
 
 /// `modes`: the eigenvalues and mode shapes of `A(V)` at given airspeeds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -87,7 +88,7 @@ impl Kind for Modes {
     type Output = ModesResult;
 
     fn parse(prefix: &str, rest: Value) -> Result<ModesSpec, Problem> {
-        crate::parse::section(prefix, rest)
+        crate::fields::section(prefix, rest)
     }
 
     fn validate(c: &mut Checker, pre: &str, m: &ModesSpec, _: &[Nonlinearity], _: usize) {

@@ -3,17 +3,18 @@
 use henon::Surface;
 use serde_json::json;
 
-use crate::run::{err, j, method, state_csv, svg_file, Ctx, Produced, Res};
+use super::context::{err, j, method, state_csv, svg_file, Ctx, Produced, Res};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::{Earlier, Kind};
-use crate::cost::{priced, steps, Estimate, Operation};
-use crate::spec::{Analysis, InitialCondition, Integration, MethodSpec, Nonlinearity};
-use crate::validate::{
+use crate::analysis::Analysis;
+use crate::check::{
     first_observed, initial, initial_vs_bound, integration, nonneg, speed, time, Checker, MAX_SPEED,
 };
-use crate::Problem;
+use crate::cost::{priced, steps, Estimate, Operation};
+use crate::problem::Problem;
+use crate::spec::{InitialCondition, Integration, MethodSpec, Nonlinearity};
 
 /// The `poincare` kind.
 pub(crate) struct Poincare;
@@ -24,7 +25,7 @@ impl Kind for Poincare {
     const TIME_DOMAIN: bool = true;
 
     fn parse(prefix: &str, rest: Value) -> Result<PoincareSpec, Problem> {
-        crate::parse::section(prefix, rest)
+        crate::fields::section(prefix, rest)
     }
 
     fn validate(c: &mut Checker, pre: &str, p: &PoincareSpec, nl: &[Nonlinearity], n: usize) {
@@ -50,7 +51,7 @@ impl Kind for Poincare {
 
     fn check(ctx: &Ctx, i: usize, x: &PoincareSpec) -> Vec<Problem> {
         let cases = Ok(vec![(x.speed_m_s, ctx.case(x.speed_m_s, ctx.observe(&[])))]);
-        crate::run::step_problem(i, &x.integration, cases, "V")
+        crate::analysis::context::step_problem(i, &x.integration, cases, "V")
             .into_iter()
             .collect()
     }

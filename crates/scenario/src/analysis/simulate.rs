@@ -3,22 +3,21 @@
 
 use serde_json::{json, Value};
 
-use crate::run::{
+use super::context::{
     err, j, method, point_json, point_notes, run_settings, state_csv, svg_file, Ctx, Produced, Res,
     FIGURE_POINTS,
 };
 use serde::{Deserialize, Serialize};
 
 use super::{Earlier, Kind};
-use crate::cost::{priced, steps, Estimate, Operation};
-use crate::spec::{
-    Analysis, InitialCondition, Integration, LcoDetection, MethodSpec, Nonlinearity,
-};
-use crate::validate::{
+use crate::analysis::Analysis;
+use crate::check::{
     first_observed, initial, initial_vs_bound, integration, lco, observe, positive, speed, time,
     Checker, MAX_SPEED,
 };
-use crate::Problem;
+use crate::cost::{priced, steps, Estimate, Operation};
+use crate::problem::Problem;
+use crate::spec::{InitialCondition, Integration, LcoDetection, MethodSpec, Nonlinearity};
 
 /// The `simulate` kind.
 pub(crate) struct Simulate;
@@ -29,7 +28,7 @@ impl Kind for Simulate {
     const TIME_DOMAIN: bool = true;
 
     fn parse(prefix: &str, rest: Value) -> Result<SimulateSpec, Problem> {
-        crate::parse::section(prefix, rest)
+        crate::fields::section(prefix, rest)
     }
 
     fn validate(c: &mut Checker, pre: &str, s: &SimulateSpec, nl: &[Nonlinearity], n: usize) {
@@ -58,7 +57,7 @@ impl Kind for Simulate {
             x.speed_m_s,
             ctx.case(x.speed_m_s, ctx.observe(&x.observe)),
         )]);
-        crate::run::step_problem(i, &x.integration, cases, "V")
+        crate::analysis::context::step_problem(i, &x.integration, cases, "V")
             .into_iter()
             .collect()
     }
@@ -98,17 +97,18 @@ pub fn simulate_run(
     scenario: &crate::Scenario,
     built: &crate::Built,
     index: usize,
-    progress: &dyn crate::run::Progress,
+    progress: &dyn crate::progress::Progress,
     record_events: bool,
 ) -> Res<SimulateRun> {
     let ctx = Ctx {
         built,
         scenario,
         progress,
-        options: &crate::run::RunOptions::default(),
+        options: &crate::analysis::context::RunOptions::default(),
+        validate: None,
     };
     match scenario.analyses.get(index).map(|a| (a, &a.spec)) {
-        Some((a, crate::spec::AnalysisSpec::Simulate(s))) => compute(&ctx, a, s, record_events),
+        Some((a, crate::analysis::AnalysisSpec::Simulate(s))) => compute(&ctx, a, s, record_events),
         _ => Err(format!("analyses[{index}] is not a simulate analysis")),
     }
 }
@@ -238,7 +238,9 @@ fn simulate(ctx: &Ctx, a: &Analysis, s: &SimulateSpec) -> Res<Produced> {
     } = compute(ctx, a, s, false)?;
     let csv = state_csv(ctx, out.samples.iter().map(|q| (q.t, q.x.as_slice())));
     let f_motion = summary.lco_frequency_hz.unwrap_or(summary.f1_hz);
-    if let Some(w) = crate::run::table_warning(ctx, "the motion", s.speed_m_s, f_motion) {
+    if let Some(w) =
+        crate::analysis::context::table_warning(ctx, "the motion", s.speed_m_s, f_motion)
+    {
         warnings.push(w);
     }
     let mut files = vec![(format!("{}.history.csv", a.name), csv.into_bytes())];

@@ -1,22 +1,8 @@
-//! Running a scenario's analyses: V-g-f flutter (§4.1.2, Fig. 20), time histories with LCO
-//! detection (§3.1–3.3, Eq. 15), bifurcation sweeps (§3.3, §5.3.2 modal initial conditions),
-//! Poincaré sections (§5.3.1), and the chapter-4 frequency-domain methods (classic ELT with
-//! Eq. 16, HB3 of Eq. 17–19, iterative ELT of §4.2.2).
-//!
-//! Each analysis returns its JSON result and its files; a failure of one analysis (an
-//! integration that cannot start, a failed eigen-decomposition) is recorded in its result and
-//! the others still run. Results never hold NaN: a non-finite number becomes JSON `null` and
-//! an empty CSV cell.
-//!
-//! One module per analysis kind (`flutter`, `simulate`, `bifurcation`, `poincare`,
-//! `describing` for the describing function and HB3, `iterative`, `continuation` for
-//! `lco-continuation`); this module holds what
-//! they share and the dispatch in [`run`]. A new kind is one new file and one match arm.
-
-pub use crate::analysis::continuation::{exploration, start_problems};
-pub use crate::analysis::flutter::flutter_sweep;
-pub use crate::analysis::map;
-pub use crate::analysis::simulate::{simulate_run, SimulateRun};
+//! What every analysis kind runs with: the context of the run ([`Ctx`]: the built model, the
+//! scenario, progress, the map options), its output type ([`Produced`]), and the helpers the
+//! kinds share — numbers for CSV and JSON without NaN, the time-domain settings of
+//! `studies::sweep`, the JSON of a time-domain point, the state CSV, figure files and the
+//! explicit-step check.
 
 use std::fmt::Write as _;
 
@@ -24,107 +10,13 @@ use dynsys::AeroelasticModel;
 use serde::Serialize;
 use serde_json::{json, Value};
 
+use super::{Analysis, Scenario};
 use crate::build::Built;
-use crate::spec::{
-    Analysis, AnalysisSpec, InitialCondition, Integration, LcoDetection, MethodSpec, Nonlinearity,
-    Scenario,
-};
+use crate::dof::{to_internal, to_user, unit_of};
+use crate::problem::Problem;
+use crate::progress::Progress;
+use crate::spec::{InitialCondition, Integration, LcoDetection, MethodSpec, Nonlinearity};
 use studies::sweep::{Case, Classification, Method, Point, RunSettings};
-
-/// Progress of long analyses (a sweep's points, a section run); implemented by the program
-/// with progress bars.
-pub trait Progress: Sync {
-    /// A new analysis with `total` steps begins.
-    fn start(&self, name: &str, total: u64);
-    /// `n` more steps are done.
-    fn inc(&self, n: u64);
-    /// The analysis is done.
-    fn finish(&self);
-    /// A line of progress worth keeping in a log (a map's finished case); by default
-    /// dropped.
-    fn note(&self, _line: &str) {}
-}
-
-/// No progress reporting.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct NoProgress;
-
-impl Progress for NoProgress {
-    fn start(&self, _: &str, _: u64) {}
-    fn inc(&self, _: u64) {}
-    fn finish(&self) {}
-}
-
-/// Outcome of one analysis in the results file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Status {
-    /// Completed.
-    Ok,
-    /// Could not be computed; see `error`.
-    Failed,
-}
-
-/// One analysis in the results file.
-#[derive(Debug, Clone, Serialize)]
-pub struct AnalysisResult {
-    /// The analysis name (prefix of its files).
-    pub name: String,
-    /// Its kind tag.
-    pub kind: String,
-    /// Ok or failed.
-    pub status: Status,
-    /// Why it failed.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub error: Option<String>,
-    /// Things the user should know about the result (e.g. a nonlinearity a method ignores).
-    pub warnings: Vec<String>,
-    /// Files written for it, relative to the output directory.
-    pub files: Vec<String>,
-    /// The computed quantities (per kind; docs/scenario-reference.md).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub result: Option<Value>,
-}
-
-/// The results file.
-#[derive(Debug, Clone, Serialize)]
-pub struct Results {
-    /// Results format version.
-    pub results_version: u32,
-    /// Program name and version.
-    pub program: String,
-    /// The scenario as run, with every default filled in.
-    pub scenario: Scenario,
-    /// The Table 1 parameters used (SI, per unit span); absent for a modal model.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub section: Option<aeromodel::SectionParams>,
-    /// A modal model's fit report and reduction; absent for a typical section.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub modal: Option<Value>,
-    /// A wing's parameters as used (a preset's segments and ailerons written out).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wing: Option<aeromodel::WingParams>,
-    /// DOF names in index order.
-    pub dof_names: Vec<String>,
-    /// Every analysis, in scenario order.
-    pub analyses: Vec<AnalysisResult>,
-}
-
-impl Results {
-    /// Whether any analysis failed.
-    pub fn any_failed(&self) -> bool {
-        self.analyses.iter().any(|a| a.status == Status::Failed)
-    }
-}
-
-/// Results and the files to write.
-#[derive(Debug, Clone)]
-pub struct RunOutput {
-    /// The results (written as `results.json`).
-    pub results: Results,
-    /// Every other file, relative path → contents.
-    pub files: Vec<(String, Vec<u8>)>,
-}
 
 /// What one analysis produced: its result (typed, or the JSON of `results.json`), its warnings
 /// and its files.
@@ -172,48 +64,6 @@ pub(crate) fn j(x: f64) -> Value {
     }
 }
 
-/// A modal model's part of the results: the fit's method (Roger or minimum-state, with its
-/// sweeps), its worst relative error per entry of `Q(ik)` over the table
-/// (`rel_max_error[i][j]`), its largest entry, the table's k range, and the MGCS reduction.
-fn modal_json(m: &crate::build::ModalBuilt, model: &dynsys::AeroelasticModel) -> Value {
-    let r = &m.report;
-    let summary = model.fit_summary();
-    let rows = |a: &faer::Mat<f64>| -> Vec<Vec<Value>> {
-        (0..a.nrows())
-            .map(|i| (0..a.ncols()).map(|k| j(a[(i, k)])).collect())
-            .collect()
-    };
-    let mut v = json!({
-        "n_coordinates": m.model.n(),
-        "dof_names": m.model.dof_names(),
-        "dof_units": m.model.dof_units(),
-        "b_ref_m": m.model.b_ref,
-        "k_min": m.model.k.first().copied().map_or(Value::Null, j),
-        "k_max": m.model.k.last().copied().map_or(Value::Null, j),
-        "n_k": m.model.k.len(),
-        "fit": {
-            "method": match summary.method {
-                aeromodel::RfaMethod::Roger => "roger",
-                aeromodel::RfaMethod::MinimumState => "minimum-state",
-            },
-            "iterations": summary.iterations,
-            "converged": summary.converged,
-            "worst_rel_error": j(r.worst()),
-            "rel_max_error": rows(&r.rel_max_error),
-            "rel_rms_error": rows(&r.rel_rms_error),
-        },
-    });
-    if let Some(red) = &m.reduction {
-        v["mgcs"] = json!({
-            "modes": red.omega.len(),
-            "hinge_dofs": red.hinge_dofs,
-            "locked_frequencies_hz": red.omega.iter().map(|w| j(w / std::f64::consts::TAU)).collect::<Vec<_>>(),
-            "dropped_frequencies_hz": red.omega_all[red.omega.len()..].iter().map(|w| j(w / std::f64::consts::TAU)).collect::<Vec<_>>(),
-        });
-    }
-    v
-}
-
 /// A modal model's warning when a motion at `freq_hz` and airspeed `speed` has a reduced
 /// frequency `k = 2π f b_ref / V` outside the GAF table (the fit extrapolates there).
 pub(crate) fn table_warning(ctx: &Ctx, what: &str, speed: f64, freq_hz: f64) -> Option<String> {
@@ -230,42 +80,18 @@ pub(crate) fn table_warning(ctx: &Ctx, what: &str, speed: f64, freq_hz: f64) -> 
     })
 }
 
-/// Internal units (radians, metres, a modal coordinate's own) to the scenario's unit of a
-/// DOF (degrees for angles).
-pub(crate) fn to_user(rotation: bool, x: f64) -> f64 {
-    if rotation {
-        x.to_degrees()
-    } else {
-        x
-    }
-}
-
-pub(crate) fn to_internal(rotation: bool, x: f64) -> f64 {
-    if rotation {
-        x.to_radians()
-    } else {
-        x
-    }
-}
-
-/// The file unit of a DOF's displacement: `deg`, or `m` (also for a modal coordinate,
-/// whose `_m` fields carry its own unit).
-pub(crate) fn unit_of(rotation: bool) -> &'static str {
-    if rotation {
-        "deg"
-    } else {
-        "m"
-    }
-}
-
 pub(crate) struct Ctx<'a> {
     pub built: &'a Built,
     pub scenario: &'a Scenario,
     pub progress: &'a dyn Progress,
     pub options: &'a RunOptions<'a>,
+    /// The whole-scenario validation (`crate::validate::validate`, a layer above the kinds),
+    /// for the case scenarios a `map` runs; `None` in the contexts that never run a map (the
+    /// pre-run checks, a lone `simulate` run).
+    pub validate: Option<fn(&Scenario) -> Vec<Problem>>,
 }
 
-/// How [`run_with`] obtains the cases of `map` analyses.
+/// How `run_with` (crate::run) obtains the cases of `map` analyses.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RunOptions<'a> {
     /// A directory of per-case records: each finished case is written there atomically, and
@@ -273,7 +99,7 @@ pub struct RunOptions<'a> {
     /// being recomputed — an interrupted run resumes.
     pub case_store: Option<&'a std::path::Path>,
     /// Records supplied by a merge of shards: every case is taken from here, none computed.
-    pub supplied: Option<&'a map::CaseRecords>,
+    pub supplied: Option<&'a super::map::CaseRecords>,
 }
 
 impl Ctx<'_> {
@@ -494,8 +320,6 @@ pub(crate) fn svg_file(
     }
 }
 
-// ---------------------------------------------------------------- flutter
-
 /// Per observed DOF: extremes (inversion points) and their range, in the DOF's unit.
 pub(crate) fn dof_summaries(ctx: &Ctx, observe: &[usize], p: &Point) -> Vec<Value> {
     observe
@@ -653,24 +477,6 @@ pub(crate) fn state_csv<'a>(ctx: &Ctx, rows: impl Iterator<Item = (f64, &'a [f64
     csv
 }
 
-/// The explicit-method steps of `scenario` beyond their stability limit (issue 11, item 7):
-/// one problem at `analyses[i].integration.dt_s` per such analysis, naming the value of the
-/// swept parameter (or the speed) where the limit is smallest. `run` refuses the same steps
-/// point by point; this lets `check` refuse them before anything runs.
-pub fn step_problems(scenario: &Scenario, built: &Built) -> Vec<crate::Problem> {
-    let ctx = Ctx {
-        built,
-        scenario,
-        progress: &NoProgress,
-        options: &RunOptions::default(),
-    };
-    let mut out = Vec::new();
-    for (i, a) in scenario.analyses.iter().enumerate() {
-        out.extend(a.spec.check(&ctx, i));
-    }
-    out
-}
-
 /// The time-step check of one time-domain analysis (`analyses[i]`, integrating with
 /// `integ`): the stability limit of its explicit method over `cases` (the swept values `v`
 /// labelled `label`, `V` for airspeeds), one problem at `integration.dt_s` where the step is
@@ -680,7 +486,7 @@ pub(crate) fn step_problem(
     integ: &Integration,
     cases: Res<Vec<(f64, Case)>>,
     label: &str,
-) -> Option<crate::Problem> {
+) -> Option<crate::problem::Problem> {
     if integ.method == MethodSpec::Exact {
         return None;
     }
@@ -709,225 +515,8 @@ pub(crate) fn step_problem(
     } else {
         String::new()
     };
-    Some(crate::Problem::new(
+    Some(crate::problem::Problem::new(
         format!("analyses[{i}].integration.dt_s"),
         format!("{e}; at {at}{whole}"),
     ))
-}
-
-/// Slip-only friction taken literally (Eq. 2, `sign(β̇)` with no stick phase) on a time-domain
-/// analysis: wherever the friction torque exceeds the restoring torque the sign law chatters
-/// and the stepped solution can gain energy (a campaign run at rest crept against its spring
-/// at 10 deg/s; at 30 m/s a C = 1 N m/m friction alone gave a ±12.6° "oscillation"). The
-/// warning says so on every such result; the stick model has no such artefact.
-fn slip_only_warning(scenario: &Scenario, spec: &AnalysisSpec) -> Option<String> {
-    let time_domain = spec.time_domain();
-    let acts = scenario.nonlinearities.iter().any(|n| match n {
-        Nonlinearity::Friction(f) => f.torque_nm_per_m.or(f.force_n_per_m).unwrap_or(0.0) > 0.0,
-        Nonlinearity::Freeplay(_) => false,
-    });
-    (time_domain && acts && scenario.friction_model == crate::spec::FrictionModelSpec::SlipOnly)
-        .then(|| {
-            "friction_model slip-only (Eq. 2 literally, no stick phase): where the friction \
-             exceeds the restoring force its sign chatters and the stepped solution can gain \
-             energy, so amplitudes and classes may be numerical artefacts; friction_model \
-             stick (the default) has a stick phase and no such artefact"
-                .to_string()
-        })
-}
-
-/// Largest angle \[deg\] of a DOF in a result before it carries a warning: the equations of
-/// motion are linearised for small angles (§2.2.1, Eq. 4: `sin θ ≈ θ`, `cos θ ≈ 1`, `θ²`
-/// neglected) and the aerodynamics are Theodorsen's thin-airfoil attached flow (§2.2.2). At
-/// 15° `cos θ ≈ 1` is already 3.4 % off and `sin θ ≈ θ` 1.1 %, and real sections stall at
-/// about 12–16° angle of attack: an LCO this large (a 10⁴° freeplay gave a 30 947° "LCO")
-/// is a number of the model far outside the range where it describes an airfoil.
-pub const SMALL_ANGLE_LIMIT_DEG: f64 = 15.0;
-
-/// The result fields that hold angles the motion reaches (in `_deg` for a rotation DOF; the
-/// inputs such as `delta_deg` are not among them).
-const REACHED_ANGLE_KEYS: [&str; 8] = [
-    "amplitude_deg",
-    "df_amplitude_deg",
-    "u3_deg",
-    "max_amplitude_deg",
-    "harmonics_deg",
-    "max_deg",
-    "min_deg",
-    "extremes_deg",
-];
-
-/// The warning for a result whose angles go beyond [`SMALL_ANGLE_LIMIT_DEG`], naming the
-/// largest one, its place in the result and its DOF; `None` when every angle is within it.
-/// Applied to every analysis' result (time runs, sweeps, DF/HB3/iterative branches,
-/// continuation orbits, a map's envelope and cases alike); points classified `divergent` are
-/// skipped (their size is the divergence bound, and their class already says it).
-pub(crate) fn large_angle_warning(result: &Value, dof_names: &[String]) -> Option<String> {
-    type Worst = Option<(f64, String, Option<u64>)>;
-    fn keep(worst: &mut Worst, x: f64, at: String, dof: Option<u64>) {
-        if x.is_finite() && worst.as_ref().is_none_or(|w| x.abs() > w.0) {
-            *worst = Some((x.abs(), at, dof));
-        }
-    }
-    fn walk(v: &Value, path: &str, dof: Option<u64>, worst: &mut Worst) {
-        match v {
-            Value::Object(o) => {
-                if o.get("classification").and_then(Value::as_str) == Some("divergent") {
-                    return;
-                }
-                let dof = o
-                    .get("dof")
-                    .or_else(|| o.get("harmonics_dof"))
-                    .or_else(|| o.get("amplitude_dof"))
-                    .and_then(Value::as_u64)
-                    .or(dof);
-                for (k, x) in o {
-                    let at = if path.is_empty() {
-                        k.clone()
-                    } else {
-                        format!("{path}.{k}")
-                    };
-                    if REACHED_ANGLE_KEYS.contains(&k.as_str()) {
-                        match x {
-                            Value::Array(a) => {
-                                for (i, y) in a.iter().enumerate() {
-                                    if let Some(y) = y.as_f64() {
-                                        keep(worst, y, format!("{at}[{i}]"), dof);
-                                    }
-                                }
-                            }
-                            _ => {
-                                if let Some(y) = x.as_f64() {
-                                    keep(worst, y, at, dof);
-                                }
-                            }
-                        }
-                    } else if x.is_object() || x.is_array() {
-                        walk(x, &at, dof, worst);
-                    }
-                }
-            }
-            Value::Array(a) => {
-                for (i, x) in a.iter().enumerate() {
-                    walk(x, &format!("{path}[{i}]"), dof, worst);
-                }
-            }
-            _ => {}
-        }
-    }
-    let mut worst = None;
-    walk(result, "", None, &mut worst);
-    let (x, at, dof) = worst?;
-    if x <= SMALL_ANGLE_LIMIT_DEG {
-        return None;
-    }
-    let name = dof
-        .and_then(|d| {
-            dof_names
-                .get(d as usize)
-                .map(|n| format!(" of DOF {d} ({n})"))
-        })
-        .unwrap_or_default();
-    Some(format!(
-        "angles beyond the small-angle range: {}°{name} at result.{at}; the model linearises the motion for small angles (thesis Eq. 4: sin θ ≈ θ, cos θ ≈ 1) and its aerodynamics are thin-airfoil attached flow (Theodorsen), valid to about {SMALL_ANGLE_LIMIT_DEG}°: amplitudes this large are outside the model's validity, not a prediction for a real section",
-        if x < 1e6 {
-            format!("{x:.2}")
-        } else {
-            format!("{x:.3e}")
-        }
-    ))
-}
-
-/// Runs every analysis of a built scenario.
-///
-/// The scenario is validated again (it is cheap): a library caller that skipped
-/// [`super::load`] gets every analysis failed with the problems, not undefined behaviour of
-/// the analyses on out-of-range input.
-pub fn run(scenario: &Scenario, built: &Built, progress: &dyn Progress) -> RunOutput {
-    run_with(scenario, built, progress, &RunOptions::default())
-}
-
-/// [`run`], with the case store or the supplied cases of `map` analyses ([`RunOptions`]).
-pub fn run_with(
-    scenario: &Scenario,
-    built: &Built,
-    progress: &dyn Progress,
-    options: &RunOptions,
-) -> RunOutput {
-    let ctx = Ctx {
-        built,
-        scenario,
-        progress,
-        options,
-    };
-    let problems = super::validate::validate(scenario);
-    let invalid = (!problems.is_empty()).then(|| {
-        let list: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
-        format!("invalid scenario: {}", list.join("; "))
-    });
-    let mut slots: Vec<Option<AnalysisResult>> = vec![None; scenario.analyses.len()];
-    let mut files = Vec::new();
-    // Two passes: an `lco-continuation` overlays the results of the scenario's other analyses
-    // (its bifurcation sweeps and describing-function branches) wherever they are in the file,
-    // so it runs after them; the results keep the file's order.
-    for second in [false, true] {
-        for (i, a) in scenario.analyses.iter().enumerate() {
-            if a.spec.runs_last() != second {
-                continue;
-            }
-            let others: Vec<(&Analysis, &Value)> = scenario
-                .analyses
-                .iter()
-                .zip(&slots)
-                .filter_map(|(a, r)| Some((a, r.as_ref()?.result.as_ref()?)))
-                .collect();
-            let produced = match &invalid {
-                Some(e) => Err(e.clone()),
-                None => a.spec.run(&ctx, a, &others),
-            };
-            progress.finish();
-            let slip_warning = slip_only_warning(scenario, &a.spec);
-            slots[i] = Some(match produced {
-                Ok(mut p) => {
-                    p.warnings.extend(slip_warning);
-                    p.warnings
-                        .extend(large_angle_warning(&p.result, built.model.dof_names()));
-                    let names = p.files.iter().map(|f| f.0.clone()).collect();
-                    files.extend(p.files);
-                    AnalysisResult {
-                        name: a.name.clone(),
-                        kind: a.spec.kind().into(),
-                        status: Status::Ok,
-                        error: None,
-                        warnings: p.warnings,
-                        files: names,
-                        result: Some(p.result),
-                    }
-                }
-                Err(e) => AnalysisResult {
-                    name: a.name.clone(),
-                    kind: a.spec.kind().into(),
-                    status: Status::Failed,
-                    error: Some(e),
-                    warnings: Vec::new(),
-                    files: Vec::new(),
-                    result: None,
-                },
-            });
-        }
-    }
-    let analyses: Vec<AnalysisResult> = slots.into_iter().flatten().collect();
-    RunOutput {
-        results: Results {
-            results_version: 1,
-            program: format!("freeplay {}", env!("CARGO_PKG_VERSION")),
-            scenario: scenario.clone(),
-            section: built.params.clone(),
-            modal: built.modal.as_ref().map(|m| modal_json(m, &built.model)),
-            wing: built.wing.as_ref().map(|w| w.params().clone()),
-            dof_names: built.model.dof_names().to_vec(),
-            analyses,
-        },
-        files,
-    }
 }

@@ -21,13 +21,21 @@
 //! considered and not done: a landing needs only ~5 mat-vecs besides its one dyadic product,
 //! which is about what the `O(N)` complex exponentials per iterate and the `O(N²)` modal
 //! projection of `z₀` cost, while its accuracy would hinge on the eigenvector conditioning.
+//!
+//! Layout: this module holds [`ExactAffine`], its settings, the per-region cache of the
+//! halvings and the dyadic propagation; `simd` the mat-vec and Taylor kernels on aligned,
+//! row-padded matrices (the one place with SIMD code, tested against plain sums for every
+//! vector width); `integrator` the driver's side ([`Integrator`](crate::Integrator): step preparation, rates,
+//! dense output and Newton landings on the exact solution).
 
-use faer::traits::pulp::{Arch, Simd, WithSimd};
-use faer::{Mat, MatRef};
+mod integrator;
+mod simd;
 
-use crate::driver::{
-    bracketed_root, bracketed_root_from, hermite, hermite_slope, Integrator, Landed, LandingProblem,
-};
+use faer::traits::pulp::Arch;
+use faer::Mat;
+
+use simd::{plain_weights, Aligned, Dense, MatVec, TaylorOp, ROW_PAD};
+
 use crate::error::HenonError;
 use crate::expm::expm_halvings;
 use crate::system::{check_matrix_finite, PiecewiseAffine};
@@ -42,257 +50,6 @@ pub const DEFAULT_TAYLOR_NORM: f64 = 0.25;
 /// series is converged far below `2^-53` and its largest term (`2²/2!`) costs at most a few
 /// units of round-off.
 pub const MAX_TAYLOR_NORM: f64 = 2.0;
-/// Rows of the cached matrices are padded to a multiple of this (the AVX2 `f64` width), so
-/// that a column is a whole number of SIMD vectors on the usual target.
-const ROW_PAD: usize = 4;
-
-/// A `f64` buffer whose first element is 64-byte aligned (a cache line), so that SIMD loads of
-/// padded columns never straddle two lines. `Vec` only guarantees the alignment of `f64`: from
-/// a 16-byte boundary every other 32-byte load would be split.
-#[derive(Debug)]
-struct Aligned {
-    buf: Vec<f64>,
-    off: usize,
-    len: usize,
-}
-
-impl Aligned {
-    fn zeros(len: usize) -> Self {
-        let buf = vec![0.0; len + 8];
-        let off = buf.as_ptr().align_offset(64);
-        Self {
-            buf,
-            off: if off <= 8 { off } else { 0 },
-            len,
-        }
-    }
-}
-
-impl std::ops::Deref for Aligned {
-    type Target = [f64];
-    #[inline]
-    fn deref(&self) -> &[f64] {
-        &self.buf[self.off..self.off + self.len]
-    }
-}
-
-impl std::ops::DerefMut for Aligned {
-    #[inline]
-    fn deref_mut(&mut self) -> &mut [f64] {
-        &mut self.buf[self.off..self.off + self.len]
-    }
-}
-
-/// A square column-major matrix with rows padded by zeros to a multiple of [`ROW_PAD`].
-///
-/// Why not faer's `Mat` and `matmul`: at `N + 1 ≈ 28–38` faer's general matmul costs more in
-/// dispatch than the product, and a plain Rust axpy loop compiles to 2-wide SSE2 without FMA
-/// (the default target). The kernel below runs under faer's own runtime SIMD dispatch (pulp,
-/// AVX2 + FMA here) on this layout: about 3× faster than the scalar loop.
-#[derive(Debug)]
-struct Dense {
-    /// Leading dimension (padded row count).
-    ld: usize,
-    /// Column-major entries, `ld × ncols`.
-    data: Aligned,
-}
-
-impl Dense {
-    fn new(m: MatRef<'_, f64>) -> Self {
-        let ld = m.nrows().div_ceil(ROW_PAD) * ROW_PAD;
-        let mut data = Aligned::zeros(ld * m.ncols());
-        for (j, col) in data.chunks_exact_mut(ld).enumerate() {
-            for (i, v) in col.iter_mut().take(m.nrows()).enumerate() {
-                *v = m[(i, j)];
-            }
-        }
-        Self { ld, data }
-    }
-
-    #[inline]
-    fn col(&self, j: usize) -> &[f64] {
-        &self.data[j * self.ld..(j + 1) * self.ld]
-    }
-}
-
-/// `y = A x` (`y` of length `A.ld`, `x` of length at least the column count).
-struct MatVec<'a> {
-    a: &'a Dense,
-    x: &'a [f64],
-    y: &'a mut [f64],
-}
-
-impl WithSimd for MatVec<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn with_simd<S: Simd>(self, simd: S) {
-        let ld = self.a.ld;
-        let (y, y_tail) = S::as_mut_simd_f64s(&mut self.y[..ld]);
-        let nv = y.len();
-        // Row blocks of at most 8 vectors, of near-equal size (e.g. 7 = 7, 10 = 5 + 5), each
-        // held in registers over all columns.
-        let n_blocks = nv.div_ceil(8);
-        let mut r0 = 0;
-        for k in 0..n_blocks {
-            let nb = (nv - r0) / (n_blocks - k);
-            let data = &self.a.data;
-            let out = &mut y[r0..r0 + nb];
-            match nb {
-                8 => out.copy_from_slice(&block::<S, 8>(simd, data, ld, self.x, r0)),
-                7 => out.copy_from_slice(&block::<S, 7>(simd, data, ld, self.x, r0)),
-                6 => out.copy_from_slice(&block::<S, 6>(simd, data, ld, self.x, r0)),
-                5 => out.copy_from_slice(&block::<S, 5>(simd, data, ld, self.x, r0)),
-                4 => out.copy_from_slice(&block::<S, 4>(simd, data, ld, self.x, r0)),
-                3 => out.copy_from_slice(&block::<S, 3>(simd, data, ld, self.x, r0)),
-                2 => out.copy_from_slice(&block::<S, 2>(simd, data, ld, self.x, r0)),
-                _ => out.copy_from_slice(&block::<S, 1>(simd, data, ld, self.x, r0)),
-            }
-            r0 += nb;
-        }
-        // Rows past the last whole vector (only when the SIMD width exceeds `ROW_PAD`).
-        let t0 = ld - y_tail.len();
-        for (i, yi) in y_tail.iter_mut().enumerate() {
-            *yi = self
-                .a
-                .data
-                .chunks_exact(ld)
-                .zip(self.x)
-                .map(|(col, &xj)| col[t0 + i] * xj)
-                .sum();
-        }
-    }
-}
-
-/// Rows `r0..r0 + B` (in SIMD vectors) of `A x`. Small blocks keep two accumulator sets
-/// (even and odd columns) so that the chain of dependent FMAs is half as long.
-#[inline(always)]
-fn block<S: Simd, const B: usize>(
-    simd: S,
-    data: &[f64],
-    ld: usize,
-    x: &[f64],
-    r0: usize,
-) -> [S::f64s; B] {
-    let zero = simd.splat_f64s(0.0);
-    let mut acc = [zero; B];
-    let cols = data.chunks_exact(ld).zip(x);
-    if B > 4 {
-        for (col, &xj) in cols {
-            let c: &[S::f64s; B] = S::as_simd_f64s(col).0[r0..r0 + B].try_into().unwrap();
-            let xs = simd.splat_f64s(xj);
-            for (a, c) in acc.iter_mut().zip(c) {
-                *a = simd.mul_add_f64s(*c, xs, *a);
-            }
-        }
-        return acc;
-    }
-    let mut acc2 = [zero; B];
-    let mut pairs = data.chunks_exact(2 * ld).zip(x.chunks_exact(2));
-    for (cols2, x2) in pairs.by_ref() {
-        let (c0, c1) = cols2.split_at(ld);
-        let c0: &[S::f64s; B] = S::as_simd_f64s(c0).0[r0..r0 + B].try_into().unwrap();
-        let c1: &[S::f64s; B] = S::as_simd_f64s(c1).0[r0..r0 + B].try_into().unwrap();
-        let (x0, x1) = (simd.splat_f64s(x2[0]), simd.splat_f64s(x2[1]));
-        for i in 0..B {
-            acc[i] = simd.mul_add_f64s(c0[i], x0, acc[i]);
-            acc2[i] = simd.mul_add_f64s(c1[i], x1, acc2[i]);
-        }
-    }
-    let ncols = data.len() / ld;
-    if ncols % 2 == 1 && ncols <= x.len() {
-        let j = ncols - 1;
-        let c: &[S::f64s; B] = S::as_simd_f64s(&data[j * ld..(j + 1) * ld]).0[r0..r0 + B]
-            .try_into()
-            .unwrap();
-        let xs = simd.splat_f64s(x[j]);
-        for i in 0..B {
-            acc[i] = simd.mul_add_f64s(c[i], xs, acc[i]);
-        }
-    }
-    for i in 0..B {
-        acc[i] = simd.add_f64s(acc[i], acc2[i]);
-    }
-    acc
-}
-
-/// `z ← e^{M δ} z` by the Taylor series, summed until a term is below `ε/4` of `z`, both in
-/// the weighted max norm `maxᵢ |wᵢ vᵢ|` (without balancing all `wᵢ = 1`: the plain max norm).
-/// `term` and `next` are scratch vectors of the same length as `z`.
-///
-/// Why weights: with balancing, `δ` is bounded by the balanced norm `‖D⁻¹ M D‖₁ δ`, far
-/// above what `‖M‖₁ δ` allows, so the series needs its terms measured where they converge
-/// uniformly: in balanced coordinates, `wᵢ = 1/dᵢ`. The affine component (`z_N = 1`) gets
-/// weight 0 there, so that the test is relative to the state however small it is: a state
-/// decayed far below 1 would otherwise stop the series after one term, relative error
-/// `(‖M̃‖δ)²/2` per use (with balancing up to 3 %; without, `‖M‖₁δ ≤ 1/4` overstates the
-/// flow's rates of the models here so much that the plain test stays at round-off).
-struct TaylorOp<'a> {
-    aug: &'a Dense,
-    delta: f64,
-    weights: &'a [f64],
-    z: &'a mut [f64],
-    term: &'a mut [f64],
-    next: &'a mut [f64],
-}
-
-impl WithSimd for TaylorOp<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn with_simd<S: Simd>(self, simd: S) {
-        let ld = self.aug.ld;
-        let (z, term, next, weights) = (
-            &mut self.z[..ld],
-            &mut self.term[..ld],
-            &mut self.next[..ld],
-            &self.weights[..ld],
-        );
-        term.copy_from_slice(z);
-        let mut k = 1.0;
-        for _ in 0..40 {
-            MatVec {
-                a: self.aug,
-                x: term,
-                y: next,
-            }
-            .with_simd(simd);
-            let f = self.delta / k;
-            let fs = simd.splat_f64s(f);
-            let (tv, tt) = S::as_mut_simd_f64s(term);
-            let (nv, nt) = S::as_simd_f64s(next);
-            let (zv, zt) = S::as_mut_simd_f64s(z);
-            let (wv, wt) = S::as_simd_f64s(weights);
-            let zero = simd.splat_f64s(0.0);
-            let (mut tn, mut zn) = (zero, zero);
-            for (((t, nx), zi), w) in tv.iter_mut().zip(nv).zip(zv.iter_mut()).zip(wv) {
-                *t = simd.mul_f64s(fs, *nx);
-                *zi = simd.add_f64s(*zi, *t);
-                tn = simd.max_f64s(tn, simd.abs_f64s(simd.mul_f64s(*t, *w)));
-                zn = simd.max_f64s(zn, simd.abs_f64s(simd.mul_f64s(*zi, *w)));
-            }
-            let (mut tn, mut zn) = (simd.reduce_max_f64s(tn), simd.reduce_max_f64s(zn));
-            for (((t, nx), zi), w) in tt.iter_mut().zip(nt).zip(zt.iter_mut()).zip(wt) {
-                *t = f * nx;
-                *zi += *t;
-                tn = tn.max((*t * w).abs());
-                zn = zn.max((*zi * w).abs());
-            }
-            if tn <= f64::EPSILON * 0.25 * zn {
-                break;
-            }
-            k += 1.0;
-        }
-    }
-}
-
-/// The Taylor weights without balancing: 1 on the state and the affine component (the plain
-/// max norm; multiplying by 1 is exact), 0 on the padding up to `ld`.
-fn plain_weights(n: usize, ld: usize) -> Aligned {
-    let mut w = Aligned::zeros(ld);
-    w[..=n].fill(1.0);
-    w
-}
 
 /// Default bound on the cached region data, 2 GiB (see [`ExactAffine::with_cache_limit`]).
 pub const DEFAULT_CACHE_LIMIT: usize = 2 << 30;
@@ -328,7 +85,7 @@ pub struct ExactAffine<'s, S: PiecewiseAffine + ?Sized> {
     n: usize,
     dt: f64,
     levels: usize,
-    /// Per region, built on its first visit ([`Integrator::enter`]): a run through a few of
+    /// Per region, built on its first visit ([`Integrator::enter`](crate::Integrator::enter)): a run through a few of
     /// many regions (3^k for k freeplays) builds only those.
     cache: Vec<Option<RegionCache>>,
     /// Bytes held by `cache`, and the bound it may not exceed.
@@ -350,7 +107,7 @@ pub struct ExactAffine<'s, S: PiecewiseAffine + ?Sized> {
     /// ([`ExactAffine::with_auto_balancing`]).
     balancing: Balancing,
     /// Whether the halvings and the dyadic depth of this step come from the balanced matrices
-    /// (decided by [`Integrator::prepare`] from `balancing`).
+    /// (decided by [`Integrator::prepare`](crate::Integrator::prepare) from `balancing`).
     balance: bool,
     /// The balancing `D` (powers of two, one per augmented state; all 1 without balancing).
     scale: Vec<f64>,
@@ -545,7 +302,7 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
     }
 
     /// Bytes of region data cached so far (matrices of the regions visited since the last
-    /// [`Integrator::prepare`] with a new step).
+    /// [`Integrator::prepare`](crate::Integrator::prepare) with a new step).
     pub fn cache_bytes(&self) -> usize {
         self.cache_bytes
     }
@@ -608,7 +365,7 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
             .fold(0.0, f64::max)
     }
 
-    /// Builds region `r`'s halvings `e^{M Δt/2^m}` (after [`Integrator::prepare`]).
+    /// Builds region `r`'s halvings `e^{M Δt/2^m}` (after [`Integrator::prepare`](crate::Integrator::prepare)).
     fn build(&mut self, r: usize) -> Result<(), HenonError> {
         if self.cache[r].is_some() {
             return Ok(());
@@ -642,7 +399,7 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
         Ok(())
     }
 
-    /// Region `r`'s data, built now when the caller skipped [`Integrator::enter`] (direct
+    /// Region `r`'s data, built now when the caller skipped [`Integrator::enter`](crate::Integrator::enter) (direct
     /// calls of `advance`/`land`; the driver always enters first, which also enforces the
     /// cache limit and reports an overflowing exponential as an error).
     fn region(&mut self, r: usize) -> &RegionCache {
@@ -742,233 +499,18 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
     }
 }
 
-/// Root in `(lo, hi)` of the cubic Hermite interpolant with values `s_a, s_b` and slopes
-/// `d_a, d_b` at the ends (which bracket a sign change), by safeguarded Newton on the cubic.
-fn hermite_root(lo: f64, hi: f64, s_a: f64, d_a: f64, s_b: f64, d_b: f64) -> Option<f64> {
-    let h = hi - lo;
-    if h.is_nan() || h <= 0.0 || (s_a < 0.0) == (s_b < 0.0) || !(d_a.is_finite() && d_b.is_finite())
-    {
-        return None;
-    }
-    let (ga, gb) = (d_a * h, d_b * h);
-    // The driver's safeguarded Newton on the cubic itself (cheap: scalar polynomial).
-    let u = bracketed_root(
-        |u| {
-            (
-                hermite(s_a, ga, s_b, gb, u),
-                hermite_slope(s_a, ga, s_b, gb, u),
-            )
-        },
-        0.0,
-        1.0,
-        s_a,
-        s_b,
-    );
-    Some(lo + u * h)
-}
-
-/// `y = A x` for a matrix view (the rate before [`Integrator::prepare`]).
-fn mat_vec_ref(a: faer::MatRef<'_, f64>, x: &[f64], y: &mut [f64]) {
-    y.iter_mut().for_each(|v| *v = 0.0);
-    for (j, &xj) in x.iter().enumerate() {
-        if xj == 0.0 {
-            continue;
-        }
-        let col = a.col(j);
-        match col.try_as_col_major() {
-            Some(c) => {
-                for (yi, aij) in y.iter_mut().zip(c.as_slice()) {
-                    *yi += aij * xj;
-                }
-            }
-            None => {
-                for (i, yi) in y.iter_mut().enumerate() {
-                    *yi += col[i] * xj;
-                }
-            }
-        }
-    }
-}
-
-impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
-    type System = S;
-
-    fn system(&self) -> &S {
-        self.sys
-    }
-
-    fn prepare(&mut self, dt: f64) -> Result<(), HenonError> {
-        if dt == self.dt && !self.cache.is_empty() {
-            return Ok(());
-        }
-        // The step's dyadic depth from the largest ‖M_r‖₁ of all regions, so that every
-        // region (built or not) shares one subdivision of Δt.
-        let depth = |norm: f64| {
-            ((norm * dt / self.taylor_norm).log2().ceil().max(0.0) as usize)
-                .clamp(MIN_LEVELS, MAX_LEVELS)
-        };
-        let plain = self.max_norm(None);
-        let (balance, norm) = match self.balancing {
-            Balancing::Off => (false, plain),
-            Balancing::On | Balancing::Auto => {
-                let d = self.compute_balancing();
-                let balanced = self.max_norm(Some(&d));
-                let on = self.balancing == Balancing::On
-                    || depth(plain) >= depth(balanced) + AUTO_BALANCE_MIN_SAVING;
-                if on {
-                    self.weights.fill(0.0);
-                    for (w, di) in self.weights.iter_mut().zip(&d[..self.n]) {
-                        *w = 1.0 / di;
-                    }
-                    self.scale = d;
-                    (true, balanced)
-                } else {
-                    self.scale.fill(1.0);
-                    self.weights = plain_weights(self.n, self.weights.len());
-                    (false, plain)
-                }
-            }
-        };
-        self.balance = balance;
-        self.aug_norm = norm;
-        self.levels = depth(norm);
-        self.dt = dt;
-        self.cache = (0..self.sys.n_regions()).map(|_| None).collect();
-        self.cache_bytes = 0;
-        Ok(())
-    }
-
-    fn enter(&mut self, region: usize) -> Result<(), HenonError> {
-        if self.cache.get(region).is_some_and(|c| c.is_none()) {
-            let need = self.cache_bytes + self.region_bytes();
-            if need > self.cache_limit {
-                return Err(HenonError::CacheLimit {
-                    region,
-                    regions_built: self.regions_built(),
-                    needed_bytes: need,
-                    limit_bytes: self.cache_limit,
-                });
-            }
-            self.build(region)?;
-        }
-        Ok(())
-    }
-
-    fn rate(&mut self, region: usize, _t: f64, x: &[f64], dxdt: &mut [f64]) {
-        let n = self.n;
-        match self.cache.get(region).and_then(|c| c.as_ref()) {
-            Some(c) => {
-                // (M [x; 1])[..n] = A x + b in one SIMD mat-vec.
-                self.term[..n].copy_from_slice(x);
-                self.term[n] = 1.0;
-                Self::mul(self.arch, &c.aug, &self.term, &mut self.z2);
-                dxdt.copy_from_slice(&self.z2[..n]);
-            }
-            None => {
-                mat_vec_ref(self.sys.matrix(region), x, dxdt);
-                for (d, b) in dxdt.iter_mut().zip(self.sys.offset(region)) {
-                    *d += b;
-                }
-            }
-        }
-    }
-
-    fn advance(
-        &mut self,
-        region: usize,
-        _t: f64,
-        x: &[f64],
-        fx: &[f64],
-        tau: f64,
-        out: &mut [f64],
-    ) {
-        self.load(x);
-        self.propagate(region, tau, Some(fx));
-        out.copy_from_slice(&self.z[..self.n]);
-    }
-
-    fn land(&mut self, p: &LandingProblem<'_>, out: &mut [f64]) -> Landed {
-        let region = p.region;
-        let n = self.n;
-        let s_lo = p.surface.value(p.x_lo);
-        let s_hi = p.s_hi;
-        // ṡ = w·(A x + b) = (Mᵀ w)·z: one dot product per Newton iterate instead of a
-        // mat-vec (a row of `M` for a coordinate surface).
-        let mut grad = std::mem::take(&mut self.grad);
-        let aug = &self.region(region).aug;
-        for (j, g) in grad.iter_mut().enumerate() {
-            *g = p.surface.rate(&aug.col(j)[..n]);
-        }
-        // Warm start: each Newton iterate from the previous one when they are close
-        // (‖M‖₁|Δτ| ≤ 1/4), from x0 by the dyadic product otherwise. The iterate's state is
-        // the working vector `z`.
-        let reach = self.taylor_norm / self.aug_norm.max(f64::MIN_POSITIVE);
-        let mut prev: Option<f64> = None;
-        // Start Newton at the root of the cubic Hermite interpolant of s on the bracket
-        // (from s, ṡ at both ends; O(h⁴) accurate), so that one dyadic evaluation and one or
-        // two Taylor warm starts usually finish the landing.
-        let d_lo = p.surface.rate(p.f_lo);
-        let guess = hermite_root(p.lo, p.hi, s_lo, d_lo, s_hi, p.d_hi);
-        let tau = bracketed_root_from(
-            |tau| {
-                self.move_to(region, p.x0, prev, tau, reach);
-                prev = Some(tau);
-                let z = &self.z[..=n];
-                (
-                    p.surface.value(&z[..n]),
-                    grad.iter().zip(z).map(|(g, z)| g * z).sum(),
-                )
-            },
-            p.lo,
-            p.hi,
-            s_lo,
-            s_hi,
-            guess,
-        );
-        // The root is usually the last iterate minus a last Newton correction.
-        if prev != Some(tau) {
-            self.move_to(region, p.x0, prev, tau, reach);
-        }
-        out.copy_from_slice(&self.z[..n]);
-        p.surface.project(out);
-        self.grad = grad;
-        Landed {
-            tau,
-            fallback: false,
-        }
-    }
-}
-
-impl<S: PiecewiseAffine + ?Sized> ExactAffine<'_, S> {
-    /// `z = z(τ)` from `x(0) = x0`: by the Taylor series from the state at `prev` (already in
-    /// `z`) when within `reach`, otherwise by the dyadic product from `x0`.
-    fn move_to(&mut self, r: usize, x0: &[f64], prev: Option<f64>, tau: f64, reach: f64) {
-        match prev {
-            Some(tp) if (tau - tp).abs() <= reach => {
-                if tau != tp {
-                    self.taylor(r, tau - tp);
-                }
-            }
-            _ => {
-                self.load(x0);
-                self.propagate(r, tau, None);
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::driver::Integrator;
     use crate::expm::expm;
-    use crate::surface::Surface;
     use crate::system::{intervals, AffineSystem};
 
     /// SplitMix64 in `[-1, 1)`.
-    struct Rng(u64);
+    pub(super) struct Rng(pub(super) u64);
 
     impl Rng {
-        fn unit(&mut self) -> f64 {
+        pub(super) fn unit(&mut self) -> f64 {
             self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
             let mut z = self.0;
             z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -979,7 +521,7 @@ mod tests {
 
     /// A random system whose norm (`~scale`) far exceeds its slowest rates, like the
     /// aeroelastic models: several dyadic levels and Taylor terms are exercised.
-    fn random_system(n: usize, scale: f64, seed: u64) -> AffineSystem {
+    pub(super) fn random_system(n: usize, scale: f64, seed: u64) -> AffineSystem {
         let mut rng = Rng(seed);
         let a = Mat::from_fn(n, n, |i, j| {
             scale * rng.unit() / n as f64 - if i == j { 0.6 * scale } else { 0.0 }
@@ -989,7 +531,7 @@ mod tests {
     }
 
     /// `e^{M τ} [x; 1]` from a fresh `expm` (no cache, no Taylor series).
-    fn reference(ex: &ExactAffine<'_, AffineSystem>, x: &[f64], tau: f64) -> Vec<f64> {
+    pub(super) fn reference(ex: &ExactAffine<'_, AffineSystem>, x: &[f64], tau: f64) -> Vec<f64> {
         let m = ex.augmented(0);
         let e = expm(Mat::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] * tau).as_ref()).unwrap();
         let n = x.len();
@@ -998,7 +540,7 @@ mod tests {
             .collect()
     }
 
-    fn max_rel(got: &[f64], want: &[f64]) -> f64 {
+    pub(super) fn max_rel(got: &[f64], want: &[f64]) -> f64 {
         let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         got.iter()
             .zip(want)
@@ -1126,99 +668,6 @@ mod tests {
         }
     }
 
-    /// `A x` by [`MatVec`] under `simd`, checked against the plain sum for many sizes.
-    fn check_mat_vec<S: Simd>(simd: S, label: &str) {
-        // Sizes cover one to nine vectors per column (every row-block split) and sizes that
-        // are not a multiple of the padding.
-        let mut rng = Rng(7);
-        for size in [1, 2, 3, 4, 5, 7, 8, 9, 16, 28, 31, 33, 37, 41, 64, 70] {
-            let m = Mat::from_fn(size, size, |_, _| rng.unit());
-            let d = Dense::new(m.as_ref());
-            assert_eq!(d.ld % ROW_PAD, 0);
-            // Entries past the column count must not be read.
-            let mut x = vec![f64::NAN; d.ld];
-            for v in x.iter_mut().take(size) {
-                *v = rng.unit();
-            }
-            let mut y = vec![f64::NAN; d.ld];
-            MatVec {
-                a: &d,
-                x: &x,
-                y: &mut y,
-            }
-            .with_simd(simd);
-            for i in 0..size {
-                let want: f64 = (0..size).map(|j| m[(i, j)] * x[j]).sum();
-                let tol =
-                    4.0 * f64::EPSILON * (0..size).map(|j| (m[(i, j)] * x[j]).abs()).sum::<f64>();
-                assert!(
-                    (y[i] - want).abs() <= tol,
-                    "{label}, size {size}, row {i}: {} vs {want}",
-                    y[i]
-                );
-            }
-            assert!(
-                y[size..].iter().all(|v| *v == 0.0),
-                "{label} {size}: padding"
-            );
-        }
-    }
-
-    #[test]
-    fn simd_mat_vec_matches_the_plain_product_for_all_block_shapes() {
-        use faer::traits::pulp::{Scalar, Scalar512b};
-        struct Dispatched;
-        impl WithSimd for Dispatched {
-            type Output = ();
-            fn with_simd<S: Simd>(self, simd: S) {
-                check_mat_vec(simd, "dispatched");
-            }
-        }
-        Arch::new().dispatch(Dispatched);
-        // The fallback without SIMD, and 8-lane vectors wider than the padding (the AVX-512
-        // layout: the rows past the last whole vector take the scalar tail).
-        check_mat_vec(Scalar, "scalar");
-        check_mat_vec(Scalar512b, "8 lanes");
-    }
-
-    #[test]
-    fn taylor_series_is_the_same_for_every_simd_width() {
-        use faer::traits::pulp::{Scalar, Scalar512b};
-        let n = 6;
-        let sys = random_system(n, 1000.0, 5);
-        let mut ex = ExactAffine::new(&sys).unwrap();
-        ex.prepare(0.01).unwrap();
-        let x: Vec<f64> = (0..n).map(|i| 0.3 + (i as f64).cos()).collect();
-        let delta = 0.2 / ex.aug_norm;
-        let want = reference(&ex, &x, delta);
-        let ld = ex.region(0).aug.ld;
-        let run = |f: &dyn Fn(TaylorOp<'_>)| {
-            let mut z = vec![0.0; ld];
-            z[..n].copy_from_slice(&x);
-            z[n] = 1.0;
-            let (mut term, mut next) = (vec![0.0; ld], vec![0.0; ld]);
-            f(TaylorOp {
-                aug: &ex.cache[0].as_ref().unwrap().aug,
-                delta,
-                weights: &ex.weights,
-                z: &mut z,
-                term: &mut term,
-                next: &mut next,
-            });
-            z
-        };
-        let arch = ex.arch;
-        for (label, z) in [
-            ("dispatched", run(&|op| arch.dispatch(op))),
-            ("scalar", run(&|op| op.with_simd(Scalar))),
-            ("8 lanes", run(&|op| op.with_simd(Scalar512b))),
-        ] {
-            let err = max_rel(&z[..n], &want);
-            assert!(err < 1e-14, "{label}: {err:e}");
-            assert_eq!(z[n], 1.0, "{label}");
-        }
-    }
-
     #[test]
     fn propagation_matches_a_fresh_exponential_at_any_offset() {
         // ‖M‖₁ Δt ≈ 30: eight dyadic levels; offsets on and between the dyadic grid, and full
@@ -1259,56 +708,5 @@ mod tests {
             let want: f64 = (0..n).map(|j| a[(i, j)] * x[j]).sum::<f64>() + sys.offset(0)[i];
             assert!((fx[i] - want).abs() < 1e-12 * want.abs().max(1.0));
         }
-    }
-
-    #[test]
-    fn landing_on_an_oblique_surface_finds_the_root_of_the_exact_solution() {
-        // ṡ from the precomputed Mᵀw: the landed τ must be the root of w·x(τ) − c for the
-        // exact solution, found here independently by bisection on fresh exponentials.
-        let n = 5;
-        let sys = random_system(n, 200.0, 11);
-        let mut ex = ExactAffine::new(&sys).unwrap();
-        let dt = 0.02;
-        ex.prepare(dt).unwrap();
-        let x0: Vec<f64> = (0..n).map(|i| 1.0 + 0.3 * i as f64).collect();
-        let w: Vec<f64> = (0..n).map(|i| 1.0 - 0.4 * i as f64).collect();
-        let s_of = |x: &[f64], c: f64| w.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - c;
-        // Put the surface at the value s takes at 0.37 Δt, so the bracket is [0, Δt].
-        let c = s_of(&reference(&ex, &x0, 0.37 * dt), 0.0);
-        let surf = Surface::linear(w.clone(), c).unwrap();
-        let mut f0 = vec![0.0; n];
-        ex.rate(0, 0.0, &x0, &mut f0);
-        let x_end = reference(&ex, &x0, dt);
-        let mut f_end = vec![0.0; n];
-        ex.rate(0, dt, &x_end, &mut f_end);
-        let (s_lo, s_hi) = (surf.value(&x0), surf.value(&x_end));
-        assert!(s_lo * s_hi < 0.0, "no sign change: {s_lo} {s_hi}");
-        let p = LandingProblem {
-            region: 0,
-            t0: 0.0,
-            x0: &x0,
-            f0: &f0,
-            surface: &surf,
-            lo: 0.0,
-            hi: dt,
-            x_lo: &x0,
-            f_lo: &f0,
-            s_hi,
-            d_hi: surf.rate(&f_end),
-        };
-        let mut out = vec![0.0; n];
-        let landed = ex.land(&p, &mut out);
-        let (mut a, mut b) = (0.0, dt);
-        for _ in 0..80 {
-            let m = 0.5 * (a + b);
-            if (s_of(&reference(&ex, &x0, m), c) < 0.0) == (s_lo < 0.0) {
-                a = m;
-            } else {
-                b = m;
-            }
-        }
-        assert!((landed.tau - a).abs() < 1e-14, "τ {} vs {a}", landed.tau);
-        assert!(max_rel(&out, &reference(&ex, &x0, landed.tau)) < 1e-13);
-        assert!(surf.value(&out).abs() < 1e-14 * c.abs().max(1.0));
     }
 }

@@ -17,6 +17,7 @@
 
 pub mod config;
 pub mod error;
+pub mod fitted;
 pub mod matrices;
 pub mod minstate;
 pub mod modal;
@@ -29,11 +30,12 @@ pub mod wing;
 
 pub use config::{AeroConfig, RHO_SEA_LEVEL};
 pub use error::ParamError;
+pub use fitted::Rfa;
 pub use matrices::{AeroMatrices, HingeGeometry};
 pub use minstate::{MinStateOptions, MinStateRfa, MinStateStart};
 pub use modal::{CoordinateUnit, Hinge, HingeKind, ModalError, ModalModel};
 pub use presets::Preset;
-pub use rfa::{FitReport, Rfa, RfaMethod, RfaSettings, RogerRfa, DEFAULT_LAGS};
+pub use rfa::{FitReport, RfaMethod, RfaSettings, RogerRfa, DEFAULT_LAGS};
 pub use section::{
     stiffness_from_frequencies, MassProperties, PartMasses, SectionParams, StructuralDamping,
     TabParams, TabPart, TypicalSection,

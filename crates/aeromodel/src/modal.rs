@@ -25,8 +25,9 @@ use thiserror::Error;
 
 use crate::config::AeroConfig;
 use crate::error::ParamError;
+use crate::fitted::Rfa;
 use crate::matrices::AeroMatrices;
-use crate::rfa::{Rfa, RfaMethod, RfaSettings, RogerRfa};
+use crate::rfa::{RfaMethod, RfaSettings, RogerRfa};
 use crate::section::TypicalSection;
 
 /// Largest `|M_ij − M_ji| / max|M|` accepted as symmetric (entries written with 12 or more

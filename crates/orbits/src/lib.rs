@@ -17,6 +17,7 @@ mod error;
 mod flow;
 pub mod period;
 mod shooting;
+mod solver;
 
 pub use continuation::{
     continue_branch, explore, explore_with, solve_on_branch, Bifurcation, BifurcationKind, Branch,
@@ -25,7 +26,8 @@ pub use continuation::{
 };
 pub use error::OrbitError;
 pub use flow::{Crossing, Flow, FlowMap};
-pub use shooting::{
-    floquet, solve, solve_reported, solve_segments, solve_segments_reported, Multiplier, Orbit,
-    ShootingSettings, SolveReport, TRIVIAL_ERROR_LIMIT,
+pub use shooting::{floquet, Multiplier, Orbit, ShootingSettings};
+pub use solver::{
+    solve, solve_reported, solve_segments, solve_segments_reported, SolveReport,
+    TRIVIAL_ERROR_LIMIT,
 };

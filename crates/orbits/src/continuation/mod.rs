@@ -329,9 +329,9 @@ pub fn explore_with<F: Family>(
     // The start orbit at fixed parameter.
     let sys = family.system(p0).map_err(family_err(p0))?;
     let orbit = if start.segments.is_empty() {
-        crate::shooting::solve(&sys, &start.state, start.period, &settings.shooting)?
+        crate::solver::solve(&sys, &start.state, start.period, &settings.shooting)?
     } else {
-        crate::shooting::solve_segments(&sys, &start.segments, start.period, &settings.shooting)?
+        crate::solver::solve_segments(&sys, &start.segments, start.period, &settings.shooting)?
     };
     let y0 = Y {
         states: orbit.states.clone(),

@@ -261,3 +261,460 @@ fn every_source_file_opens_with_a_module_doc() {
         );
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Module cycles inside a crate (issue 25 item 4).
+
+use std::collections::BTreeMap;
+
+/// Rust source with comments, string literals and character literals blanked out (newlines
+/// kept), so that `crate::x` in a doc, a message or a test's input is not a dependency.
+/// Handles nested block comments, raw strings (`r#"…"#`, `br"…"`), escapes, and tells a
+/// character literal (`'a'`, `'\n'`, `'{'`) from a lifetime (`'a`).
+fn strip_comments_and_strings(src: &str) -> String {
+    let c: Vec<char> = src.chars().collect();
+    let blank = |ch: char| if ch == '\n' { '\n' } else { ' ' };
+    let mut out = String::with_capacity(src.len());
+    let mut i = 0;
+    let ident = |ch: char| ch.is_alphanumeric() || ch == '_';
+    let at = |j: usize| c.get(j).copied();
+    while i < c.len() {
+        if c[i] == '/' && at(i + 1) == Some('/') {
+            while i < c.len() && c[i] != '\n' {
+                out.push(' ');
+                i += 1;
+            }
+        } else if c[i] == '/' && at(i + 1) == Some('*') {
+            let mut depth = 0;
+            while i < c.len() {
+                if c[i] == '/' && at(i + 1) == Some('*') {
+                    depth += 1;
+                    out.push_str("  ");
+                    i += 2;
+                } else if c[i] == '*' && at(i + 1) == Some('/') {
+                    depth -= 1;
+                    out.push_str("  ");
+                    i += 2;
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
+                    out.push(blank(c[i]));
+                    i += 1;
+                }
+            }
+        } else if (c[i] == 'r' || (c[i] == 'b' && at(i + 1) == Some('r')))
+            && (i == 0 || !ident(c[i - 1]))
+            && {
+                let mut k = if c[i] == 'b' { 2 } else { 1 };
+                while at(i + k) == Some('#') {
+                    k += 1;
+                }
+                at(i + k) == Some('"')
+            }
+        {
+            // Raw string: r"…", r#"…"#, br"…".
+            let mut k = if c[i] == 'b' { 2 } else { 1 };
+            let mut hashes = 0;
+            while at(i + k) == Some('#') {
+                hashes += 1;
+                k += 1;
+            }
+            for _ in 0..=k {
+                out.push(' ');
+            }
+            i += k + 1;
+            while i < c.len() {
+                if c[i] == '"' && (1..=hashes).all(|h| c.get(i + h) == Some(&'#')) {
+                    for _ in 0..=hashes {
+                        out.push(' ');
+                    }
+                    i += hashes + 1;
+                    break;
+                }
+                out.push(blank(c[i]));
+                i += 1;
+            }
+        } else if c[i] == '"' {
+            out.push(' ');
+            i += 1;
+            while i < c.len() && c[i] != '"' {
+                if c[i] == '\\' && i + 1 < c.len() {
+                    out.push(' ');
+                    i += 1;
+                }
+                out.push(blank(c[i]));
+                i += 1;
+            }
+            out.push(' ');
+            i += 1;
+        } else if c[i] == '\'' {
+            // A character literal is `'x'` or `'\…'`; anything else is a lifetime or label.
+            let close = if at(i + 1) == Some('\\') {
+                (i + 3..c.len().min(i + 12)).find(|&k| c[k] == '\'')
+            } else if at(i + 2) == Some('\'') {
+                Some(i + 2)
+            } else {
+                None
+            };
+            match close {
+                Some(end) => {
+                    for _ in i..=end {
+                        out.push(' ');
+                    }
+                    i = end + 1;
+                }
+                None => {
+                    out.push('\'');
+                    i += 1;
+                }
+            }
+        } else {
+            out.push(c[i]);
+            i += 1;
+        }
+    }
+    out
+}
+
+/// Tokens of stripped source: identifiers (with `$crate` as one), `::` and single punctuation.
+fn tokens(src: &str) -> Vec<String> {
+    let c: Vec<char> = src.chars().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < c.len() {
+        if c[i].is_whitespace() {
+            i += 1;
+        } else if c[i].is_alphanumeric() || c[i] == '_' || (c[i] == '$' && i + 1 < c.len()) {
+            let start = i;
+            i += 1;
+            while i < c.len() && (c[i].is_alphanumeric() || c[i] == '_') {
+                i += 1;
+            }
+            out.push(c[start..i].iter().collect());
+        } else if c[i] == ':' && c.get(i + 1) == Some(&':') {
+            out.push("::".into());
+            i += 2;
+        } else {
+            out.push(c[i].to_string());
+            i += 1;
+        }
+    }
+    out
+}
+
+/// The first identifier of each comma-separated item of the brace group opening at
+/// `toks[open]` (`{a::b, c, d::{e, f}}` → `a, c, d`), and the index after the group.
+fn group_heads(toks: &[String], open: usize) -> (Vec<String>, usize) {
+    let mut heads = Vec::new();
+    let (mut depth, mut i, mut want) = (0usize, open, true);
+    while i < toks.len() {
+        match toks[i].as_str() {
+            "{" => {
+                depth += 1;
+                if depth == 1 {
+                    want = true;
+                }
+            }
+            "}" => {
+                depth -= 1;
+                if depth == 0 {
+                    return (heads, i + 1);
+                }
+            }
+            "," if depth == 1 => want = true,
+            t if depth == 1 && want && t.chars().all(|ch| ch.is_alphanumeric() || ch == '_') => {
+                heads.push(t.to_string());
+                want = false;
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    (heads, i)
+}
+
+/// One source file of a crate's module tree: its module path (`[]` for the crate root) and
+/// its stripped text.
+struct ModFile {
+    path: Vec<String>,
+    text: String,
+}
+
+/// The files of the module tree under `root_file` (`lib.rs` or `main.rs`), following
+/// `mod x;` declarations to `x.rs` or `x/mod.rs`; `read` gives a file's text (`None`: absent).
+fn module_files(root_file: &Path, read: &dyn Fn(&Path) -> Option<String>) -> Vec<ModFile> {
+    let mut out = Vec::new();
+    let mut todo = vec![(root_file.to_path_buf(), Vec::<String>::new())];
+    while let Some((file, path)) = todo.pop() {
+        let Some(text) = read(&file) else { continue };
+        let text = strip_comments_and_strings(&text);
+        let toks = tokens(&text);
+        let stem = file.file_stem().unwrap().to_string_lossy().to_string();
+        let dir = if path.is_empty() || stem == "mod" {
+            file.parent().unwrap().to_path_buf()
+        } else {
+            file.parent().unwrap().join(&stem)
+        };
+        // `mod x;` at the file's top level (inline `mod x { … }` stays in this file).
+        let mut depth = 0usize;
+        for (k, t) in toks.iter().enumerate() {
+            match t.as_str() {
+                "{" => depth += 1,
+                "}" => depth = depth.saturating_sub(1),
+                "mod" if depth == 0 && toks.get(k + 2).map(String::as_str) == Some(";") => {
+                    let name = toks[k + 1].clone();
+                    let flat = dir.join(format!("{name}.rs"));
+                    let nested = dir.join(&name).join("mod.rs");
+                    let child = if read(&flat).is_some() { flat } else { nested };
+                    let mut p = path.clone();
+                    p.push(name);
+                    todo.push((child, p));
+                }
+                _ => {}
+            }
+        }
+        out.push(ModFile { path, text });
+    }
+    out
+}
+
+/// The graph of a crate's top-level modules: an edge `a → b` when a file of module `a` names
+/// `crate::b…` (in a `use` or a path, also in a `use crate::{b, …}` group), `super::…` that
+/// resolves to `b`, or an item the crate root re-exports from `b` (`pub use b::Item`).
+fn module_graph(files: &[ModFile]) -> BTreeMap<String, BTreeSet<String>> {
+    let top: BTreeSet<String> = files
+        .iter()
+        .filter(|f| f.path.len() == 1)
+        .map(|f| f.path[0].clone())
+        .collect();
+    // Root re-exports: `pub use b::{X, Y}` / `pub use b::X` → X, Y come from b.
+    let mut reexport: BTreeMap<String, String> = BTreeMap::new();
+    if let Some(root) = files.iter().find(|f| f.path.is_empty()) {
+        let toks = tokens(&root.text);
+        for k in 0..toks.len() {
+            if toks[k] == "use" && toks.get(k + 2).map(String::as_str) == Some("::") {
+                let module = &toks[k + 1];
+                if !top.contains(module) {
+                    continue;
+                }
+                // Every identifier up to the `;` that is followed by `,`, `}` or `;` (an
+                // imported name, not a path segment) comes from `module`.
+                let mut j = k + 3;
+                while j < toks.len() && toks[j] != ";" {
+                    let next = toks.get(j + 1).map(String::as_str);
+                    let is_ident = toks[j].chars().all(|ch| ch.is_alphanumeric() || ch == '_');
+                    if is_ident && matches!(next, Some(",") | Some("}") | Some(";")) {
+                        reexport.insert(toks[j].clone(), module.clone());
+                    }
+                    j += 1;
+                }
+            }
+        }
+    }
+    let mut graph: BTreeMap<String, BTreeSet<String>> =
+        top.iter().map(|m| (m.clone(), BTreeSet::new())).collect();
+    let target = |name: &str| -> Option<String> {
+        if top.contains(name) {
+            Some(name.to_string())
+        } else {
+            reexport.get(name).cloned()
+        }
+    };
+    for f in files.iter().filter(|f| !f.path.is_empty()) {
+        let from = f.path[0].clone();
+        let toks = tokens(&f.text);
+        // Module path at each token: the file's, plus inline `mod x { … }` blocks.
+        let mut inline: Vec<(String, usize)> = Vec::new();
+        let mut depth = 0usize;
+        let mut k = 0;
+        while k < toks.len() {
+            let t = toks[k].as_str();
+            match t {
+                "{" => depth += 1,
+                "}" => {
+                    depth = depth.saturating_sub(1);
+                    if inline.last().is_some_and(|(_, d)| *d == depth) {
+                        inline.pop();
+                    }
+                }
+                "mod" if toks.get(k + 2).map(String::as_str) == Some("{") => {
+                    inline.push((toks[k + 1].clone(), depth));
+                }
+                _ => {}
+            }
+            let preceded_by_path = k > 0 && toks[k - 1] == "::";
+            let mut here: Vec<String> = f.path.clone();
+            here.extend(inline.iter().map(|(n, _)| n.clone()));
+            // Resolve `crate::` / `$crate::` / `super::super::…` to an absolute prefix.
+            let mut resolved: Option<(Vec<String>, usize)> = None;
+            if (t == "crate" || t == "$crate")
+                && !preceded_by_path
+                && toks.get(k + 1).map(String::as_str) == Some("::")
+            {
+                resolved = Some((Vec::new(), k + 2));
+            } else if t == "super"
+                && !preceded_by_path
+                && toks.get(k + 1).map(String::as_str) == Some("::")
+            {
+                let mut p = here.clone();
+                let mut j = k;
+                while toks.get(j).map(String::as_str) == Some("super")
+                    && toks.get(j + 1).map(String::as_str) == Some("::")
+                {
+                    p.pop();
+                    j += 2;
+                }
+                resolved = Some((p, j));
+            }
+            if let Some((prefix, j)) = resolved {
+                let heads: Vec<String> = if !prefix.is_empty() {
+                    vec![prefix[0].clone()]
+                } else if toks.get(j).map(String::as_str) == Some("{") {
+                    group_heads(&toks, j).0
+                } else {
+                    toks.get(j).cloned().into_iter().collect()
+                };
+                for h in heads {
+                    if let Some(to) = target(&h) {
+                        if to != from {
+                            graph.get_mut(&from).unwrap().insert(to);
+                        }
+                    }
+                }
+                k = j;
+                continue;
+            }
+            k += 1;
+        }
+    }
+    graph
+}
+
+/// Every elementary cycle of `graph`, each as `a -> b -> … -> a` starting at its smallest
+/// module (so each cycle is listed once), in order.
+fn cycles(graph: &BTreeMap<String, BTreeSet<String>>) -> Vec<String> {
+    fn walk(
+        graph: &BTreeMap<String, BTreeSet<String>>,
+        start: &str,
+        path: &mut Vec<String>,
+        out: &mut Vec<String>,
+    ) {
+        let last = path.last().unwrap().clone();
+        for next in &graph[&last] {
+            if next.as_str() == start {
+                out.push(format!("{} -> {start}", path.join(" -> ")));
+            } else if next.as_str() > start && !path.contains(next) && out.len() < 1000 {
+                path.push(next.clone());
+                walk(graph, start, path, out);
+                path.pop();
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for start in graph.keys() {
+        walk(graph, start, &mut vec![start.clone()], &mut out);
+    }
+    out
+}
+
+/// The module cycles of workspace crate `krate` (of its library and of its program's own
+/// module tree), each as `krate: a -> b -> a`.
+fn crate_cycles(krate: &str) -> Vec<String> {
+    let src = root().join("crates").join(krate).join("src");
+    let read = |p: &Path| std::fs::read_to_string(p).ok();
+    let mut out = Vec::new();
+    for root_file in ["lib.rs", "main.rs"] {
+        let files = module_files(&src.join(root_file), &read);
+        for c in cycles(&module_graph(&files)) {
+            out.push(format!("{krate}: {c}"));
+        }
+    }
+    out
+}
+
+/// **Architecture invariant:** inside a crate, the top-level modules depend on each other one
+/// way (issue 25 item 4): no `a → b → … → a` through `use crate::…`, `crate::…` paths or
+/// `super::…`. A circle means two modules are one concern split in two, or a third module is
+/// missing below both.
+#[test]
+fn no_crate_has_module_cycles() {
+    let mut found = Vec::new();
+    for krate in workspace_crates() {
+        // Checked by their own (ignored) tests below while issue 25 reshapes them.
+        if krate == "scenario" || krate == "studies" {
+            continue;
+        }
+        found.extend(crate_cycles(&krate));
+    }
+    assert!(found.is_empty(), "module cycles:\n{}", found.join("\n"));
+}
+
+/// The scenario layer's module graph, on its own while its redesign (issue 25 items 1 and 4)
+/// removes the circles through `parse`, `validate`, `build` and `modal`.
+#[test]
+#[ignore = "scenario redesign in progress (issue 25)"]
+fn scenario_has_no_module_cycles() {
+    let found = crate_cycles("scenario");
+    assert!(found.is_empty(), "module cycles:\n{}", found.join("\n"));
+}
+
+/// The study library's module graph, on its own while its figures leave it (issue 25 item 6):
+/// today `continuation` builds `plot::Series` (the LCO-branch and bifurcation series) and
+/// `plot`'s tests build their figures from those series.
+#[test]
+#[ignore = "SVG figures leave studies (issue 25 item 6)"]
+fn studies_has_no_module_cycles() {
+    let found = crate_cycles("studies");
+    assert!(found.is_empty(), "module cycles:\n{}", found.join("\n"));
+}
+
+/// The cycle finder on a synthetic crate: edges through `use crate::…`, groups, paths in
+/// code, `super::` from a nested file and from an inline test module, a root re-export; and
+/// none from comments, doc links, strings, raw strings, character literals or lifetimes.
+#[test]
+fn module_cycle_finder_sees_real_edges_only() {
+    let files: BTreeMap<&str, &str> = BTreeMap::from([
+        (
+            "src/lib.rs",
+            "//! Crate doc naming crate::d.\nmod a;\npub mod b;\nmod c;\nmod d;\nmod e;\n\
+             pub use e::Thing;\n",
+        ),
+        // a → b (use), a → c (group); `crate::d` in a comment, a doc link and strings only.
+        (
+            "src/a.rs",
+            "//! See [`crate::d`].\nuse crate::{b::X, c};\n/* crate::d /* nested */ crate::d */\n\
+             fn f<'a>(s: &'a str) -> char { let _ = \"crate::d\"; let _ = r#\"crate::d\"#; \
+             let _ = '\\''; let _ = '{'; 'x' }\n",
+        ),
+        // b → a through a path in code.
+        ("src/b.rs", "pub struct X;\nfn g() { crate::a::f(\"\"); }\n"),
+        // c is a folder: its child reaches the crate root's `Thing`, re-exported from e, by
+        // super::super.
+        ("src/c/mod.rs", "mod inner;\n"),
+        ("src/c/inner.rs", "use super::super::Thing;\n"),
+        // e → c through `super::` of an inline test module at the file's top (resolves to e,
+        // not an edge) and `super::c` from e itself (to the root's child c).
+        (
+            "src/e.rs",
+            "pub struct Thing;\nuse super::c;\n#[cfg(test)]\nmod tests { use super::*; }\n",
+        ),
+        // d uses nobody.
+        ("src/d.rs", "pub fn h() {}\n"),
+    ]);
+    let read = |p: &Path| files.get(p.to_str().unwrap()).map(|s| s.to_string());
+    let mods = module_files(Path::new("src/lib.rs"), &read);
+    let graph = module_graph(&mods);
+    let edges: Vec<String> = graph
+        .iter()
+        .flat_map(|(a, bs)| bs.iter().map(move |b| format!("{a}->{b}")))
+        .collect();
+    assert_eq!(edges, ["a->b", "a->c", "b->a", "c->e", "e->c"]);
+    assert_eq!(cycles(&graph), ["a -> b -> a", "c -> e -> c"]);
+    // Three modules in a circle are one cycle, listed from its smallest module.
+    let ring: BTreeMap<String, BTreeSet<String>> = [("x", "y"), ("y", "z"), ("z", "x")]
+        .iter()
+        .map(|(a, b)| (a.to_string(), BTreeSet::from([b.to_string()])))
+        .collect();
+    assert_eq!(cycles(&ring), ["x -> y -> z -> x"]);
+}

@@ -17,16 +17,16 @@
 //! dispatch. Beyond that: a full step that is `Δt` up to round-off takes its first-order
 //! correction from the start rate the driver already has, so it stays one mat-vec; `ṡ` during
 //! Newton is one dot product with `Mᵀw`; and the halvings `E_m` come from one scaling and
-//! squaring chain where they can. A per-region eigendecomposition to iterate Newton on a modal `s(τ)` was
-//! considered and not done: a landing needs only ~5 mat-vecs besides its one dyadic product,
-//! which is about what the `O(N)` complex exponentials per iterate and the `O(N²)` modal
+//! squaring chain where they can. A per-region eigendecomposition to iterate Newton on a modal
+//! `s(τ)` was considered and not done: a landing needs only ~5 mat-vecs besides its one dyadic
+//! product, which is about what the `O(N)` complex exponentials per iterate and the `O(N²)` modal
 //! projection of `z₀` cost, while its accuracy would hinge on the eigenvector conditioning.
 //!
 //! Layout: this module holds [`ExactAffine`], its settings, the per-region cache of the
 //! halvings and the dyadic propagation; `simd` the mat-vec and Taylor kernels on aligned,
 //! row-padded matrices (the one place with SIMD code, tested against plain sums for every
-//! vector width); `integrator` the driver's side ([`Integrator`](crate::Integrator): step preparation, rates,
-//! dense output and Newton landings on the exact solution).
+//! vector width); `integrator` the driver's side ([`Integrator`](crate::Integrator): step
+//! preparation, rates, dense output and Newton landings on the exact solution).
 
 mod integrator;
 mod simd;
@@ -85,8 +85,8 @@ pub struct ExactAffine<'s, S: PiecewiseAffine + ?Sized> {
     n: usize,
     dt: f64,
     levels: usize,
-    /// Per region, built on its first visit ([`Integrator::enter`](crate::Integrator::enter)): a run through a few of
-    /// many regions (3^k for k freeplays) builds only those.
+    /// Per region, built on its first visit ([`Integrator::enter`](crate::Integrator::enter)): a
+    /// run through a few of many regions (3^k for k freeplays) builds only those.
     cache: Vec<Option<RegionCache>>,
     /// Bytes held by `cache`, and the bound it may not exceed.
     cache_bytes: usize,
@@ -365,7 +365,8 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
             .fold(0.0, f64::max)
     }
 
-    /// Builds region `r`'s halvings `e^{M Δt/2^m}` (after [`Integrator::prepare`](crate::Integrator::prepare)).
+    /// Builds region `r`'s halvings `e^{M Δt/2^m}` (after
+    /// [`Integrator::prepare`](crate::Integrator::prepare)).
     fn build(&mut self, r: usize) -> Result<(), HenonError> {
         if self.cache[r].is_some() {
             return Ok(());
@@ -399,9 +400,10 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
         Ok(())
     }
 
-    /// Region `r`'s data, built now when the caller skipped [`Integrator::enter`](crate::Integrator::enter) (direct
-    /// calls of `advance`/`land`; the driver always enters first, which also enforces the
-    /// cache limit and reports an overflowing exponential as an error).
+    /// Region `r`'s data, built now when the caller skipped
+    /// [`Integrator::enter`](crate::Integrator::enter) (direct calls of `advance`/`land`; the
+    /// driver always enters first, which also enforces the cache limit and reports an overflowing
+    /// exponential as an error).
     fn region(&mut self, r: usize) -> &RegionCache {
         if self.cache[r].is_none() {
             // `new` checked every matrix finite, but the halvings of a finite matrix can

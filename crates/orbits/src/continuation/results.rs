@@ -23,7 +23,8 @@ pub enum EndReason {
     /// periodic orbits are a neutral family, not a branch). The last point is the orbit that
     /// touches the surface; the detail says which.
     NonSmooth(String),
-    /// The monitor stopped the exploration ([`Monitor::cancelled`]); never in a returned
+    /// The monitor stopped the exploration
+    /// ([`Monitor::cancelled`](crate::Monitor::cancelled)); never in a returned
     /// [`Exploration`].
     Cancelled,
 }

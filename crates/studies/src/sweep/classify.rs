@@ -94,8 +94,8 @@ fn segment_envelope(w: &[f64]) -> Option<[f64; 8]> {
 /// peak-to-peak of every segment is below the one before, and the last four (the steady
 /// window) fall by [`GROWTH_RATIO`] or more. A beat rises again within such a span; an LCO
 /// converging from above falls by far less over its last 30 % (and its system has an unstable
-/// region, which [`run_point`] also requires to be absent); linear A1 just below V_F
-/// (46.9 m/s) falls by about 1.3 per segment.
+/// region, which [`run_point`](super::run_point) also requires to be absent); linear A1 just
+/// below V_F (46.9 m/s) falls by about 1.3 per segment.
 pub fn decaying(w: &[f64]) -> bool {
     segment_envelope(w)
         .is_some_and(|a| a.windows(2).all(|p| p[1] < p[0]) && GROWTH_RATIO * a[7] <= a[4])

@@ -62,8 +62,8 @@ where
 
 /// The stability limit of `method` on the system of `case` (every region matrix at
 /// `case.speed`; [`henon::explicit_step_limit`]): `None` for the exact propagator, or when no
-/// mode limits the step. What [`run_point`] refuses a step beyond, available before a run (the
-/// scenario checker reports it for every speed a sweep visits).
+/// mode limits the step. What [`run_point`](super::run_point) refuses a step beyond, available
+/// before a run (the scenario checker reports it for every speed a sweep visits).
 ///
 /// # Errors
 /// A system the model layer rejects; a failing eigenvalue computation.

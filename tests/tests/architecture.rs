@@ -57,6 +57,19 @@ const ALLOWED: &[(&str, &[&str])] = &[
         "studies",
         &["aeromodel", "dynsys", "henon", "orbits", "freqdomain"],
     ),
+    // The figures of the studies' results (SVG, HTML contact sheets): above the numerics, which
+    // draw nothing, and below their callers (the scenario layer, the reproductions).
+    (
+        "figures",
+        &[
+            "aeromodel",
+            "dynsys",
+            "henon",
+            "orbits",
+            "freqdomain",
+            "studies",
+        ],
+    ),
     (
         "scenario",
         &[
@@ -66,6 +79,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "orbits",
             "freqdomain",
             "studies",
+            "figures",
         ],
     ),
     (
@@ -77,6 +91,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "orbits",
             "freqdomain",
             "studies",
+            "figures",
             "svgcheck",
         ],
     ),
@@ -89,6 +104,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "orbits",
             "freqdomain",
             "studies",
+            "figures",
             "scenario",
             "svgcheck",
         ],
@@ -105,6 +121,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "orbits",
             "freqdomain",
             "studies",
+            "figures",
             "scenario",
         ],
     ),
@@ -112,8 +129,8 @@ const ALLOWED: &[(&str, &[&str])] = &[
 
 /// **Architecture invariant:** dependencies point one way. `henon` and `aeromodel` import no
 /// workspace crate; `dynsys` builds on `aeromodel` (and may implement `henon`'s traits);
-/// `freqdomain` on `aeromodel` and `dynsys`; `studies` on the numerical crates; `scenario` and
-/// `reproduce` on `studies` (neither on the other); only the front ends — the `freeplay`
+/// `freqdomain` on `aeromodel` and `dynsys`; `studies` on the numerical crates; `figures` on
+/// `studies`; `scenario` and `reproduce` on `studies` and `figures` (neither on the other); only the front ends — the `freeplay`
 /// program and the Python package (`python`) — see `scenario`. A crate missing from the table fails the test: a new crate is placed
 /// deliberately.
 #[test]
@@ -221,6 +238,31 @@ fn only_the_program_depends_on_clap() {
             "{other} must not depend on clap"
         );
     }
+}
+
+/// **Architecture invariant:** the numerics draw nothing. The plotting library is reached only
+/// through the `figures` crate: no crate below it (the study library and the numerical crates)
+/// compiles plotters, so a user of the numerics does not either.
+#[test]
+fn only_the_figures_crate_depends_on_plotters() {
+    let below = [
+        "aeromodel",
+        "dynsys",
+        "henon",
+        "orbits",
+        "freqdomain",
+        "dlm",
+        "studies",
+    ];
+    for krate in below {
+        assert!(
+            !lock_closure(krate).contains("plotters"),
+            "{krate} must not depend on plotters (figures are the figures crate)"
+        );
+    }
+    assert!(normal_deps(&manifest("figures"))
+        .iter()
+        .any(|d| d == "plotters"));
 }
 
 /// The lock-file walk sees transitive dependencies (so the clap rule above can fail).

@@ -11,7 +11,7 @@ use studies::progress::Progress;
 
 use super::readouts::{claim, monotone as monotonic};
 use super::{beta_history as history, record, Output, ReproError};
-use studies::plot::line_plot_svg;
+use figures::line_plot_svg;
 use studies::spectrum::{amplitude_spectrum, harmonics};
 use studies::sweep::{sweep, Case, Classification, Parameter, Point};
 

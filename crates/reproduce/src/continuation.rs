@@ -5,12 +5,12 @@
 //! which are stable, where they are born and lose stability.
 
 use dynsys::{AeroelasticModel, Freeplay, Nonlinearities};
+use figures::{amplitude_series, bifurcation_series, Plot, Series, Style};
 use orbits::{explore, BifurcationKind, ContinuationSettings, Exploration, ShootingSettings};
 use studies::continuation::{
-    amplitude_series, bifurcation_points, bifurcation_series, branch_curves,
-    start_from_describing_function, start_from_time_run, AeroFamily, CurvePoint,
+    bifurcation_points, branch_curves, start_from_describing_function, start_from_time_run,
+    AeroFamily, CurvePoint,
 };
-use studies::plot::{Plot, Series, Style};
 use studies::progress::Progress;
 use studies::sweep::{Case, Parameter};
 

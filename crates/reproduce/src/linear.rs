@@ -10,8 +10,8 @@ use dynsys::{AeroelasticModel, Crossing, Direction, FlutterAnalysis, SweepSettin
 use studies::progress::Progress;
 
 use super::{record, Output, ReproError};
+use figures::{vgf_svg_grid, VgfFigure};
 use std::sync::{Arc, Mutex};
-use studies::plot::{vgf_svg_grid, VgfFigure};
 use studies::report::Record;
 
 /// Crossing refinement tolerance [m/s] (issue: "refined to 1e-6 m/s").

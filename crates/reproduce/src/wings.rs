@@ -13,8 +13,8 @@ use std::f64::consts::PI;
 
 use aeromodel::{AeroConfig, Wing, WingParams};
 use dynsys::{AeroelasticModel, Freeplay, Nonlinearities, SweepSettings};
+use figures::{vgf_svg, vgf_svg_grid, Mark, Plot, Series, Style, VgfFigure};
 use freqdomain::{classic_elt, EltSettings};
-use studies::plot::{vgf_svg, vgf_svg_grid, Mark, Plot, Series, Style, VgfFigure};
 use studies::progress::Progress;
 use studies::sweep::{sweep, Case, Classification, Parameter, Point};
 

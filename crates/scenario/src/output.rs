@@ -408,9 +408,9 @@ pub fn results_json(out: &RunOutput) -> String {
 /// analysis its name, kind, status, error and warnings, its figures as thumbnails linking to
 /// the SVGs, and links to its CSV and other files. Self-contained (no external resources);
 /// every string from the scenario or the results is HTML-escaped
-/// ([`studies::gallery::escape`]), every link percent-encoded.
+/// ([`figures::gallery::escape`]), every link percent-encoded.
 pub fn index_html(out: &RunOutput) -> String {
-    use studies::gallery::{escape, href, page, thumbnails};
+    use figures::gallery::{escape, href, page, thumbnails};
     let r = &out.results;
     let link = |f: &str| format!("<a href=\"{}\">{}</a>", href(f), escape(f));
     let status_of = |a: &super::run::AnalysisResult| match a.status {

@@ -723,70 +723,12 @@ pub fn branch_curves(
         .collect()
 }
 
-/// The two series of LCO branches in the fixed style of every branch figure
-/// ([`Style::LCO_BRANCH`](crate::plot::Style::LCO_BRANCH), docs/figures.md): `"stable LCO"`
-/// (solid) and `"unstable LCO"` (dashed) over every branch, each branch a run of
-/// `(x, y, stable)` points. A line is interrupted (a non-finite point) where the other class
-/// takes over, the joining segment drawn in the class before it, so that the curve stays
-/// continuous; a class without points gives no series.
-pub fn lco_branch_series(branches: &[Vec<(f64, f64, bool)>]) -> Vec<crate::plot::Series> {
-    let gap = (f64::NAN, f64::NAN);
-    let mut out = Vec::new();
-    for stable in [true, false] {
-        let mut pts: Vec<(f64, f64)> = Vec::new();
-        for b in branches {
-            if pts.last().is_some_and(|q| q.0.is_finite()) {
-                pts.push(gap);
-            }
-            for (i, &(x, y, st)) in b.iter().enumerate() {
-                if st == stable {
-                    pts.push((x, y));
-                } else if i > 0 && b[i - 1].2 == stable {
-                    // The joining point ends this class's line.
-                    pts.push((x, y));
-                    pts.push(gap);
-                }
-            }
-        }
-        if pts.iter().any(|q| q.0.is_finite()) {
-            let label = if stable { "stable LCO" } else { "unstable LCO" };
-            out.push(
-                crate::plot::Series::new(label, pts)
-                    .mark(crate::plot::Mark::Line)
-                    .style(crate::plot::Style::LCO_BRANCH)
-                    .unstable(!stable),
-            );
-        }
-    }
-    out
-}
-
-/// [`lco_branch_series`] of the largest value of observed DOF `dof` along every branch of
-/// every exploration's curves (`x_scale · value`, `y_scale · max`).
-pub fn amplitude_series(
-    curves: &[&[Vec<CurvePoint>]],
-    dof: usize,
-    x_scale: f64,
-    y_scale: f64,
-) -> Vec<crate::plot::Series> {
-    let branches: Vec<Vec<(f64, f64, bool)>> = curves
-        .iter()
-        .flat_map(|c| c.iter())
-        .map(|b| {
-            b.iter()
-                .map(|p| (x_scale * p.value, y_scale * p.extremes[dof].1, p.stable))
-                .collect()
-        })
-        .collect();
-    lco_branch_series(&branches)
-}
-
 /// Located bifurcations of one kind as plot points `(x, y)`.
 pub type KindPoints = (orbits::BifurcationKind, Vec<(f64, f64)>);
 
 /// The order of the bifurcation kinds in figures and their legends (fixed, not the order of
 /// appearance).
-const KIND_ORDER: [orbits::BifurcationKind; 6] = [
+pub const KIND_ORDER: [orbits::BifurcationKind; 6] = [
     orbits::BifurcationKind::Fold,
     orbits::BifurcationKind::PeriodDoubling,
     orbits::BifurcationKind::NeimarkSacker,
@@ -796,7 +738,8 @@ const KIND_ORDER: [orbits::BifurcationKind; 6] = [
 ];
 
 /// The located bifurcations of `ex` (branch ends left out) by kind, as `(kind, points)` at the
-/// largest value of observed DOF `dof` of the located orbit; [`bifurcation_series`] draws them.
+/// largest value of observed DOF `dof` of the located orbit; `figures::bifurcation_series` draws
+/// them.
 pub fn bifurcation_points(
     family: &AeroFamily,
     ex: &orbits::Exploration,
@@ -820,32 +763,4 @@ pub fn bifurcation_points(
         out.push((kind, pts));
     }
     Ok(out)
-}
-
-/// One marker series per bifurcation kind present in `points` (several explorations merged),
-/// each in its kind's fixed style ([`Style::bifurcation`](crate::plot::Style::bifurcation)),
-/// in the fixed order of the kinds (fold, period doubling, Neimark–Sacker, symmetry
-/// breaking, branch point, grazing, then any other kind).
-pub fn bifurcation_series(points: &[KindPoints]) -> Vec<crate::plot::Series> {
-    let mut kinds: Vec<orbits::BifurcationKind> = KIND_ORDER.to_vec();
-    for (k, _) in points {
-        if !kinds.contains(k) {
-            kinds.push(*k);
-        }
-    }
-    kinds
-        .into_iter()
-        .filter_map(|k| {
-            let pts: Vec<(f64, f64)> = points
-                .iter()
-                .filter(|(q, _)| *q == k)
-                .flat_map(|(_, p)| p.iter().copied())
-                .collect();
-            (!pts.is_empty()).then(|| {
-                crate::plot::Series::new(k.name(), pts)
-                    .mark(crate::plot::Mark::Markers)
-                    .style(crate::plot::Style::bifurcation(k.name()))
-            })
-        })
-        .collect()
 }

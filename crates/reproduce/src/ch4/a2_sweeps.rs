@@ -13,7 +13,7 @@ use dynsys::{AeroelasticModel, Freeplay, Nonlinearities};
 use studies::progress::Progress;
 
 use crate::{flutter_speed, record, Output, ReproError};
-use studies::plot::scatter_svg;
+use figures::scatter_svg;
 use studies::sweep::{sweep_both, Case, Classification, Parameter, Point};
 
 /// Records, figures and data of the A2 time-domain study (merged into the `ch4` target).
@@ -109,7 +109,7 @@ pub(super) fn a2_time_domain(progress: &Progress) -> Result<Output, ReproError> 
                 "Fig. 31: A2 at V/V_F = 0.16, increasing sweep ({:?})",
                 up[i16].class
             );
-            let svg = studies::plot::line_plot_svg(
+            let svg = figures::line_plot_svg(
                 &title,
                 "t [s]",
                 "beta [deg]",
@@ -180,7 +180,7 @@ pub(super) fn a2_time_domain(progress: &Progress) -> Result<Output, ReproError> 
         let title = format!(
             "Fig. 26: A2 at 0.44 V_F, harmonics of beta and of the hinge torque (f1 = {f1:.3} Hz)"
         );
-        let svg = studies::plot::line_plot_svg(
+        let svg = figures::line_plot_svg(
             &title,
             "harmonic n",
             "amplitude / first harmonic",

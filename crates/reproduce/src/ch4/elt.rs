@@ -7,7 +7,7 @@ use freqdomain::{hb3, roots_at_speed, Elt, NewtonSettings};
 use super::td::TdLco;
 use super::{fq, DELTA_DEG};
 use crate::{push_figure as svg, record as rec, Output, ReproError};
-use studies::plot::{line_plot_svg, Mark, Plot, Series};
+use figures::{line_plot_svg, Mark, Plot, Series};
 use studies::sweep::{Case, Classification, Point};
 
 /// Fig. 27: one LCO period of A2 at 0.44 V_F over the phase θ — the time integration (exact

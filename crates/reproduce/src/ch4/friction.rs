@@ -8,7 +8,7 @@ use super::elt::SAME_MODE_REL_F;
 use super::td::oscillates;
 use super::DELTA_DEG;
 use crate::{push_figure as svg, record as rec, Output, ReproError};
-use studies::plot::{scatter_svg, Mark, Plot, Series};
+use figures::{scatter_svg, Mark, Plot, Series};
 use studies::sweep::Point;
 
 /// `(U₁, f)` of the iterative ELT at speed `v` on the mode of frequency `f_ref` (within

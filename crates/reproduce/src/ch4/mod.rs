@@ -55,7 +55,7 @@ use studies::progress::Progress;
 
 use super::linear::figure;
 use super::{push_figure as svg, record as rec, Output, ReproError};
-use studies::plot::{line_plot_svg, vgf_svg_grid, Plot, Series};
+use figures::{line_plot_svg, vgf_svg_grid, Plot, Series};
 use studies::sweep::Point;
 
 use elt::{branch_figures, branch_records, elt_csv, fig27, nearest_root, td_vs_df_figure};

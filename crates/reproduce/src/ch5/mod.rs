@@ -44,7 +44,7 @@ use studies::progress::Progress;
 
 use crate::readouts::longest_run;
 use crate::{flutter_speed, record, Output, ReproError};
-use studies::plot::scatter_svg;
+use figures::scatter_svg;
 use studies::sweep::{sweep_both, Case, Classification, Parameter, Point};
 
 use lco::{amplitude, complex, same_flags, simple, sweep_err};
@@ -488,12 +488,13 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
                 &spectra,
             ),
         ] {
-            let svg = studies::plot::line_plot_svg(title, x, y, series, false, false).map_err(
-                |source| ReproError::Plot {
-                    name: fig.into(),
-                    source,
-                },
-            )?;
+            let svg =
+                figures::line_plot_svg(title, x, y, series, false, false).map_err(|source| {
+                    ReproError::Plot {
+                        name: fig.into(),
+                        source,
+                    }
+                })?;
             out.files.push((format!("figures/{fig}"), svg.into_bytes()));
         }
     }

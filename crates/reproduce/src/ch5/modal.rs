@@ -7,7 +7,7 @@ use super::lco::{amplitude, mirror, same_signature, signature, sweep_err};
 use super::Ctx;
 use crate::readouts::claim;
 use crate::{plot_err, record, Output, ReproError};
-use studies::plot::scatter_svg;
+use figures::scatter_svg;
 use studies::poincare::{phase_portrait, run_section, Section, SectionSettings};
 use studies::sweep::{independent_runs, Classification, Parameter, Point, RunSettings};
 
@@ -297,7 +297,7 @@ pub(super) fn modal_ic(
             "Fig. 43a: scenario ii, phase portraits at V/V_F = {:.1} %",
             ctx.pct(v)
         );
-        let svg = studies::plot::line_plot_svg(
+        let svg = figures::line_plot_svg(
             &title,
             "gamma [deg]",
             "gamma' [deg/s]",

@@ -10,7 +10,7 @@
 
 use super::lco::{mirror, same_signature, signature};
 use crate::{hinge_history, push_figure, record, Output, ReproError};
-use studies::plot::{line_plot_svg, scatter_svg};
+use figures::{line_plot_svg, scatter_svg};
 use studies::sweep::{Case, Classification, Parameter, Point};
 
 /// A scenario's name, its case (first grid speed), and its increasing and decreasing branches

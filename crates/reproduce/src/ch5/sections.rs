@@ -6,7 +6,7 @@ use dynsys::Freeplay;
 use super::lco::sweep_err;
 use super::{Ctx, DISTINCT_TOL, V_F3_GAMMA};
 use crate::{plot_err, record, Output, ReproError};
-use studies::plot::scatter_svg;
+use figures::scatter_svg;
 use studies::poincare::{
     distinct_points, project, run_section, Section, SectionEnd, SectionPoint, SectionRun,
     SectionSettings,

@@ -60,7 +60,7 @@ use dynsys::{AeroPiecewise, AeroelasticModel, Freeplay, Friction, FrictionModel,
 use henon::{ButcherTableau, EventLocation, ExactAffine, RkHenon, SurfaceHandling};
 
 use super::{record, Output, ReproError};
-use studies::plot::line_plot_svg;
+use figures::line_plot_svg;
 
 use friction::friction_models;
 pub use methods::{admissible, rk_stage, Run};

@@ -11,7 +11,7 @@ use super::{
 };
 use crate::spec::{Analysis, BifurcationSpec, Nonlinearity, ParameterSpec, SweepDirection};
 
-use studies::plot::{Mark, Plot, Series};
+use figures::{Mark, Plot, Series};
 use studies::sweep::{independent_runs, sweep, sweep_both, Parameter, Point};
 
 /// Scenario unit → library unit of a swept value.

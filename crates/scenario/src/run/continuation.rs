@@ -11,6 +11,7 @@ use std::fmt::Write as _;
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use figures::{Mark, Plot, Series, Style};
 use orbits::{
     explore_with, solve_on_branch, BranchOrigin, ContinuationSettings, EndReason, Exploration,
     Monitor, Orbit, ShootingSettings, Start,
@@ -20,7 +21,6 @@ use studies::continuation::{
     orbit_extremes, solve_describing_function_start, solve_start, start_from_time_run, AeroFamily,
     SolvedStart,
 };
-use studies::plot::{Mark, Plot, Series, Style};
 use studies::sweep::Parameter;
 
 use super::{c, err, j, svg_file, Ctx, Produced, Res};
@@ -571,7 +571,7 @@ pub(super) fn continuation(
                 .collect()
         })
         .collect();
-    for line in studies::continuation::lco_branch_series(&lines) {
+    for line in figures::lco_branch_series(&lines) {
         plot = plot.with(line);
     }
     if !reported.is_empty() {
@@ -620,7 +620,7 @@ pub(super) fn continuation(
             ))
         })
         .collect();
-    for series in studies::continuation::bifurcation_series(&marks) {
+    for series in figures::bifurcation_series(&marks) {
         plot = plot.with(series);
     }
     // The time-domain sweeps and describing-function branches of the same scenario.

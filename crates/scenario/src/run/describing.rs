@@ -12,7 +12,7 @@ use super::flutter::direction_name;
 use super::{c, err, j, svg_file, Ctx, Produced, Res};
 use crate::spec::{Analysis, EltSpec};
 use crate::validate::elt_freeplay;
-use studies::plot::{Plot, Series, Style};
+use figures::{Plot, Series, Style};
 
 /// The freeplay (DOF, symmetric δ in the library unit) an ELT acts on, the friction torque on
 /// its DOF, and warnings about the nonlinearities it does not model.

@@ -8,7 +8,7 @@ use serde_json::{json, Value};
 
 use super::{c, err, j, svg_file, Ctx, Produced, Res};
 use crate::spec::{Analysis, FlutterSpec};
-use studies::plot::{vgf_svg, VgfFigure};
+use figures::{vgf_svg, VgfFigure};
 
 /// The V-g-f grid: `round((v_max − v_min)/step) + 1` speeds, the reproduction's rule
 /// (reproduce::linear), so a preset scenario takes the same code path as Table 5.

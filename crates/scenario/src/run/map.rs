@@ -24,7 +24,7 @@ use crate::spec::{
     Airfoil, Analysis, AnalysisSpec, MapAxis, MapParameter, MapSpec, Nonlinearity, Scenario,
 };
 
-use studies::plot::{Heatmap, Mark, Plot, Series};
+use figures::{Heatmap, Mark, Plot, Series};
 
 /// Version of the per-case record format (the case store and shard results).
 pub const RECORD_FORMAT: u32 = 1;

@@ -481,7 +481,7 @@ fn class_name(c: Classification) -> &'static str {
 
 fn svg_file(
     name: &str,
-    svg: Result<String, studies::plot::PlotError>,
+    svg: Result<String, figures::PlotError>,
     warnings: &mut Vec<String>,
     files: &mut Vec<(String, Vec<u8>)>,
 ) {

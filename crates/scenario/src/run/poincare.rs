@@ -6,7 +6,7 @@ use serde_json::json;
 use super::{err, j, method, state_csv, svg_file, Ctx, Produced, Res};
 use crate::spec::{Analysis, CrossingSpec, PoincareSpec, SectionQuantity};
 
-use studies::plot::{Mark, Plot, Series};
+use figures::{Mark, Plot, Series};
 use studies::poincare::{distinct_points, run_section, Section, SectionEnd, SectionSettings};
 
 /// §5.3.1: the crossings of `u_l = c` or `u̇_l = c`, each the exact state on the surface.

@@ -9,7 +9,7 @@ use super::{
 };
 use crate::spec::{Analysis, SimulateSpec};
 
-use studies::plot::{Mark, Plot, Series};
+use figures::{Mark, Plot, Series};
 
 /// Samples per period of the motion below which the figures of an exact history are sampled
 /// again (a polyline through fewer shows beats that are not there).

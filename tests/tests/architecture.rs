@@ -265,6 +265,22 @@ fn only_the_figures_crate_depends_on_plotters() {
         .any(|d| d == "plotters"));
 }
 
+/// **Architecture invariant:** progress bars (indicatif) belong to the programs. The libraries
+/// report through `studies::progress::Progress`; the `freeplay` program and the `reproduce`
+/// binary draw it, and neither the scenario layer nor the Python wheel compiles indicatif.
+#[test]
+fn only_the_programs_depend_on_indicatif() {
+    let programs = ["freeplay", "reproduce"];
+    for krate in workspace_crates() {
+        let reached = lock_closure(&krate).contains("indicatif");
+        if programs.contains(&krate.as_str()) {
+            assert!(reached, "{krate} draws progress bars with indicatif");
+        } else {
+            assert!(!reached, "{krate} must not depend on indicatif");
+        }
+    }
+}
+
 /// The lock-file walk sees transitive dependencies (so the clap rule above can fail).
 #[test]
 fn lock_closure_is_transitive() {

@@ -62,7 +62,7 @@ fn csv(points: &[Point], param: &str) -> String {
 }
 
 /// Runs the target.
-pub fn run(progress: &Progress) -> Result<Output, ReproError> {
+pub fn run(progress: &dyn Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     let model = AeroelasticModel::from_section(
         &TypicalSection::new(Preset::A1.params()).map_err(dynsys::DynError::from)?,
@@ -87,7 +87,7 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         observe: vec![2],
     };
     let s = super::sweep_settings();
-    let tick = progress.ticker();
+    let tick = studies::progress::ticker(progress);
 
     // Every continuation chain of the target (Fig. 10a, 10b ×2, 11 ×3, 14 ×4, 16 ×4) is
     // independent of the others: they run in parallel (each chain stays sequential, §3.3), in
@@ -132,7 +132,7 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         jobs.push((case(sym(), Some(0.0), v), p, &cs));
     }
     let total: usize = jobs.iter().map(|j| j.2.len()).sum();
-    progress.stage_counted(
+    progress.start(
         &format!(
             "Fig. 10, 11, 14, 16: {} continuation sweeps in parallel",
             jobs.len()

@@ -101,7 +101,7 @@ impl Picture {
 }
 
 /// A1 with δ = 0.5° on β, 5–50 m/s.
-fn a1(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
+fn a1(out: &mut Output, progress: &dyn Progress) -> Result<(), ReproError> {
     let m = model(aeromodel::Preset::A1)?;
     let kb = m.displacement_index(2).expect("beta is a state");
     let case = Case {
@@ -375,7 +375,7 @@ fn with_branches(
 }
 
 /// A2 with δ = 0.5° on β: where the symmetric LCO loses stability, and to what.
-fn a2(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
+fn a2(out: &mut Output, progress: &dyn Progress) -> Result<(), ReproError> {
     progress.stage("A2 branches");
     let m = model(aeromodel::Preset::A2)?;
     let vf = flutter_speed(&m, "A2.V_F")?;
@@ -481,7 +481,7 @@ fn a2(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
 }
 
 /// A3 (chapter 5): scenario ii at 52.6 % V_F, scenario iii's simple LCO.
-fn a3(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
+fn a3(out: &mut Output, progress: &dyn Progress) -> Result<(), ReproError> {
     progress.stage("A3 branches");
     let m = model(aeromodel::Preset::A3)?;
     let vf = flutter_speed(&m, "A3.V_F")?;
@@ -693,7 +693,7 @@ fn a3(out: &mut Output, progress: &Progress) -> Result<(), ReproError> {
 }
 
 /// Runs the target.
-pub fn run(progress: &Progress) -> Result<Output, ReproError> {
+pub fn run(progress: &dyn Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     a1(&mut out, progress)?;
     a2(&mut out, progress)?;

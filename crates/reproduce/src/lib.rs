@@ -200,7 +200,7 @@ pub struct Output {
 }
 
 /// Runs one target (not `all`).
-pub fn run_target(name: &str, progress: &Progress) -> Result<Output, ReproError> {
+pub fn run_target(name: &str, progress: &dyn Progress) -> Result<Output, ReproError> {
     match name {
         "linear" => linear::run(progress),
         "integration" => integration::run(progress),

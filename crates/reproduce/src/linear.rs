@@ -103,7 +103,7 @@ fn svg(out: &mut Output, name: &str, figs: &[VgfFigure], columns: usize) -> Resu
 }
 
 /// Runs the target.
-pub fn run(progress: &Progress) -> Result<Output, ReproError> {
+pub fn run(progress: &dyn Progress) -> Result<Output, ReproError> {
     let aero = AeroConfig::default();
     let mut out = Output::default();
     let r = &mut out.records;
@@ -464,7 +464,7 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
 /// as shared aerodynamic states: each preset's flutter speed and frequency against the
 /// thesis' (which come from Roger's fit) and against our Roger value, with the state size
 /// and the fit's worst relative error.
-fn minimum_state(progress: &Progress, r: &mut Vec<Record>) -> Result<(), ReproError> {
+fn minimum_state(progress: &dyn Progress, r: &mut Vec<Record>) -> Result<(), ReproError> {
     let ms = AeroConfig {
         rfa: RfaSettings {
             method: aeromodel::RfaMethod::MinimumState,

@@ -6,8 +6,12 @@
 //! (default `target/reproduction`), each file atomically; last `index.md` (figures and tables
 //! of the targets run) and `figures.html` (their figures as a contact sheet of thumbnails).
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use reproduce::{duplicate_ids, figures_html, method_note, run_target, write_output, ALL_TARGETS};
 use studies::progress::Progress;
@@ -63,7 +67,7 @@ fn main() -> ExitCode {
         "\n## Run times\n\n| target | wall time (s) | records | method |\n|---|---:|---:|---|\n",
     );
     for t in &targets {
-        let progress = Progress::new(t, quiet);
+        let progress = Bars::new(t, quiet);
         match run_target(t, &progress) {
             Ok(o) => {
                 times.push_str(&format!(
@@ -101,7 +105,7 @@ fn main() -> ExitCode {
                 } else {
                     println!("## {t}\n\n{}", markdown_table(&o.records));
                 }
-                progress.finish(&format!(
+                progress.done(&format!(
                     "wrote {} records and {} files under {}",
                     o.records.len(),
                     o.files.len(),
@@ -151,5 +155,91 @@ fn main() -> ExitCode {
         ExitCode::FAILURE
     } else {
         ExitCode::SUCCESS
+    }
+}
+
+/// The stages of one target on stderr: a bar with the current stage, its elapsed time and, for
+/// counted stages (sweeps), points done out of the total.
+///
+/// On a terminal the bar redraws in place (indicatif); when stderr is not a terminal (CI, a
+/// pipe, a log file) each stage is one plain line `[<target> <seconds> s] <stage>` instead, so
+/// logs stay readable. `--quiet` silences both. indicatif's counters are atomic, so sweeps on
+/// several rayon threads tick the same bar.
+struct Bars {
+    prefix: String,
+    bar: Option<ProgressBar>,
+    log: bool,
+    start: Instant,
+}
+
+impl Bars {
+    /// A display labelled `prefix`; nothing is shown when `quiet`.
+    fn new(prefix: &str, quiet: bool) -> Self {
+        let terminal = std::io::stderr().is_terminal();
+        let bar = (!quiet && terminal).then(|| {
+            let b = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
+            b.set_prefix(prefix.to_string());
+            b.enable_steady_tick(std::time::Duration::from_millis(200));
+            b
+        });
+        Self {
+            prefix: prefix.to_string(),
+            bar,
+            log: !quiet && !terminal,
+            start: Instant::now(),
+        }
+    }
+
+    /// Seconds since the display was created.
+    fn elapsed(&self) -> f64 {
+        self.start.elapsed().as_secs_f64()
+    }
+
+    /// The target's final line (kept on a terminal, printed when logging).
+    fn done(&self, msg: &str) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+        if self.log || self.bar.is_some() {
+            eprintln!("[{} {:6.2} s] {msg}", self.prefix, self.elapsed());
+        }
+    }
+}
+
+impl Progress for Bars {
+    fn start(&self, msg: &str, total: u64) {
+        if let Some(b) = &self.bar {
+            let template = if total > 0 {
+                "{spinner} {prefix} [{elapsed_precise}] {msg} {bar:30} {pos}/{len}"
+            } else {
+                "{spinner} {prefix} [{elapsed_precise}] {msg}"
+            };
+            if let Ok(style) = ProgressStyle::with_template(template) {
+                b.set_style(style);
+            }
+            b.set_length(total);
+            b.set_position(0);
+            b.set_message(msg.to_string());
+        }
+        if self.log {
+            eprintln!("[{} {:6.2} s] {msg}", self.prefix, self.elapsed());
+        }
+    }
+
+    fn inc(&self, n: u64) {
+        if let Some(b) = &self.bar {
+            b.inc(n);
+        }
+    }
+
+    /// A stage ends when the next one starts (one bar per target).
+    fn finish(&self) {}
+
+    fn note(&self, line: &str) {
+        match &self.bar {
+            Some(b) => b.println(line),
+            None if self.log => eprintln!("[{} {:6.2} s] {line}", self.prefix, self.elapsed()),
+            None => {}
+        }
     }
 }

@@ -108,7 +108,7 @@ fn divergence_closed_form(rho: f64) -> f64 {
 }
 
 /// Runs the target.
-pub fn run(progress: &Progress) -> Result<Output, ReproError> {
+pub fn run(progress: &dyn Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     let rho = aeromodel::RHO_SEA_LEVEL;
 
@@ -301,7 +301,7 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         ..super::sweep_settings()
     };
     let down_speeds: Vec<f64> = speeds.iter().rev().copied().collect();
-    let tick = progress.ticker();
+    let tick = studies::progress::ticker(progress);
     let (up, down) = rayon::join(
         || sweep(&case, Parameter::Airspeed, &speeds, &x0, &s, &tick),
         || sweep(&case, Parameter::Airspeed, &down_speeds, &x0, &s, &tick),

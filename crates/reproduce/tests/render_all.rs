@@ -4,7 +4,7 @@
 //! in CI and run with `cargo test --release -p reproduce --test render_all -- --ignored`.
 
 use reproduce::run_target;
-use studies::progress::Progress;
+use studies::progress::NoProgress;
 
 #[test]
 #[ignore = "runs the integration, ch3, ch5 and wings targets (minutes); run with --ignored"]
@@ -12,7 +12,7 @@ fn slow_targets_figures_render_with_their_text_on_the_canvas() {
     let mut failures = Vec::new();
     let mut n = 0;
     for t in ["integration", "ch3", "ch5", "wings"] {
-        let out = run_target(t, &Progress::new(t, true)).unwrap();
+        let out = run_target(t, &NoProgress).unwrap();
         let svgs: Vec<(String, String)> = out
             .files
             .iter()
@@ -33,7 +33,7 @@ fn slow_targets_figures_render_with_their_text_on_the_canvas() {
 #[test]
 #[ignore = "runs the wings target (minutes); run with --ignored"]
 fn wings_records_the_contract_ids() {
-    let out = run_target("wings", &Progress::new("wings", true)).unwrap();
+    let out = run_target("wings", &NoProgress).unwrap();
     let get = |id: &str| {
         out.records
             .iter()

@@ -14,7 +14,7 @@
 use std::sync::OnceLock;
 
 use reproduce::{duplicate_ids, figures_html, run_target, Output};
-use studies::progress::Progress;
+use studies::progress::NoProgress;
 
 /// `(figure path, why it fails)`: failures of the render check found when the check was
 /// introduced, to be fixed in the plot layer (crates/studies/src/plot.rs).
@@ -25,7 +25,7 @@ fn outputs() -> &'static [(&'static str, Output); 2] {
     static OUT: OnceLock<[(&str, Output); 2]> = OnceLock::new();
     OUT.get_or_init(|| {
         faer::set_global_parallelism(faer::Par::Seq);
-        let run = |t: &'static str| (t, run_target(t, &Progress::new(t, true)).unwrap());
+        let run = |t: &'static str| (t, run_target(t, &NoProgress).unwrap());
         [run("linear"), run("ch4")]
     })
 }

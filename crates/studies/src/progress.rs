@@ -1,97 +1,89 @@
-//! Progress of long runs on stderr: a bar with the current stage, its elapsed time and, for
-//! counted stages (sweeps), points done out of the total.
+//! Progress of long runs as a trait the front ends implement: a run reports its stages
+//! (`start`, with the number of counted steps if it has any), its steps (`inc`) and lines worth
+//! keeping in a log (`note`); how that is shown — progress bars on a terminal, plain lines in a
+//! log, a Python callback, nothing — is the front end's business.
 //!
-//! On a terminal the bar redraws in place (indicatif); when stderr is not a terminal (CI, a
-//! pipe, a log file) each stage is one plain line `[<prefix> <seconds> s] <stage>` instead, so
-//! logs stay readable. `quiet` silences both. The counting is atomic, so sweeps running on
-//! several rayon threads tick the same bar; ticks never influence results.
+//! The libraries (this crate, `scenario`, the reproductions' library) only call the trait, so
+//! none of them compiles a terminal library; the programs (`freeplay`, the `reproduce`
+//! binary) implement it with progress bars. The trait is `Sync`: sweeps running on several
+//! rayon threads report steps to the same display; reports never influence results.
 
-use std::io::IsTerminal;
-use std::time::Instant;
-
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-
-/// A stage display for one run (e.g. one reproduction target).
-#[derive(Debug)]
-pub struct Progress {
-    prefix: String,
-    bar: Option<ProgressBar>,
-    log: bool,
-    start: Instant,
+/// Progress of long analyses (a sweep's points, a section run, a reproduction's stages).
+pub trait Progress: Sync {
+    /// A new stage (an analysis, a step of a reproduction) named `name` begins, with `total`
+    /// counted steps (`0`: the stage is not counted).
+    fn start(&self, name: &str, total: u64);
+    /// `n` more steps of the current stage are done.
+    fn inc(&self, n: u64);
+    /// The current stage is done.
+    fn finish(&self);
+    /// A line of progress worth keeping in a log (a map's finished case); by default
+    /// dropped.
+    fn note(&self, _line: &str) {}
+    /// An uncounted stage: [`Progress::start`] with no steps.
+    fn stage(&self, name: &str) {
+        self.start(name, 0);
+    }
 }
 
-impl Progress {
-    /// A display labelled `prefix`; nothing is shown when `quiet`.
-    pub fn new(prefix: &str, quiet: bool) -> Self {
-        let terminal = std::io::stderr().is_terminal();
-        let bar = (!quiet && terminal).then(|| {
-            let b = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
-            b.set_prefix(prefix.to_string());
-            b.enable_steady_tick(std::time::Duration::from_millis(200));
-            b
-        });
-        Self {
-            prefix: prefix.to_string(),
-            bar,
-            log: !quiet && !terminal,
-            start: Instant::now(),
+/// No progress reporting (library use, tests).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoProgress;
+
+impl Progress for NoProgress {
+    fn start(&self, _: &str, _: u64) {}
+    fn inc(&self, _: u64) {}
+    fn finish(&self) {}
+}
+
+/// A sweep progress callback (`studies::sweep`'s `(done, total)` form) that advances `progress`
+/// by one step per point.
+pub fn ticker(progress: &dyn Progress) -> impl Fn(usize, usize) + Sync + '_ {
+    move |_, _| progress.inc(1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    use std::sync::Mutex;
+
+    /// Records what a run reports.
+    #[derive(Default)]
+    struct Log {
+        stages: Mutex<Vec<(String, u64)>>,
+        steps: AtomicU64,
+    }
+
+    impl Progress for Log {
+        fn start(&self, name: &str, total: u64) {
+            self.stages.lock().unwrap().push((name.to_string(), total));
         }
+        fn inc(&self, n: u64) {
+            self.steps.fetch_add(n, Ordering::Relaxed);
+        }
+        fn finish(&self) {}
     }
 
-    /// A display that shows nothing (library use, tests).
-    pub fn hidden() -> Self {
-        Self::new("", true)
-    }
-
-    /// Seconds since the display was created.
-    pub fn elapsed(&self) -> f64 {
-        self.start.elapsed().as_secs_f64()
-    }
-
-    /// Starts an uncounted stage.
-    pub fn stage(&self, msg: &str) {
-        self.stage_counted(msg, 0);
-    }
-
-    /// Starts a stage of `total` counted units (e.g. sweep points over all branches).
-    pub fn stage_counted(&self, msg: &str, total: u64) {
-        if let Some(b) = &self.bar {
-            let template = if total > 0 {
-                "{spinner} {prefix} [{elapsed_precise}] {msg} {bar:30} {pos}/{len}"
-            } else {
-                "{spinner} {prefix} [{elapsed_precise}] {msg}"
-            };
-            if let Ok(style) = ProgressStyle::with_template(template) {
-                b.set_style(style);
+    /// A stage is an uncounted start, and the ticker counts one step per sweep point, also
+    /// from several threads at once.
+    #[test]
+    fn stages_and_ticks_reach_the_implementation() {
+        let log = Log::default();
+        let p: &dyn Progress = &log;
+        p.stage("figures");
+        p.start("sweep", 40);
+        let tick = ticker(p);
+        std::thread::scope(|s| {
+            for _ in 0..4 {
+                s.spawn(|| (0..10).for_each(|i| tick(i, 10)));
             }
-            b.set_length(total);
-            b.set_position(0);
-            b.set_message(msg.to_string());
-        }
-        if self.log {
-            eprintln!("[{} {:6.2} s] {msg}", self.prefix, self.elapsed());
-        }
-    }
-
-    /// One unit of the current stage done.
-    pub fn tick(&self) {
-        if let Some(b) = &self.bar {
-            b.inc(1);
-        }
-    }
-
-    /// A sweep progress callback (`studies::sweep`'s `(done, total)` form) that ticks.
-    pub fn ticker(&self) -> impl Fn(usize, usize) + Sync + '_ {
-        move |_, _| self.tick()
-    }
-
-    /// A final line (kept on a terminal, printed when logging).
-    pub fn finish(&self, msg: &str) {
-        if let Some(b) = &self.bar {
-            b.finish_and_clear();
-        }
-        if self.log || self.bar.is_some() {
-            eprintln!("[{} {:6.2} s] {msg}", self.prefix, self.elapsed());
-        }
+        });
+        assert_eq!(
+            *log.stages.lock().unwrap(),
+            vec![("figures".to_string(), 0), ("sweep".to_string(), 40)]
+        );
+        assert_eq!(log.steps.load(Ordering::Relaxed), 40);
+        NoProgress.note("dropped");
     }
 }

@@ -17,7 +17,7 @@ use figures::scatter_svg;
 use studies::sweep::{sweep_both, Case, Classification, Parameter, Point};
 
 /// Records, figures and data of the A2 time-domain study (merged into the `ch4` target).
-pub(super) fn a2_time_domain(progress: &Progress) -> Result<Output, ReproError> {
+pub(super) fn a2_time_domain(progress: &dyn Progress) -> Result<Output, ReproError> {
     let model = AeroelasticModel::from_section(
         &TypicalSection::new(Preset::A2.params()).map_err(dynsys::DynError::from)?,
         &AeroConfig::default(),
@@ -39,12 +39,12 @@ pub(super) fn a2_time_domain(progress: &Progress) -> Result<Output, ReproError> 
         },
         observe: vec![2],
     };
-    progress.stage_counted(
+    progress.start(
         "A2 time domain: 90 speeds up and down (parallel), 70 s max",
         2 * speeds.len() as u64,
     );
     let s = crate::sweep_settings();
-    let tick = progress.ticker();
+    let tick = studies::progress::ticker(progress);
     let (up, mut down) = sweep_both(&case, Parameter::Airspeed, &speeds, &x0, &s, &tick)
         .map_err(|e| ReproError::Integration(e.to_string()))?;
     down.reverse();

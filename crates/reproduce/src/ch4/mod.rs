@@ -107,7 +107,7 @@ fn fq(e: freqdomain::FreqError) -> ReproError {
 }
 
 /// Runs the target.
-pub fn run(progress: &Progress) -> Result<Output, ReproError> {
+pub fn run(progress: &dyn Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     let delta = DELTA_DEG.to_radians();
     let a1 = model(Preset::A1)?;

@@ -76,7 +76,7 @@ fn csv(points: &[Point], vf: f64) -> String {
 }
 
 /// Runs the target.
-pub fn run(progress: &Progress) -> Result<Output, ReproError> {
+pub fn run(progress: &dyn Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     let model = AeroelasticModel::from_section(
         &TypicalSection::new(Preset::A3.params()).map_err(dynsys::DynError::from)?,
@@ -89,7 +89,7 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
         .collect();
     let deg = |d: f64| d.to_radians();
     let s = super::sweep_settings();
-    let tick = progress.ticker();
+    let tick = studies::progress::ticker(progress);
     let state = |l: usize| {
         model
             .displacement_index(l)
@@ -133,7 +133,7 @@ pub fn run(progress: &Progress) -> Result<Output, ReproError> {
     ];
     let mut results = Vec::new();
     for sc in &scenarios {
-        progress.stage_counted(
+        progress.start(
             &format!(
                 "scenario {}: {} speeds up and down (parallel), 70 s max",
                 sc.name,

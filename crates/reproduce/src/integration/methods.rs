@@ -174,7 +174,7 @@ pub fn rk_stage(
     x0: &[f64],
     dt: f64,
     k_beta: usize,
-    progress: &Progress,
+    progress: &dyn Progress,
 ) -> Result<Run, ReproError> {
     let start = Instant::now();
     let n = x0.len();

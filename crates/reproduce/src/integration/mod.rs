@@ -124,7 +124,7 @@ struct Runs<'a> {
 }
 
 impl Runs<'_> {
-    fn get(&mut self, m: Method, dt: f64, progress: &Progress) -> Result<&Run, ReproError> {
+    fn get(&mut self, m: Method, dt: f64, progress: &dyn Progress) -> Result<&Run, ReproError> {
         let pos = self
             .done
             .iter()
@@ -177,7 +177,7 @@ fn fmt_opt(e: Option<f64>) -> String {
 }
 
 /// Runs the target.
-pub fn run(progress: &Progress) -> Result<Output, ReproError> {
+pub fn run(progress: &dyn Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     let model = a1()?;
     let k_beta = model

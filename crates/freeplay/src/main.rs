@@ -17,6 +17,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use aeromodel::Preset;
 use scenario::spec::{Airfoil, Analysis, AnalysisSpec, FlutterSpec, Scenario};
 use scenario::{self, output, Problem, Progress, RunOutput};
+use studies::atomic::Staged;
 
 /// `eprintln!` that never panics: a closed or full stderr loses the message, nothing more.
 macro_rules! note {
@@ -350,22 +351,14 @@ fn write_all_or_nothing(files: &[(PathBuf, Vec<u8>)]) -> Result<(), String> {
             .map_or("out".into(), |s| s.to_string_lossy().into_owned());
         p.with_file_name(format!(".{name}.{what}{}", std::process::id()))
     };
-    let mut temps: Vec<PathBuf> = Vec::new();
-    let remove = |paths: &[PathBuf]| {
-        for t in paths {
-            let _ = std::fs::remove_file(t);
-        }
-    };
+    // Every file written and fsynced under a temporary name first (the workspace's one atomic
+    // write, staged); a staged file dropped uncommitted removes its temporary.
+    let mut staged: Vec<Staged> = Vec::with_capacity(files.len());
     for (p, bytes) in files {
-        let tmp = aside(p, "tmp");
-        let written = std::fs::File::create(&tmp)
-            .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_all()));
-        if let Err(e) = written {
-            remove(&temps);
-            let _ = std::fs::remove_file(&tmp);
-            return Err(format!("writing {}: {e}", p.display()));
+        match Staged::new(p, bytes) {
+            Ok(s) => staged.push(s),
+            Err(e) => return Err(format!("writing {}: {e}", p.display())),
         }
-        temps.push(tmp);
     }
     // (target, its backup if it existed) for every rename made so far.
     let mut done: Vec<(&Path, Option<PathBuf>)> = Vec::new();
@@ -381,12 +374,11 @@ fn write_all_or_nothing(files: &[(PathBuf, Vec<u8>)]) -> Result<(), String> {
             }
         }
     };
-    for (i, (p, _)) in files.iter().enumerate() {
+    for ((p, _), file) in files.iter().zip(staged) {
         let bak = if std::fs::symlink_metadata(p).is_ok() {
             let b = aside(p, "bak");
             if let Err(e) = std::fs::hard_link(p, &b) {
                 undo(&done);
-                remove(&temps[i..]);
                 return Err(format!(
                     "writing {}: keeping the old file: {e}",
                     p.display()
@@ -396,12 +388,11 @@ fn write_all_or_nothing(files: &[(PathBuf, Vec<u8>)]) -> Result<(), String> {
         } else {
             None
         };
-        if let Err(e) = std::fs::rename(&temps[i], p) {
+        if let Err(e) = file.commit() {
             if let Some(b) = &bak {
                 let _ = std::fs::remove_file(b);
             }
             undo(&done);
-            remove(&temps[i..]);
             return Err(format!("writing {}: {e}", p.display()));
         }
         done.push((p.as_path(), bak));

@@ -18,7 +18,8 @@ pub mod wings;
 use std::path::{Path, PathBuf};
 use studies::progress::Progress;
 
-use studies::report::{write_atomic, write_jsonl, Record, ReportError};
+use studies::atomic::write_atomic;
+use studies::report::{write_jsonl, Record, ReportError};
 
 /// Errors of a reproduction run.
 #[derive(Debug, thiserror::Error)]

@@ -142,12 +142,12 @@ fn main() -> ExitCode {
     let split = index.find("\n## ").unwrap_or(index.len());
     index.insert_str(split, &times);
     let path = out.join("index.md");
-    if let Err(e) = studies::report::write_atomic(&path, index.as_bytes()) {
+    if let Err(e) = studies::atomic::write_atomic(&path, index.as_bytes()) {
         eprintln!("error: writing {}: {e}", path.display());
         failed = true;
     }
     let path = out.join("figures.html");
-    if let Err(e) = studies::report::write_atomic(&path, figures_html(&figures).as_bytes()) {
+    if let Err(e) = studies::atomic::write_atomic(&path, figures_html(&figures).as_bytes()) {
         eprintln!("error: writing {}: {e}", path.display());
         failed = true;
     }

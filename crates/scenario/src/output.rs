@@ -19,7 +19,7 @@
 //! `.NAME.old.*`) are removed.
 
 use std::fs::{self, File};
-use std::io::{self, Write};
+use std::io;
 use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -372,17 +372,13 @@ fn write_tree(tmp: &Path, files: &[(String, Vec<u8>)]) -> Result<(), OutputError
     write_file(&tmp.join(MANIFEST), text.as_bytes())
 }
 
+/// One file of the fresh tree, through the workspace's atomic write
+/// ([`studies::atomic::write_atomic`]); a name written twice is refused, not overwritten.
 fn write_file(p: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    if let Some(d) = p.parent() {
-        fs::create_dir_all(d).map_err(io_err("creating", d))?;
+    if fs::symlink_metadata(p).is_ok() {
+        return Err(io_err("creating", p)(io::ErrorKind::AlreadyExists.into()));
     }
-    let mut f = File::options()
-        .write(true)
-        .create_new(true)
-        .open(p)
-        .map_err(io_err("creating", p))?;
-    f.write_all(bytes).map_err(io_err("writing", p))?;
-    f.sync_all().map_err(io_err("writing", p))
+    studies::atomic::write_atomic(p, bytes).map_err(io_err("writing", p))
 }
 
 /// The files of a run: `results.json` (pretty-printed), `index.html` ([`index_html`]) and

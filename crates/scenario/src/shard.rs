@@ -196,14 +196,9 @@ exec "$freeplay" run "shard-$task.json" --out "shard-$task"
     )
 }
 
-/// Writes `bytes` to `path` atomically (temporary file in the same directory + rename).
+/// Writes `bytes` to `path` atomically ([`studies::atomic::write_atomic`]).
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ShardError> {
-    let name = path
-        .file_name()
-        .map_or("file".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(".{name}.tmp.{}", std::process::id()));
-    std::fs::write(&tmp, bytes).map_err(io("writing", &tmp))?;
-    std::fs::rename(&tmp, path).map_err(io("renaming into", path))
+    studies::atomic::write_atomic(path, bytes).map_err(io("writing", path))
 }
 
 fn pretty(v: &impl serde::Serialize) -> Vec<u8> {

@@ -7,13 +7,13 @@
 //! `id, source, thesis, ours, unit, rel_diff`, a missing value as `null`) with [`write_jsonl`],
 //! and shown to humans with [`markdown_table`].
 //!
-//! Files are written through [`write_atomic`]: a temporary file in the target directory, fsynced
-//! and renamed over the target, so a reader sees either the old file or the complete new one.
+//! Files are written through [`write_atomic`](crate::atomic::write_atomic): a reader sees either
+//! the old file or the complete new one.
 
-use std::fs::{self, OpenOptions};
-use std::io::{self, Write};
+use std::io;
 use std::path::Path;
-use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::atomic::write_atomic;
 
 /// Errors raised while building or reading reproduction records.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -137,63 +137,11 @@ pub fn parse_jsonl(text: &str) -> Result<Vec<Record>, ReportError> {
         .collect()
 }
 
-/// Distinguishes temporary files of concurrent writers within one process.
-static TMP_COUNTER: AtomicU64 = AtomicU64::new(0);
-
-/// Writes `bytes` to `path` atomically: the file is either written completely or not at all.
-///
-/// Creates missing parent directories, writes into a fresh temporary file in the same
-/// directory (`.<name>.tmp.<pid>.<n>`), fsyncs it, renames it over `path` (replacing an
-/// existing file) and, on Unix, fsyncs the directory so the rename itself is durable. On
-/// failure the temporary file is removed.
-///
-/// # Errors
-/// Any I/O error; `InvalidInput` if `path` has no file name.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    let name = path.file_name().ok_or_else(|| {
-        io::Error::new(
-            io::ErrorKind::InvalidInput,
-            format!("`{}` has no file name", path.display()),
-        )
-    })?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    fs::create_dir_all(dir)?;
-
-    let tmp = dir.join(format!(
-        ".{}.tmp.{}.{}",
-        name.to_string_lossy(),
-        std::process::id(),
-        TMP_COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let result = (|| {
-        let mut f = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        drop(f);
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-        return result;
-    }
-    #[cfg(unix)]
-    {
-        // Make the rename durable; failure here does not undo a completed write.
-        if let Ok(d) = fs::File::open(dir) {
-            let _ = d.sync_all();
-        }
-    }
-    Ok(())
-}
-
 /// Writes `records` as JSON Lines (one [`Record::to_json_line`] per line, each ending in `\n`)
-/// through [`write_atomic`].
+/// through [`write_atomic`](crate::atomic::write_atomic).
 ///
 /// # Errors
-/// Any I/O error of [`write_atomic`].
+/// Any I/O error of [`write_atomic`](crate::atomic::write_atomic).
 pub fn write_jsonl(path: &Path, records: &[Record]) -> io::Result<()> {
     let mut text = String::new();
     for r in records {
@@ -277,17 +225,6 @@ pub fn markdown_table(records: &[Record]) -> String {
 mod tests {
     use super::*;
 
-    /// A fresh empty directory under the system temp dir, unique per test.
-    fn scratch_dir(name: &str) -> std::path::PathBuf {
-        let d = std::env::temp_dir().join(format!(
-            "studies-report-{name}-{}-{}",
-            std::process::id(),
-            TMP_COUNTER.fetch_add(1, Ordering::Relaxed)
-        ));
-        let _ = fs::remove_dir_all(&d);
-        d
-    }
-
     #[test]
     fn json_fields_in_declared_order_and_none_is_null() {
         let r = Record::new("a.b", "Table 5", None, 1.5, "m/s").unwrap();
@@ -351,46 +288,15 @@ mod tests {
     }
 
     #[test]
-    fn atomic_write_creates_dirs_replaces_and_leaves_no_temp_files() {
-        let dir = scratch_dir("atomic");
-        let path = dir.join("nested").join("out.jsonl");
-        write_atomic(&path, b"first version, longer than the second\n").unwrap();
-        assert_eq!(
-            fs::read(&path).unwrap(),
-            b"first version, longer than the second\n"
-        );
+    fn jsonl_file_round_trip() {
+        let dir = std::env::temp_dir().join(format!("studies-report-jsonl-{}", std::process::id()));
+        let path = dir.join("out.jsonl");
         let recs = [Record::new("a", "s", Some(1.0), 1.0, "-").unwrap()];
         write_jsonl(&path, &recs).unwrap();
-        let text = fs::read_to_string(&path).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
         assert_eq!(text, recs[0].to_json_line() + "\n");
         assert_eq!(parse_jsonl(&text).unwrap(), recs);
-        let names: Vec<_> = fs::read_dir(path.parent().unwrap())
-            .unwrap()
-            .map(|e| e.unwrap().file_name().into_string().unwrap())
-            .collect();
-        assert_eq!(
-            names,
-            vec!["out.jsonl".to_owned()],
-            "temp files left behind"
-        );
-        fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn atomic_write_failure_leaves_target_untouched() {
-        let dir = scratch_dir("atomic-fail");
-        // The target is a directory: the rename fails, the directory stays and no temp remains.
-        let target = dir.join("occupied");
-        fs::create_dir_all(target.join("child")).unwrap();
-        assert!(write_atomic(&target, b"x").is_err());
-        assert!(target.join("child").is_dir());
-        let names: Vec<_> = fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
-        assert_eq!(names.len(), 1, "temp file left behind: {names:?}");
-        assert!(write_atomic(Path::new("/"), b"x").is_err());
-        fs::remove_dir_all(&dir).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -383,7 +383,7 @@ fn compute(base: &Scenario, a: &Analysis, m: &MapSpec, index: usize) -> CaseReco
     }
 }
 
-/// The stored record of a case, written atomically (temporary file + rename).
+/// The stored record of a case, written atomically ([`studies::atomic::write_atomic`]).
 fn store_record(dir: &Path, index: usize, hash: &str, r: &CaseRecord) -> std::io::Result<()> {
     // In order: the case's files are listed in the order its analysis wrote them.
     let mut files = Vec::with_capacity(r.files.len());
@@ -395,11 +395,11 @@ fn store_record(dir: &Path, index: usize, hash: &str, r: &CaseRecord) -> std::io
         files.push(json!([n, t]));
     }
     let v = json!({"format": RECORD_FORMAT, "hash": hash, "entry": r.entry, "files": files});
-    std::fs::create_dir_all(dir)?;
     let path = dir.join(format!("case-{index}.json"));
-    let tmp = dir.join(format!(".case-{index}.json.tmp.{}", std::process::id()));
-    std::fs::write(&tmp, serde_json::to_string(&v).unwrap_or_default())?;
-    std::fs::rename(&tmp, &path)
+    studies::atomic::write_atomic(
+        &path,
+        serde_json::to_string(&v).unwrap_or_default().as_bytes(),
+    )
 }
 
 /// A stored record of case `index` with `hash`, if there is a valid one.

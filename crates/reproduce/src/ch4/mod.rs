@@ -55,7 +55,7 @@ use studies::progress::Progress;
 
 use super::linear::figure;
 use super::{push_figure as svg, record as rec, Output, ReproError};
-use studies::plot::{line_plot_svg, vgf_svg_grid, Plot, Series};
+use figures::{line_plot_svg, vgf_svg_grid, Plot, Series};
 use studies::sweep::Point;
 
 use elt::{branch_figures, branch_records, elt_csv, fig27, nearest_root, td_vs_df_figure};
@@ -107,7 +107,7 @@ fn fq(e: freqdomain::FreqError) -> ReproError {
 }
 
 /// Runs the target.
-pub fn run(progress: &Progress) -> Result<Output, ReproError> {
+pub fn run(progress: &dyn Progress) -> Result<Output, ReproError> {
     let mut out = Output::default();
     let delta = DELTA_DEG.to_radians();
     let a1 = model(Preset::A1)?;

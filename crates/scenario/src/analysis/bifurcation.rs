@@ -84,7 +84,7 @@ impl Kind for Bifurcation {
     }
 }
 
-use studies::plot::{Mark, Plot, Series};
+use figures::{Mark, Plot, Series};
 use studies::sweep::{independent_runs, sweep, sweep_both, Parameter, Point};
 
 /// Scenario unit → library unit of a swept value.

@@ -309,7 +309,7 @@ pub(crate) fn class_name(c: Classification) -> &'static str {
 
 pub(crate) fn svg_file(
     name: &str,
-    svg: Result<String, studies::plot::PlotError>,
+    svg: Result<String, figures::PlotError>,
     warnings: &mut Vec<String>,
     files: &mut Vec<(String, Vec<u8>)>,
 ) {

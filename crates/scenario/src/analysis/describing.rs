@@ -67,7 +67,7 @@ macro_rules! elt_kind {
 }
 elt_kind!(DescribingFunction, false);
 elt_kind!(Hb3, true);
-use studies::plot::{Plot, Series, Style};
+use figures::{Plot, Series, Style};
 
 /// The freeplay (DOF, symmetric δ in the library unit) an ELT acts on, the friction torque on
 /// its DOF, and warnings about the nonlinearities it does not model.

@@ -15,7 +15,7 @@ use crate::check::{observe, positive, speed, speed_grid_count, Checker, MAX_GRID
 use crate::cost::{priced, Estimate, Operation};
 use crate::problem::Problem;
 use crate::spec::Nonlinearity;
-use studies::plot::{vgf_svg, VgfFigure};
+use figures::{vgf_svg, VgfFigure};
 
 /// The `flutter` kind.
 pub(crate) struct Flutter;

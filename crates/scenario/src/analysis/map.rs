@@ -67,7 +67,7 @@ impl Kind for Map {
     }
 }
 
-use studies::plot::{Heatmap, Mark, Plot, Series};
+use figures::{Heatmap, Mark, Plot, Series};
 
 /// Version of the per-case record format (the case store and shard results).
 pub const RECORD_FORMAT: u32 = 1;
@@ -439,7 +439,7 @@ fn compute(
     }
 }
 
-/// The stored record of a case, written atomically (temporary file + rename).
+/// The stored record of a case, written atomically ([`studies::atomic::write_atomic`]).
 fn store_record(dir: &Path, index: usize, hash: &str, r: &CaseRecord) -> std::io::Result<()> {
     // In order: the case's files are listed in the order its analysis wrote them.
     let mut files = Vec::with_capacity(r.files.len());
@@ -451,11 +451,11 @@ fn store_record(dir: &Path, index: usize, hash: &str, r: &CaseRecord) -> std::io
         files.push(json!([n, t]));
     }
     let v = json!({"format": RECORD_FORMAT, "hash": hash, "entry": r.entry, "files": files});
-    std::fs::create_dir_all(dir)?;
     let path = dir.join(format!("case-{index}.json"));
-    let tmp = dir.join(format!(".case-{index}.json.tmp.{}", std::process::id()));
-    std::fs::write(&tmp, serde_json::to_string(&v).unwrap_or_default())?;
-    std::fs::rename(&tmp, &path)
+    studies::atomic::write_atomic(
+        &path,
+        serde_json::to_string(&v).unwrap_or_default().as_bytes(),
+    )
 }
 
 /// A stored record of case `index` with `hash`, if there is a valid one.

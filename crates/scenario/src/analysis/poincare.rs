@@ -57,7 +57,7 @@ impl Kind for Poincare {
     }
 }
 
-use studies::plot::{Mark, Plot, Series};
+use figures::{Mark, Plot, Series};
 use studies::poincare::{distinct_points, run_section, Section, SectionEnd, SectionSettings};
 
 /// §5.3.1: the crossings of `u_l = c` or `u̇_l = c`, each the exact state on the surface.

@@ -63,7 +63,7 @@ impl Kind for Simulate {
     }
 }
 
-use studies::plot::{Mark, Plot, Series};
+use figures::{Mark, Plot, Series};
 
 /// Samples per period of the motion below which the figures of an exact history are sampled
 /// again (a polyline through fewer shows beats that are not there).

@@ -261,3 +261,84 @@ fn every_source_file_opens_with_a_module_doc() {
         );
     }
 }
+
+/// Issue 25 (docs/testing.md): each package's integration tests are one binary, so the test
+/// command links one per package instead of one per file. A package with more than one file
+/// in its `tests/` sets `autotests = false` and lists `tests/main.rs` as a `[[test]]`; every
+/// other file there is then a module of it (`mod name;`) or its own `[[test]]` (with a reason
+/// in Cargo.toml), so that no test file is left out of the build.
+#[test]
+fn integration_tests_are_one_binary_per_package_and_every_file_is_built() {
+    let mut packages: Vec<PathBuf> = workspace_crates()
+        .iter()
+        .map(|k| root().join("crates").join(k))
+        .collect();
+    packages.push(root().join("tests"));
+    let mut merged = 0;
+    for dir in packages {
+        let tests = dir.join("tests");
+        let Ok(entries) = std::fs::read_dir(&tests) else {
+            continue;
+        };
+        let mut files: Vec<String> = entries
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "rs"))
+            .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+            .collect();
+        files.sort();
+        let doc: toml::Table = std::fs::read_to_string(dir.join("Cargo.toml"))
+            .unwrap()
+            .parse()
+            .unwrap();
+        let autotests = doc["package"]
+            .get("autotests")
+            .and_then(|v| v.as_bool())
+            .unwrap_or(true);
+        if autotests {
+            assert!(
+                files.len() <= 1,
+                "{}: {} test files, each its own binary: make them modules of tests/main.rs",
+                dir.display(),
+                files.len()
+            );
+            continue;
+        }
+        merged += 1;
+        let targets: Vec<String> = doc
+            .get("test")
+            .and_then(|t| t.as_array())
+            .map(|a| {
+                a.iter()
+                    .filter_map(|t| t.get("path")?.as_str())
+                    .filter_map(|p| p.strip_prefix("tests/")?.strip_suffix(".rs"))
+                    .map(String::from)
+                    .collect()
+            })
+            .unwrap_or_default();
+        assert!(
+            targets.iter().any(|t| t == "main"),
+            "{}: autotests = false without tests/main.rs",
+            dir.display()
+        );
+        let main = std::fs::read_to_string(tests.join("main.rs")).unwrap();
+        let modules: BTreeSet<&str> = main
+            .lines()
+            .filter_map(|l| l.trim().strip_prefix("mod ")?.strip_suffix(';'))
+            .collect();
+        for f in &files {
+            assert!(
+                targets.contains(f) || modules.contains(f.as_str()),
+                "{}/tests/{f}.rs is neither a module of tests/main.rs nor a [[test]]: it is never built",
+                dir.display()
+            );
+        }
+        if tests.join("common").is_dir() {
+            assert!(
+                modules.contains("common"),
+                "{}: tests/common is not a module",
+                dir.display()
+            );
+        }
+    }
+    assert!(merged >= 9, "{merged} packages with one test binary");
+}

@@ -2,9 +2,7 @@
 //! naming its JSON path, the value and what is allowed — from the program (`check` and
 //! `run`) and from the library's `scenario::check`.
 
-mod common;
-
-use common::{freeplay, run_ok, scenario_file, tmp};
+use crate::common::{freeplay, run_ok, scenario_file, tmp};
 use serde_json::json;
 
 /// A valid base scenario with every analysis kind and both nonlinearities, as a JSON value

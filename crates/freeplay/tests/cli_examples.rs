@@ -2,15 +2,13 @@
 //! speed against the library's own reproduction path (thesis Fig. 20, 47.09 m/s), the schema
 //! against the examples, and the all-or-nothing output directory.
 
-mod common;
-
 use std::path::Path;
 
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, SweepSettings};
 use serde_json::Value;
 
-use common::{examples, examples_dir, freeplay, freeplay_in, run_ok, scenario_file, tmp};
+use crate::common::{examples, examples_dir, freeplay, freeplay_in, run_ok, scenario_file, tmp};
 
 /// Runs one example with `--json --quiet` into a fresh directory and checks what any run must
 /// satisfy: exit 0, stdout is exactly the results JSON also written to the directory, every

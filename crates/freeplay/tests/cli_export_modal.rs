@@ -4,12 +4,10 @@
 //! writable; 2 for bad input), a message naming the file or the JSON path, and no output
 //! file (complete or partial) and no temporary left behind.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 
+use crate::common::{freeplay, freeplay_closed_stdout, listing, run_ok, scenario_file, tmp};
 use aeromodel::{Preset, TypicalSection};
-use common::{freeplay, freeplay_closed_stdout, listing, run_ok, scenario_file, tmp};
 use dynsys::exact_flutter_points;
 use serde_json::{json, Value};
 

@@ -4,14 +4,14 @@
 //! does), and a few hundred through the built program. Nothing may panic; every input is
 //! either accepted or rejected with at least one message naming a path.
 
-mod common;
+use crate::common;
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use rayon::prelude::*;
 use serde_json::Value;
 
-use common::{examples, freeplay, freeplay_closed_stdout, scenario_file, tmp};
+use crate::common::{examples, freeplay, freeplay_closed_stdout, scenario_file, tmp};
 
 /// xorshift64* (Vigna 2016): small, deterministic, good enough to pick mutations.
 struct Rng(u64);

@@ -3,9 +3,7 @@
 //! --json` prints the problems object of `check --json` on bad input, and `freeplay flutter`
 //! prints its result on stdout (also with `--quiet`, which only silences stderr).
 
-mod common;
-
-use common::{freeplay, scenario_file, tmp};
+use crate::common::{freeplay, scenario_file, tmp};
 use serde_json::{json, Value};
 
 fn file(name: &str, v: Value) -> String {

@@ -4,15 +4,13 @@
 //! or a full disk on stdout never panics; concurrent runs into one directory are told apart,
 //! and temporaries of killed runs are removed. `check` estimates each analysis' work.
 
-mod common;
-
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 #[cfg(target_os = "linux")]
-use common::freeplay_full_stdout;
-use common::{
+use crate::common::freeplay_full_stdout;
+use crate::common::{
     examples_dir, freeplay, freeplay_closed_stdout, freeplay_in, run_ok, scenario_file, tmp,
 };
 

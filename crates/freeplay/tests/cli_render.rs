@@ -6,11 +6,9 @@
 //! on stderr, not asserted, until the plot layer fixes it (the test then asks for the entry to
 //! be removed). Every other figure must pass.
 
-mod common;
-
 use std::path::Path;
 
-use common::{examples, freeplay, tmp};
+use crate::common::{examples, freeplay, tmp};
 
 /// `(example stem, figure file, why it fails)`: failures of the render check found when the
 /// check was introduced, to be fixed in the plot layer (crates/studies/src/plot.rs).

@@ -5,12 +5,12 @@
 //! it; results of another scenario and a case delivered twice are refused; bad requests
 //! exit 2 and write nothing; an interrupted map run resumes from its finished cases.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{freeplay, scenario_file, tmp};
+use crate::common::{freeplay, scenario_file, tmp};
 
 /// A small map (2 × 2 cases, 3-speed airspeed sweeps) with every case's files kept.
 const SMALL: &str = r#"{

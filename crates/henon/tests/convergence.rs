@@ -3,9 +3,7 @@
 //! kink), a relay oscillator (force with a jump in x) and a Coulomb-friction oscillator
 //! (force with a jump in ẋ, Eq. 2).
 
-mod common;
-
-use common::{slope, Freeplay, Relay};
+use crate::common::{slope, Freeplay, Relay};
 use henon::{
     intervals, ButcherTableau, EventKind, EventLocation, ExactAffine, Integrator, PiecewiseSystem,
     Rhs, RkHenon, Settings, StopReason, Surface,

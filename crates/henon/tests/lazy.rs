@@ -1,9 +1,7 @@
 //! The exact propagator builds a region's cached exponentials on its first visit (issue 13,
 //! large models: 3^k regions for k freeplays), within a memory bound.
 
-mod common;
-
-use common::Freeplay;
+use crate::common::Freeplay;
 use henon::{ExactAffine, HenonError, Integrator, Settings};
 
 fn problem() -> Freeplay {

@@ -2,9 +2,7 @@
 //! extremes"), Poincaré sections with a direction, general linear surfaces, several events in
 //! one step (App. B "multiple freeplay").
 
-mod common;
-
-use common::Freeplay;
+use crate::common::Freeplay;
 use henon::{
     intervals, ButcherTableau, Direction, EventKind, ExactAffine, Integrator, Observer,
     PiecewiseSystem, Rhs, RkHenon, Settings, Side, StopReason, Surface,

@@ -2,9 +2,7 @@
 //! field (thesis §3.3: a detector "avoiding wasting time when integrating a decay or flutter
 //! solution").
 
-mod common;
-
-use common::Freeplay;
+use crate::common::Freeplay;
 use faer::Mat;
 use henon::{
     intervals, sign_table, AffineSystem, ButcherTableau, ExactAffine, HenonError, Integrator,

@@ -6,9 +6,7 @@
 //! generic motion. The ordered crossing lists of RK4 + Hénon and of the exact propagator at
 //! the same step must match a fine-step exact reference: no crossing missed, none misordered.
 
-mod common;
-
-use common::Rng;
+use crate::common::Rng;
 use faer::Mat;
 use henon::{
     sign_table, AffineSystem, ButcherTableau, Direction, Event, EventKind, ExactAffine, Integrator,

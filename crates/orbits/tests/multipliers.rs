@@ -9,7 +9,7 @@
 
 #![allow(non_snake_case)]
 
-mod common;
+use crate::common;
 
 use faer::Mat;
 use henon::{intervals, AffineSystem, Surface};

@@ -3,7 +3,7 @@
 
 #![allow(non_snake_case)]
 
-mod common;
+use crate::common;
 
 use faer::Mat;
 use henon::AffineSystem;

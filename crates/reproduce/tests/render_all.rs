@@ -1,7 +1,7 @@
 //! Every figure of the slower reproduction targets (`integration`, `ch3`, `ch5`, `wings`) rendered with
 //! resvg (`svgcheck`): not blank, every text drawn and inside the canvas. `linear` and `ch4`
 //! are checked in CI by `unique_ids.rs`; these targets take minutes, so this test is ignored
-//! in CI and run with `cargo test --release -p reproduce --test render_all -- --ignored`.
+//! in CI and run with `cargo test --release -p reproduce --test main render_all -- --ignored`.
 
 use reproduce::run_target;
 use studies::progress::Progress;

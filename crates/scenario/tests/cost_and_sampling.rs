@@ -1,5 +1,9 @@
 //! Issue 24, items 9 and 19: the work estimate of `lco-continuation` against measured runs of
 //! different sizes, and `simulate`'s history sampled at exactly the requested `sample_dt_s`.
+//!
+//! `cost_and_sampling` is its own test binary (crates/scenario/Cargo.toml), not a module of
+//! tests/main.rs: the cost test measures the CPU time of the whole process, which the other
+//! tests of the crate would add to if they ran beside it.
 
 use std::sync::Mutex;
 

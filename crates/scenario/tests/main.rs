@@ -1,0 +1,22 @@
+//! The integration tests of `scenario` as one test binary: each file beside this one is a
+//! module (issue 25: one binary to link per crate instead of one per file; see
+//! docs/testing.md). A new test file is added here as `mod name;`.
+//! `cost_and_sampling.rs` is the exception, its own binary (Cargo.toml): its cost test
+//! measures the CPU time of the whole process, which tests running beside it would add to.
+
+mod campaign;
+mod continuation;
+mod continuation_starts;
+mod continuation_walk;
+mod edge_cases;
+mod input_bounds;
+mod inputs;
+mod map;
+mod minstate;
+mod modal;
+mod no_wrong_number;
+mod thesis_scenarios;
+mod units;
+mod wing;
+mod wrong_numbers;
+mod zero_speed;

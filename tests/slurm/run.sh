@@ -14,7 +14,8 @@
 #      with `sbatch --array=K`, and the merge must then be identical again;
 #   5. always stops the daemons it started, by their pid files (trap), and removes its files.
 # Prints the wall times of the single run (1 and 2 threads), the 4-task array and the merge.
-# Usage: bash tests/slurm/run.sh   (from anywhere; builds the release freeplay if needed)
+# Usage: bash tests/slurm/run.sh   (from anywhere; builds the release freeplay as the test
+#        command does, if needed)
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$repo"
@@ -28,7 +29,10 @@ if ! command -v sbatch >/dev/null || ! command -v slurmctld >/dev/null || ! comm
         apt-get install -y -q --no-install-recommends slurm-wlm munge
 fi
 
-cargo build --release -q --workspace
+# The program as `cargo test --release --workspace` (tests/run.sh) builds it: nothing to compile
+# after that command. `cargo build --workspace` would unify features without the
+# dev-dependencies and compile every workspace crate once more (docs/testing.md).
+cargo test --release --workspace --no-run -q
 freeplay="${CARGO_TARGET_DIR:-$repo/target}/release/freeplay"
 test -x "$freeplay"
 scenario="$repo/examples/a1-envelope.json"

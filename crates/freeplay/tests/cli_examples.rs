@@ -8,16 +8,16 @@ use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, SweepSettings};
 use serde_json::Value;
 
-use crate::common::{examples, examples_dir, freeplay, freeplay_in, run_ok, scenario_file, tmp};
+use crate::common::{
+    example_run, examples, examples_dir, freeplay, freeplay_in, run_ok, scenario_file, tmp,
+};
 
-/// Runs one example with `--json --quiet` into a fresh directory and checks what any run must
-/// satisfy: exit 0, stdout is exactly the results JSON also written to the directory, every
-/// analysis ok, every listed file present and free of NaN/inf.
+/// The run of one example with `--json --quiet` into a fresh directory (once per process:
+/// `common::example_run`, shared with `cli_render`), checked for what any run must satisfy:
+/// exit 0, stdout is exactly the results JSON also written to the directory, every analysis
+/// ok, every listed file present and free of NaN/inf.
 fn run_example(name: &str) -> Value {
-    let path = examples_dir().join(format!("{name}.json"));
-    let dir = tmp(&format!("ex-{name}"));
-    let out_dir = dir.join("out");
-    let o = run_ok(&path, &out_dir, &["--json"]);
+    let (o, out_dir) = example_run(name);
     assert!(o.stderr.is_empty(), "--quiet printed: {}", o.stderr);
     let r: Value = serde_json::from_str(&o.stdout).expect("stdout is one JSON document");
     let on_disk = std::fs::read_to_string(out_dir.join("results.json")).unwrap();
@@ -272,6 +272,7 @@ fn custom_table1_and_parts_airfoils_run() {
 /// relative; stable, with a trivial multiplier at 1 to 1e-9 and every multiplier listed.
 #[test]
 fn a1_lco_continuation_reports_the_time_domain_lcos_at_20_30_40() {
+    // The run is shared with cli_render (common::example_run): near 0 s when it ran first.
     let started = std::time::Instant::now();
     let r = run_example("a1-lco-continuation");
     let c = result(&r, 0);

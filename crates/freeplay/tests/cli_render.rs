@@ -8,7 +8,7 @@
 
 use std::path::Path;
 
-use crate::common::{examples, freeplay, tmp};
+use crate::common::{example_run, examples};
 
 /// `(example stem, figure file, why it fails)`: failures of the render check found when the
 /// check was introduced, to be fixed in the plot layer (crates/studies/src/plot.rs).
@@ -27,22 +27,15 @@ fn svgs(dir: &Path) -> Vec<String> {
 
 #[test]
 fn every_figure_of_every_example_renders_with_its_text_on_the_canvas() {
-    let root = tmp("render");
     let (mut failures, mut known, mut checked) = (Vec::new(), Vec::new(), 0);
     let mut fixed: Vec<String> = Vec::new();
     let (mut texts, mut min_ink, mut render_s) = (0, f64::INFINITY, 0.0);
     for ex in examples() {
         let stem = ex.file_stem().unwrap().to_string_lossy().into_owned();
-        let out = root.join(&stem);
-        let o = freeplay(&[
-            "run",
-            ex.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ]);
+        // The run `cli_examples` checks too (common::example_run: once per process).
+        let (o, out) = example_run(&stem);
         assert_eq!(o.code, 0, "{stem}: {}", o.stderr);
-        let figures = svgs(&out);
+        let figures = svgs(out);
         assert!(!figures.is_empty(), "{stem}: no SVG written");
         let index = std::fs::read_to_string(out.join("index.html")).unwrap();
         for f in &figures {

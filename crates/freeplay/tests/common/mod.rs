@@ -2,8 +2,10 @@
 //! scenarios, fresh temporary directories.
 #![allow(dead_code)]
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::{Mutex, OnceLock};
 
 /// The repository's `examples/` directory.
 pub fn examples_dir() -> PathBuf {
@@ -116,4 +118,29 @@ pub fn scenario_file(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
     p
+}
+
+/// `freeplay run examples/NAME.json --out DIR/out --quiet --json` (asserted to succeed), run
+/// once per test process: `cli_examples`' checks of each example and `cli_render`'s render
+/// check of every figure read the same run (one binary since issue 25, docs/testing.md)
+/// instead of running every example twice. `--json` changes only stdout: the files are
+/// written before the results are printed (`freeplay run`). Returns the run's output and its
+/// output directory, which no test may change.
+pub fn example_run(name: &str) -> &'static (Out, PathBuf) {
+    type Cell = &'static OnceLock<(Out, PathBuf)>;
+    static RUNS: OnceLock<Mutex<BTreeMap<String, Cell>>> = OnceLock::new();
+    let cell: Cell = *RUNS
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .entry(name.to_string())
+        .or_insert_with(|| Box::leak(Box::new(OnceLock::new())));
+    // Outside the map's lock: runs of different examples go on in parallel, a second caller
+    // of the same example waits for the first.
+    cell.get_or_init(|| {
+        let path = examples_dir().join(format!("{name}.json"));
+        let out_dir = tmp(&format!("ex-{name}")).join("out");
+        let o = run_ok(&path, &out_dir, &["--json"]);
+        (o, out_dir)
+    })
 }

@@ -1,0 +1,69 @@
+//! A defect found after issue 24's fixes (docs/changes.md, "Checked after the fixes"): on a
+//! branch with friction the orbits' anchor state `x(0)` slides along the orbit from step to
+//! step (the moving phase section), until a switching crossing passes through `t = 0 ≡ T`;
+//! there the walk reports a fold that is not there and retraces the branch. The issue's own
+//! item-3 case shows it: A1, 0.5° freeplay and 0.0025 N m/m friction on β, airspeed 15–45 m/s
+//! from a time run at 30 m/s. The golden values are a time-domain sweep's: the same LCO
+//! (13.0 Hz) exists at 15 m/s, reached by a decreasing airspeed sweep from 20 m/s.
+//!
+//! Ignored until the walk re-anchors its orbits off the switching surfaces; run with
+//! `cargo test --release -p scenario --test continuation_friction_phase -- --ignored`.
+
+use scenario::{self, output, NoProgress};
+use serde_json::{json, Value};
+
+fn run(s: &Value) -> Value {
+    let (sc, b) = scenario::check(&s.to_string()).unwrap_or_else(|p| panic!("rejected {p:?}"));
+    let out = scenario::run::run(&sc, &b, &NoProgress);
+    serde_json::from_str(&output::results_json(&out)).unwrap()
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+#[test]
+#[ignore = "open: spurious fold where a crossing passes t = 0 on a friction branch (docs/changes.md)"]
+fn a_friction_branch_has_no_fold_where_its_anchor_crosses_a_surface() {
+    let r = run(&json!({
+        "version": 1, "airfoil": {"preset": "A1"},
+        "nonlinearities": [{"kind": "freeplay", "dof": 2, "delta_deg": 0.5},
+                           {"kind": "friction", "dof": 2, "torque_nm_per_m": 0.0025}],
+        "analyses": [
+            {"kind": "lco-continuation", "name": "cont", "parameter": "airspeed",
+             "from": 15.0, "to": 45.0, "branch_switching": false,
+             "start": {"speed_m_s": 30.0}},
+            {"kind": "bifurcation", "name": "sweep", "parameter": "airspeed",
+             "values": [20.0, 15.0], "direction": "down", "t_max_s": 60.0}
+        ]
+    }));
+    let cont = &r["analyses"][0];
+    assert_eq!(cont["status"], "ok", "{}", cont["error"]);
+    let res = &cont["result"];
+    let folds: Vec<f64> = res["bifurcations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|b| b["kind"] == "fold")
+        .map(|b| f(&b["value"]))
+        .collect();
+    assert!(folds.is_empty(), "folds at {folds:?} m/s");
+    let pts = res["branches"][0]["points"].as_array().unwrap();
+    let ends = [f(&pts[0]["value"]), f(&pts[pts.len() - 1]["value"])];
+    let (lo, hi) = (ends[0].min(ends[1]), ends[0].max(ends[1]));
+    assert!(lo == 15.0 && hi == 45.0, "the branch ends at {ends:?} m/s");
+    // The time-domain LCO at 15 m/s is the branch's orbit there.
+    let sweep = &r["analyses"][1]["result"]["branches"][0]["points"][1];
+    assert_eq!(sweep["classification"], "lco", "{sweep}");
+    let at15 = pts
+        .iter()
+        .find(|p| f(&p["value"]) == 15.0)
+        .expect("a point at 15 m/s");
+    let (f_td, f_c) = (f(&sweep["lco_frequency_hz"]), f(&at15["frequency_hz"]));
+    assert!((f_c / f_td - 1.0).abs() < 1e-8, "{f_c} vs {f_td} Hz");
+    let (a_td, a_c) = (
+        f(&sweep["dofs"][0]["max_deg"]),
+        f(&at15["dofs"][0]["max_deg"]),
+    );
+    assert!((a_c / a_td - 1.0).abs() < 1e-8, "{a_c} vs {a_td} deg");
+}

@@ -699,31 +699,8 @@ fn crate_cycles(krate: &str) -> Vec<String> {
 fn no_crate_has_module_cycles() {
     let mut found = Vec::new();
     for krate in workspace_crates() {
-        // Checked by their own (ignored) tests below while issue 25 reshapes them.
-        if krate == "scenario" || krate == "studies" {
-            continue;
-        }
         found.extend(crate_cycles(&krate));
     }
-    assert!(found.is_empty(), "module cycles:\n{}", found.join("\n"));
-}
-
-/// The scenario layer's module graph, on its own while its redesign (issue 25 items 1 and 4)
-/// removes the circles through `parse`, `validate`, `build` and `modal`.
-#[test]
-#[ignore = "scenario redesign in progress (issue 25)"]
-fn scenario_has_no_module_cycles() {
-    let found = crate_cycles("scenario");
-    assert!(found.is_empty(), "module cycles:\n{}", found.join("\n"));
-}
-
-/// The study library's module graph, on its own while its figures leave it (issue 25 item 6):
-/// today `continuation` builds `plot::Series` (the LCO-branch and bifurcation series) and
-/// `plot`'s tests build their figures from those series.
-#[test]
-#[ignore = "SVG figures leave studies (issue 25 item 6)"]
-fn studies_has_no_module_cycles() {
-    let found = crate_cycles("studies");
     assert!(found.is_empty(), "module cycles:\n{}", found.join("\n"));
 }
 

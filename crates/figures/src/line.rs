@@ -9,7 +9,7 @@ use crate::axes::{
     clip_run, draw_legend, finite_bounds, from_axis, legend_width, linear_range, runs,
     tick_formatter, to_axis, Exit, LegendEntry, Run,
 };
-use crate::style::{draw_markers, plot_looks, Style, FONT};
+use crate::style::{draw_markers, Look, Style, FONT, PALETTE};
 use crate::PlotError;
 
 /// Size in pixels of a line plot.
@@ -512,6 +512,43 @@ pub fn scatter_svg(
         .svg()
 }
 
+/// The look of every series of a plot: a fixed [`Style`] where a series has one; the others
+/// take the palette and shapes in order, skipping the colours the fixed styles of this plot
+/// use, so that no two kinds share a colour within a figure.
+pub(crate) fn plot_looks(series: &[Series]) -> Vec<Look> {
+    let reserved: Vec<RGBColor> = series
+        .iter()
+        .filter_map(|s| s.style.map(Style::rgb))
+        .collect();
+    let free: Vec<RGBColor> = PALETTE
+        .iter()
+        .copied()
+        .filter(|c| !reserved.contains(c))
+        .collect();
+    let free = if free.is_empty() {
+        PALETTE.to_vec()
+    } else {
+        free
+    };
+    let mut auto = 0;
+    series
+        .iter()
+        .map(|s| match s.style {
+            Some(st) => Look {
+                color: st.rgb(),
+                shape: st.shape,
+                edge: if st.outlined { BLACK } else { st.rgb() },
+                radius: MARKER_RADIUS + i32::from(st.outlined),
+            },
+            None => {
+                let look = Look::plain(free[auto % free.len()], SHAPES[auto % SHAPES.len()]);
+                auto += 1;
+                look
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -682,5 +719,44 @@ mod tests {
             0,
             "unstable markers are hollow"
         );
+    }
+}
+
+/// The fixed styles of [`crate::style`], drawn in a line plot.
+#[cfg(test)]
+mod fixed_style_tests {
+    use crate::test_support::{assert_well_formed, legend_line, legend_marker};
+    use crate::{Mark, Plot, Series, Style};
+
+    #[test]
+    fn fixed_styles_draw_their_own_colour_shape_and_edge() {
+        let pts = vec![(0.0, 0.0), (1.0, 1.0)];
+        let svg = Plot::new("t", "x", "y")
+            .with(Series::new("a", pts.clone()))
+            .with(Series::new("b", pts.clone()))
+            .with(
+                Series::new("start", pts.clone())
+                    .mark(Mark::Markers)
+                    .style(Style::START),
+            )
+            .with(
+                Series::new("fold", pts)
+                    .mark(Mark::Markers)
+                    .style(Style::bifurcation("fold")),
+            )
+            .svg()
+            .unwrap();
+        assert_well_formed(&svg);
+        let (tag, fill, corners) = legend_marker(&svg, "start");
+        assert_eq!((tag.as_str(), fill.as_str()), ("polygon", "#000000"));
+        assert_eq!(corners.len(), 10, "a five-pointed star");
+        // Squares are drawn as plotters' rectangles (the marker tests of main count them).
+        let (tag, fill, _) = legend_marker(&svg, "fold");
+        assert_eq!((tag.as_str(), fill.as_str()), ("rect", "#D62728"));
+        // Outlined: a black edge around the red square (chart and legend).
+        assert!(svg.contains(r##"fill="#D62728""##));
+        assert!(svg.matches(r##"stroke="#000000""##).count() >= 3);
+        // The second auto series, red by the palette, skips the red of the fold.
+        assert_ne!(legend_line(&svg, "b"), "#D62728");
     }
 }

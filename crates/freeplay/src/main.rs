@@ -278,7 +278,7 @@ fn export_modal(path: &Path, out: &Path, npy: bool) -> ExitCode {
         Ok((_, b)) => b,
         Err(p) => return report_problems(path, &p),
     };
-    let model = match scenario::modal::export(&b) {
+    let model = match b.modal_model() {
         Ok(m) => m,
         Err(p) => return report_problems(path, &[p]),
     };

@@ -664,28 +664,3 @@ pub fn to_npy_files(m: &ModalModel, stem: &str) -> std::io::Result<(NamedFiles, 
     });
     Ok((files, json))
 }
-
-/// The modal model of any scenario: a wing's (`Wing::modal_model`), a typical section's ([`ModalModel::from_section`], the
-/// exact Theodorsen `Q_a(ik)` of Eq. 6 on the scenario's RFA grid, so that a Roger fit with the
-/// same lags reproduces the section's model), or a modal model as given (before any MGCS).
-pub fn export(b: &super::Built) -> Result<ModalModel, Problem> {
-    if let Some(m) = &b.modal {
-        return Ok(m.model.clone());
-    }
-    if let Some(w) = &b.wing {
-        // The wing's exact strip-theory Q(ik) on the scenario's RFA grid: Roger's fit with
-        // the same lags over this table reproduces the wing's model.
-        let mut k = b.aero.rfa.grid();
-        k.sort_by(f64::total_cmp);
-        k.dedup();
-        return Ok(w.modal_model(&k));
-    }
-    let params = b
-        .params
-        .clone()
-        .ok_or_else(|| Problem::new("airfoil", "no section parameters"))?;
-    let section = aeromodel::TypicalSection::new(params)
-        .map_err(|e| Problem::new("airfoil", e.to_string()))?;
-    ModalModel::from_section(&section, &b.aero)
-        .map_err(|e| Problem::new("aerodynamics", e.to_string()))
-}

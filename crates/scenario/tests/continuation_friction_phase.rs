@@ -7,7 +7,7 @@
 //! (13.0 Hz) exists at 15 m/s, reached by a decreasing airspeed sweep from 20 m/s.
 //!
 //! Ignored until the walk re-anchors its orbits off the switching surfaces; run with
-//! `cargo test --release -p scenario --test continuation_friction_phase -- --ignored`.
+//! `cargo test --release -p scenario --test main continuation_friction_phase -- --ignored`.
 
 use scenario::{self, output, NoProgress};
 use serde_json::{json, Value};

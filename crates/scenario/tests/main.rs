@@ -6,6 +6,7 @@
 
 mod campaign;
 mod continuation;
+mod continuation_friction_phase;
 mod continuation_starts;
 mod continuation_walk;
 mod edge_cases;

@@ -1,5 +1,5 @@
 //! SVG figures of the study library's results, and HTML contact sheets of them: V-g-f diagrams
-//! (thesis Fig. 20, Fig. 36; [`vgf`]), line and scatter plots ([`line`]), heat maps of
+//! (thesis Fig. 20, Fig. 36; [`vgf`]), line and scatter plots ([`line`](mod@line)), heat maps of
 //! parameter maps ([`heatmap`]), the series of continuation figures ([`branches`]), and the
 //! contact sheet that shows a run's figures as thumbnails ([`gallery`]).
 //!

@@ -273,7 +273,7 @@ pub fn write_output(dir: &Path, target: &str, out: &Output) -> Result<(), ReproE
 /// The contact sheet `figures.html` of a run: for each target that ran, in run order, a
 /// heading, its method and a link to its table (`<target>.md`), then its figures (paths
 /// relative to the output directory, as in [`Output::files`]) as thumbnails linking to the
-/// SVGs ([`studies::gallery`]). Only what the run produced is listed.
+/// SVGs ([`figures::gallery`]). Only what the run produced is listed.
 pub fn figures_html<T: AsRef<str>, S: AsRef<str>>(targets: &[(T, Vec<S>)]) -> String {
     use figures::gallery::{escape, href, thumbnails};
     let n: usize = targets.iter().map(|(_, f)| f.len()).sum();

@@ -7,7 +7,7 @@
 //! `id, source, thesis, ours, unit, rel_diff`, a missing value as `null`) with [`write_jsonl`],
 //! and shown to humans with [`markdown_table`].
 //!
-//! Files are written through [`write_atomic`](crate::atomic::write_atomic): a reader sees either
+//! Files are written through [`write_atomic`]: a reader sees either
 //! the old file or the complete new one.
 
 use std::io;
@@ -138,10 +138,10 @@ pub fn parse_jsonl(text: &str) -> Result<Vec<Record>, ReportError> {
 }
 
 /// Writes `records` as JSON Lines (one [`Record::to_json_line`] per line, each ending in `\n`)
-/// through [`write_atomic`](crate::atomic::write_atomic).
+/// through [`write_atomic`].
 ///
 /// # Errors
-/// Any I/O error of [`write_atomic`](crate::atomic::write_atomic).
+/// Any I/O error of [`write_atomic`].
 pub fn write_jsonl(path: &Path, records: &[Record]) -> io::Result<()> {
     let mut text = String::new();
     for r in records {

@@ -9,7 +9,7 @@ use crate::axes::{
     clip_run, draw_legend, finite_bounds, from_axis, legend_width, linear_range, runs,
     tick_formatter, to_axis, Exit, LegendEntry, Run,
 };
-use crate::style::{draw_markers, Look, Style, FONT, PALETTE};
+use crate::style::{draw_markers, Look, Style, FONT, MARKER_RADIUS, PALETTE, SHAPES};
 use crate::PlotError;
 
 /// Size in pixels of a line plot.

@@ -155,7 +155,7 @@ impl Style {
         }
     }
 
-    fn rgb(self) -> RGBColor {
+    pub(crate) fn rgb(self) -> RGBColor {
         RGBColor(self.color.0, self.color.1, self.color.2)
     }
 }

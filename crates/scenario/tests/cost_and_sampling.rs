@@ -215,8 +215,14 @@ fn two_aileron_continuation(max_points: usize) -> Value {
 /// The estimate of `lco-continuation` against the CPU time of real runs of different sizes: A1
 /// (27 states) with 8 and 32 shooting segments, and a two-aileron wing (72 states). The old
 /// estimate (400 steps of n² per orbit, whatever the segments) was 7× low with 32 segments.
+///
+/// What must hold on any machine is the estimate's *scaling* with the work: the ratios
+/// estimate/measured of the three runs agree within a factor of 3. Their common level is the
+/// machine's speed against the reference machine of `scenario::cost`, and on the reference
+/// machine itself it moved by a factor of 4 with the load (0.60–1.26 at load 15 on 2026-12-21,
+/// 2.5–5.0 at load 5 on 2026-12-24): it is printed, not asserted.
 #[test]
-fn continuation_estimate_is_within_a_factor_3_of_measured_runs() {
+fn continuation_estimate_scales_within_a_factor_3_of_measured_runs() {
     let _g = serial();
     faer::set_global_parallelism(faer::Par::Seq);
     let cases = [
@@ -224,6 +230,7 @@ fn continuation_estimate_is_within_a_factor_3_of_measured_runs() {
         ("A1, 32 segments", a1_continuation(32, 20)),
         ("two-aileron wing", two_aileron_continuation(20)),
     ];
+    let mut ratios = Vec::new();
     for (what, s) in cases {
         let (s, b) = checked(&s);
         let est = scenario::analysis::estimate(&s, &b).remove(0);
@@ -241,12 +248,19 @@ fn continuation_estimate_is_within_a_factor_3_of_measured_runs() {
             "{what}: estimated {:.2} s, measured {t:.2} s CPU ({ratio:.2})",
             est.seconds
         );
-        assert!(
-            (1.0 / 3.0..=3.0).contains(&ratio),
-            "{what}: estimated {} s, measured {t} s CPU: {est:?}",
-            est.seconds
-        );
+        ratios.push((what, ratio, est));
     }
+    let lo = ratios.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+    let hi = ratios.iter().map(|r| r.1).fold(0.0, f64::max);
+    assert!(
+        hi / lo <= 3.0,
+        "estimate/measured ratios {:?} spread by {:.2} (> 3): the estimate does not scale with the work",
+        ratios
+            .iter()
+            .map(|r| (r.0, r.1, r.2.what.clone()))
+            .collect::<Vec<_>>(),
+        hi / lo
+    );
 }
 
 /// The estimate counts what the continuation may do: every branch (with branch switching, up

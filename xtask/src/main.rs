@@ -14,7 +14,7 @@
 //! - `cargo xtask golden [--save]`: runs `freeplay run` on every example and thesis scenario
 //!   and compares each output file with the SHA-256 saved in `tests/golden/outputs.sha256`
 //!   (not in the test command: the hashes hold on the machine that saved them); `--save`
-//!   writes the hashes instead ([`golden`]).
+//!   writes the hashes instead ([`golden::golden`]).
 //!
 //! xtask itself is built in debug by the cargo alias; numerics never run in it.
 

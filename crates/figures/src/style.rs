@@ -59,7 +59,7 @@ pub(crate) fn series_style(i: usize) -> (RGBColor, Shape) {
 
 /// A fixed look of a series: the same colour and marker shape in every figure, whatever
 /// else the figure holds and in whatever order (docs/figures.md). Series without one take
-/// the palette in order ([`Series::style`]).
+/// the palette in order ([`crate::Series::style`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Style {
     /// Line and marker colour (RGB).

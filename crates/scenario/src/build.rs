@@ -266,7 +266,7 @@ fn finite_state_matrix<A>(
             .map(|a| (0..a.nrows()).all(|i| (0..a.ncols()).all(|j| a[(i, j)].is_finite())))
             .unwrap_or(false)
     };
-    if finite(0.0) && finite(crate::check::MAX_SPEED) {
+    if finite(0.0) && finite(crate::checker::MAX_SPEED) {
         return Ok(());
     }
     let Some(params) = params else {

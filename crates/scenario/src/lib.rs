@@ -11,7 +11,7 @@
 
 pub mod analysis;
 pub mod build;
-pub mod check;
+pub mod checker;
 pub mod cost;
 pub mod dof;
 pub(crate) mod fields;

@@ -517,7 +517,7 @@ pub fn schema() -> Value {
             ]},
             "structural_damping": damping(),
             "aerodynamics": obj(json!({
-                "rho_kg_m3": json!({"type": "number", "minimum": crate::check::MIN_DENSITY, "maximum": crate::check::MAX_DENSITY, "description": "air density [kg/m^3]", "default": 1.225}),
+                "rho_kg_m3": json!({"type": "number", "minimum": crate::checker::MIN_DENSITY, "maximum": crate::checker::MAX_DENSITY, "description": "air density [kg/m^3]", "default": 1.225}),
                 "rfa": strs(&["roger", "minimum-state"], "rational function fit: Roger's Eq. 7 ((n_lag + 2)·n states) or Karpel's minimum-state form (2n + n_lag states)", Some("roger")),
                 "lags": arr(pos("lag"), "lag parameters of the fit, Roger's or minimum-state (default the seven of §2.4)"),
                 "k_max": pos_d("largest reduced frequency of the fit", 2.0),

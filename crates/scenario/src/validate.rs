@@ -8,8 +8,8 @@
 use aeromodel::{Preset, StructuralDamping};
 
 use crate::analysis::Scenario;
-use crate::check::{inside, nonneg, positive, Checker};
-pub use crate::check::{
+use crate::checker::{inside, nonneg, positive, Checker};
+pub use crate::checker::{
     lattice_count, speed_grid_count, MAX_DENSITY, MAX_GRID, MAX_SAMPLES, MAX_SPEED, MAX_STEPS,
     MAX_TIME, MIN_DENSITY,
 };

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{Earlier, Kind};
 use crate::analysis::Analysis;
-use crate::check::{
+use crate::checker::{
     first_observed, grid, initial, initial_vs_bound, integration, lco, observe, speed, time,
     Checker, MAX_SPEED,
 };

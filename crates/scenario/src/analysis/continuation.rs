@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 use super::bifurcation::{default_modal_amplitude, default_t_max, BifurcationSpec};
 use super::{AnalysisSpec, Earlier, Kind};
 use crate::analysis::Analysis;
-use crate::check::{initial, observe, positive, speed, time, Checker, MAX_SPEED, MAX_STEPS};
+use crate::checker::{initial, observe, positive, speed, time, Checker, MAX_SPEED, MAX_STEPS};
 use crate::cost::{Estimate, Operation};
 use crate::problem::Problem;
 use crate::spec::{

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use super::Earlier;
 use crate::analysis::Analysis;
 use crate::build::elt_freeplay;
-use crate::check::{
+use crate::checker::{
     lattice_count, positive, speed, speed_grid_count, Checker, MAX_GRID, MAX_SPEED,
 };
 use crate::cost::{priced, Estimate, Operation};
@@ -123,7 +123,7 @@ pub(super) fn elt_target(
 }
 
 pub(crate) fn elt_sweep(v_min: f64, v_max: f64, step: f64) -> SweepSettings {
-    let n = crate::check::speed_grid_count(v_min, v_max, step) as usize;
+    let n = crate::checker::speed_grid_count(v_min, v_max, step) as usize;
     SweepSettings::new(v_min, v_max, n)
 }
 

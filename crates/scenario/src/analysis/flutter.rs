@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::context::{c, err, svg_file, Ctx, Produced, Res};
 use super::{Earlier, Kind};
 use crate::analysis::Analysis;
-use crate::check::{observe, positive, speed, speed_grid_count, Checker, MAX_GRID, MAX_SPEED};
+use crate::checker::{observe, positive, speed, speed_grid_count, Checker, MAX_GRID, MAX_SPEED};
 use crate::cost::{priced, Estimate, Operation};
 use crate::problem::Problem;
 use crate::spec::Nonlinearity;
@@ -55,7 +55,7 @@ impl Kind for Flutter {
 /// (reproduce::linear), so a preset scenario takes the same code path as Table 5.
 pub fn flutter_sweep(f: &FlutterSpec) -> SweepSettings {
     let n = f.n_points.unwrap_or_else(|| {
-        crate::check::speed_grid_count(f.v_min_m_s, f.v_max_m_s, f.speed_step_m_s) as usize
+        crate::checker::speed_grid_count(f.v_min_m_s, f.v_max_m_s, f.speed_step_m_s) as usize
     });
     SweepSettings::new(f.v_min_m_s, f.v_max_m_s, n.max(2))
 }
@@ -119,7 +119,7 @@ fn rfa_report(model: &AeroelasticModel) -> RfaReport {
 pub struct CrossingResult {
     /// Its airspeed [m/s], refined to `speed_tol_m_s`.
     pub speed_m_s: f64,
-    /// Its frequency [Hz].
+    /// Its frequency \[Hz\].
     pub frequency_hz: f64,
     /// `destabilising` or `stabilising`.
     pub direction: &'static str,
@@ -136,7 +136,7 @@ pub struct CrossingResult {
 pub struct FlutterResult {
     /// The lowest destabilising crossing [m/s] (none in the range: null).
     pub flutter_speed_m_s: Option<f64>,
-    /// Its frequency [Hz].
+    /// Its frequency \[Hz\].
     pub flutter_frequency_hz: Option<f64>,
     /// Every crossing, by speed.
     pub crossings: Vec<CrossingResult>,

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::describing::{default_elt_step, default_elt_v_min, default_p_count, elt_common};
 use super::Earlier;
 use crate::analysis::Analysis;
-use crate::check::{positive, Checker};
+use crate::checker::{positive, Checker};
 use crate::cost::{priced, Estimate, Operation};
 use crate::problem::Problem;
 use crate::spec::Nonlinearity;

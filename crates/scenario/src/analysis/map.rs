@@ -25,7 +25,7 @@ use super::context::{c, j, Ctx, Produced, Res, RunOptions};
 use super::{AnalysisSpec, Earlier, Kind};
 use crate::analysis::Analysis;
 use crate::analysis::Scenario;
-use crate::check::{grid, speed, Checker, MAX_DENSITY, MAX_SPEED, MIN_DENSITY};
+use crate::checker::{grid, speed, Checker, MAX_DENSITY, MAX_SPEED, MIN_DENSITY};
 use crate::cost::Estimate;
 use crate::problem::Problem;
 use crate::progress::NoProgress;

@@ -1,5 +1,5 @@
-//! The analysis kinds, one module each, behind one trait ([`Kind`]) and registered in one
-//! place ([`registry!`] below).
+//! The analysis kinds, one module each, behind one trait (`Kind`, crate-private) and registered in
+//! one place (the `registry!` list below).
 //!
 //! A kind's module holds everything that is that kind's own: its part of the scenario file
 //! (the serde spec type with its defaults), its validation, its cost estimate, its run and its
@@ -16,7 +16,7 @@ use serde_json::Value;
 pub use context::RunOptions;
 
 use crate::build::Built;
-use crate::check::Checker;
+use crate::checker::Checker;
 use crate::cost::Estimate;
 use crate::problem::Problem;
 use crate::progress::NoProgress;
@@ -173,14 +173,14 @@ macro_rules! registry {
                 }
             }
 
-            /// Whether the kind integrates in time ([`Kind::TIME_DOMAIN`]).
+            /// Whether the kind integrates in time (`Kind::TIME_DOMAIN`).
             pub fn time_domain(&self) -> bool {
                 match self {
                     $(AnalysisSpec::$variant(_) => <$kind as Kind>::TIME_DOMAIN,)*
                 }
             }
 
-            /// Whether it runs after the others ([`Kind::RUNS_LAST`]).
+            /// Whether it runs after the others (`Kind::RUNS_LAST`).
             pub fn runs_last(&self) -> bool {
                 match self {
                     $(AnalysisSpec::$variant(_) => <$kind as Kind>::RUNS_LAST,)*
@@ -456,7 +456,7 @@ pub(crate) fn invalid_message(problems: &[Problem]) -> Option<String> {
 
 /// The estimate of one analysis of a model with `n` states and `n_modes` structural modes
 /// (the oscillatory modes from which §5.3.2's modal initial conditions start): its kind's own
-/// count ([`Kind::estimate`]).
+/// count (`Kind::estimate`).
 pub fn estimate_analysis(a: &Analysis, n: usize, n_modes: usize) -> Estimate {
     let mut e = a.spec.estimate(&a.name, n, n_modes);
     e.kind = a.spec.kind();

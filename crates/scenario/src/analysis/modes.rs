@@ -20,7 +20,7 @@ use serde_json::Value;
 use super::context::{c, err, Ctx, Produced, Res};
 use super::{Earlier, Kind};
 use crate::analysis::Analysis;
-use crate::check::{speed, Checker, MAX_GRID, MAX_SPEED};
+use crate::checker::{speed, Checker, MAX_GRID, MAX_SPEED};
 use crate::cost::{priced, Estimate, Operation};
 use crate::problem::Problem;
 use crate::spec::Nonlinearity;
@@ -60,7 +60,7 @@ pub struct Eigenvalue {
     pub re_lambda: f64,
     /// `Im λ` [rad/s].
     pub im_lambda: f64,
-    /// `Im λ / 2π` [Hz].
+    /// `Im λ / 2π` \[Hz\].
     pub frequency_hz: f64,
     /// `ζ = −Re λ / |λ|` (0 for λ = 0).
     pub damping_ratio: f64,

@@ -9,7 +9,7 @@ use serde_json::Value;
 
 use super::{Earlier, Kind};
 use crate::analysis::Analysis;
-use crate::check::{
+use crate::checker::{
     first_observed, initial, initial_vs_bound, integration, nonneg, speed, time, Checker, MAX_SPEED,
 };
 use crate::cost::{priced, steps, Estimate, Operation};

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{Earlier, Kind};
 use crate::analysis::Analysis;
-use crate::check::{
+use crate::checker::{
     first_observed, initial, initial_vs_bound, integration, lco, observe, positive, speed, time,
     Checker, MAX_SPEED,
 };

@@ -1,4 +1,4 @@
-//! The checker every stage of validation writes its problems into ([`Checker`]), the bounds of
+//! The checker every stage of validation writes its problems into (`Checker`), the bounds of
 //! the format (speeds, steps, grids, air density) and the checks of the settings several
 //! analysis kinds share (integration, LCO detection, initial conditions, observed DOFs, grids).
 //! The whole-scenario validation is [`crate::validate`]; each kind's own checks are in its

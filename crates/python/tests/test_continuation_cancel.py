@@ -14,10 +14,14 @@ START = {"speed_m_s": 30.0, "initial_conditions": [{"dof": 2, "displacement_deg"
 
 def test_progress_reports_every_continuation_point(a1):
     seen = []
+    # 16 shooting segments: each point costs a few ms, so that the walk spans many of the
+    # polling thread's 25 ms polls on a fast, idle machine too (with one segment the whole walk
+    # took about 75 ms there and the steps of a poll merged into 4 values).
     res = a1.lco_continuation(FP05, start=5, stop=50, from_run=START, max_points=60,
+                              segments=16,
                               progress=lambda stage, done, total: seen.append((done, total)))
-    # One step per point (the polling thread merges the steps between two polls, more of them
-    # on a loaded machine): more values than the 2 stages and the end that main reported.
+    # One step per point (the polling thread merges the steps between two polls): more values
+    # than the 2 stages and the end that main reported.
     assert len({d for d, _ in seen}) > 5, seen
     assert seen[-1][0] == seen[-1][1] > res.n_points
     assert all(d <= t for d, t in seen)

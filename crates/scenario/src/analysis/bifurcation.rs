@@ -4,13 +4,14 @@
 
 use std::fmt::Write as _;
 
+use figures::{Mark, Plot, Series};
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
+use studies::sweep::{independent_runs, sweep, sweep_both, Parameter, Point};
 
 use super::context::{
     c, class_name, err, j, point_json, point_notes, run_settings, svg_file, Ctx, Produced, Res,
 };
-use serde::{Deserialize, Serialize};
-
 use super::{Earlier, Kind};
 use crate::analysis::Analysis;
 use crate::checker::{
@@ -83,9 +84,6 @@ impl Kind for Bifurcation {
             .collect()
     }
 }
-
-use figures::{Mark, Plot, Series};
-use studies::sweep::{independent_runs, sweep, sweep_both, Parameter, Point};
 
 /// Scenario unit → library unit of a swept value.
 pub(super) type Conversion = Box<dyn Fn(f64) -> f64 + Sync>;

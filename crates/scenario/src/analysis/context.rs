@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use dynsys::AeroelasticModel;
 use serde::Serialize;
 use serde_json::{json, Value};
+use studies::sweep::{Case, Classification, Method, Point, RunSettings};
 
 use super::{Analysis, Scenario};
 use crate::build::Built;
@@ -16,7 +17,6 @@ use crate::dof::{to_internal, to_user, unit_of};
 use crate::problem::Problem;
 use crate::progress::Progress;
 use crate::spec::{InitialCondition, Integration, LcoDetection, MethodSpec, Nonlinearity};
-use studies::sweep::{Case, Classification, Method, Point, RunSettings};
 
 /// What one analysis produced: its result (typed, or the JSON of `results.json`), its warnings
 /// and its files.

@@ -8,7 +8,6 @@
 //! also solved exactly at each `report_at` value (`orbits::solve_on_branch`).
 
 use std::fmt::Write as _;
-
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use figures::{Mark, Plot, Series, Style};
@@ -16,6 +15,7 @@ use orbits::{
     explore_with, solve_on_branch, BranchOrigin, ContinuationSettings, EndReason, Exploration,
     Monitor, Orbit, ShootingSettings, Start,
 };
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use studies::continuation::{
     orbit_extremes, solve_describing_function_start, solve_start, start_from_time_run, AeroFamily,
@@ -23,10 +23,8 @@ use studies::continuation::{
 };
 use studies::sweep::Parameter;
 
-use super::context::{c, err, j, svg_file, Ctx, Produced, Res};
-use serde::{Deserialize, Serialize};
-
 use super::bifurcation::{default_modal_amplitude, default_t_max, BifurcationSpec};
+use super::context::{c, err, j, svg_file, Ctx, Produced, Res};
 use super::{AnalysisSpec, Earlier, Kind};
 use crate::analysis::Analysis;
 use crate::checker::{initial, observe, positive, speed, time, Checker, MAX_SPEED, MAX_STEPS};

@@ -5,13 +5,13 @@
 use std::fmt::Write as _;
 
 use dynsys::SweepSettings;
+use figures::{Plot, Series, Style};
 use freqdomain::{classic_elt, hb3, EltSettings, NewtonSettings};
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
 use super::context::{c, err, j, svg_file, Ctx, Produced, Res};
 use super::flutter::direction_name;
-use serde::{Deserialize, Serialize};
-
 use super::Earlier;
 use crate::analysis::Analysis;
 use crate::build::elt_freeplay;
@@ -67,7 +67,6 @@ macro_rules! elt_kind {
 }
 elt_kind!(DescribingFunction, false);
 elt_kind!(Hb3, true);
-use figures::{Plot, Series, Style};
 
 /// The freeplay (DOF, symmetric δ in the library unit) an ELT acts on, the friction torque on
 /// its DOF, and warnings about the nonlinearities it does not model.

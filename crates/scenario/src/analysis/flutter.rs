@@ -4,9 +4,9 @@
 use std::fmt::Write as _;
 
 use dynsys::{AeroelasticModel, Direction, FlutterAnalysis, SweepSettings};
-use serde_json::Value;
-
+use figures::{vgf_svg, VgfFigure};
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
 
 use super::context::{c, err, svg_file, Ctx, Produced, Res};
 use super::{Earlier, Kind};
@@ -15,7 +15,6 @@ use crate::checker::{observe, positive, speed, speed_grid_count, Checker, MAX_GR
 use crate::cost::{priced, Estimate, Operation};
 use crate::problem::Problem;
 use crate::spec::Nonlinearity;
-use figures::{vgf_svg, VgfFigure};
 
 /// The `flutter` kind.
 pub(crate) struct Flutter;

@@ -3,14 +3,13 @@
 
 use dynsys::Direction;
 use freqdomain::{iterative_elt, IterativeSettings};
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
 use super::context::{err, j, Ctx, Produced, Res};
+use super::describing::{default_elt_step, default_elt_v_min, default_p_count, elt_common};
 use super::describing::{elt_target, lco_files, lco_point, Kind, Row};
 use super::flutter::direction_name;
-use serde::{Deserialize, Serialize};
-
-use super::describing::{default_elt_step, default_elt_v_min, default_p_count, elt_common};
 use super::Earlier;
 use crate::analysis::Analysis;
 use crate::checker::{positive, Checker};

@@ -16,10 +16,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use figures::{Heatmap, Mark, Plot, Series};
 use rayon::prelude::*;
-use serde_json::{json, Value};
-
 use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
 
 use super::context::{c, j, Ctx, Produced, Res, RunOptions};
 use super::{AnalysisSpec, Earlier, Kind};
@@ -66,8 +66,6 @@ impl Kind for Map {
         map(ctx, a, m)
     }
 }
-
-use figures::{Heatmap, Mark, Plot, Series};
 
 /// Version of the per-case record format (the case store and shard results).
 pub const RECORD_FORMAT: u32 = 1;

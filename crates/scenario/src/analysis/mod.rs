@@ -11,9 +11,9 @@
 //! Adding a kind is one new module, one line of the registry, its section of
 //! docs/scenario-reference.md and its tests.
 
-use serde_json::Value;
-
 pub use context::RunOptions;
+pub(crate) use context::{Ctx, Produced, Res};
+use serde_json::Value;
 
 use crate::build::Built;
 use crate::checker::Checker;
@@ -21,7 +21,6 @@ use crate::cost::Estimate;
 use crate::problem::Problem;
 use crate::progress::NoProgress;
 use crate::spec::{FrictionModelSpec, Nonlinearity};
-pub(crate) use context::{Ctx, Produced, Res};
 
 pub mod bifurcation;
 pub(crate) mod context;

@@ -1,12 +1,12 @@
 //! The `poincare` analysis: Poincaré section points from exact event states (§5.3.1).
 
+use figures::{Mark, Plot, Series};
 use henon::Surface;
-use serde_json::json;
-
-use super::context::{err, j, method, state_csv, svg_file, Ctx, Produced, Res};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use studies::poincare::{distinct_points, run_section, Section, SectionEnd, SectionSettings};
 
+use super::context::{err, method, state_csv, svg_file, Ctx, Produced, Res};
 use super::{Earlier, Kind};
 use crate::analysis::Analysis;
 use crate::checker::{
@@ -21,7 +21,7 @@ pub(crate) struct Poincare;
 
 impl Kind for Poincare {
     type Spec = PoincareSpec;
-    type Output = Value;
+    type Output = PoincareResult;
     const TIME_DOMAIN: bool = true;
 
     fn parse(prefix: &str, rest: Value) -> Result<PoincareSpec, Problem> {
@@ -45,7 +45,12 @@ impl Kind for Poincare {
         )
     }
 
-    fn run(ctx: &Ctx, a: &Analysis, p: &PoincareSpec, _: &Earlier) -> Res<Produced> {
+    fn run(
+        ctx: &Ctx,
+        a: &Analysis,
+        p: &PoincareSpec,
+        _: &Earlier,
+    ) -> Res<Produced<PoincareResult>> {
         poincare(ctx, a, p)
     }
 
@@ -57,11 +62,25 @@ impl Kind for Poincare {
     }
 }
 
-use figures::{Mark, Plot, Series};
-use studies::poincare::{distinct_points, run_section, Section, SectionEnd, SectionSettings};
-
 /// §5.3.1: the crossings of `u_l = c` or `u̇_l = c`, each the exact state on the surface.
-fn poincare(ctx: &Ctx, a: &Analysis, p: &PoincareSpec) -> Res<Produced> {
+/// The result of a `poincare` analysis (docs/scenario-reference.md, "`poincare` result").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PoincareResult {
+    /// The airspeed [m/s].
+    pub speed_m_s: f64,
+    /// How the run ended: `end-time`, `diverged` or `too-many-events`.
+    pub end: &'static str,
+    /// When it ended \[s\].
+    pub t_stop_s: f64,
+    /// Crossings of the section.
+    pub n_points: usize,
+    /// Distinct crossings (displacements within 1e-6).
+    pub n_distinct_points: usize,
+    /// The DOF of the figure.
+    pub plot_dof: usize,
+}
+
+fn poincare(ctx: &Ctx, a: &Analysis, p: &PoincareSpec) -> Res<Produced<PoincareResult>> {
     let sec = &p.section;
     let k = match sec.quantity {
         SectionQuantity::Displacement => ctx.disp(sec.dof)?,
@@ -122,20 +141,18 @@ fn poincare(ctx: &Ctx, a: &Analysis, p: &PoincareSpec) -> Res<Produced> {
         &mut files,
     );
     Ok(Produced {
-        result: json!({
-            "speed_m_s": j(p.speed_m_s),
-            "end": end,
-            "t_stop_s": j(run.t_stop),
-            "n_points": run.points.len(),
-            "n_distinct_points": distinct,
-            "plot_dof": plot,
-        }),
+        result: PoincareResult {
+            speed_m_s: p.speed_m_s,
+            end,
+            t_stop_s: run.t_stop,
+            n_points: run.points.len(),
+            n_distinct_points: distinct,
+            plot_dof: plot,
+        },
         warnings,
         files,
     })
 }
-
-// ---------------------------------------------------------------- frequency domain
 
 /// What the Poincaré surface cuts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -1,14 +1,15 @@
 //! The `simulate` analysis: one time history with LCO detection (§3.1–3.3, Eq. 15),
 //! inversion points, f₁ and harmonics.
 
+use figures::{Mark, Plot, Series};
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
+use studies::sweep::{run_point, Point};
 
 use super::context::{
     err, j, method, point_json, point_notes, run_settings, state_csv, svg_file, Ctx, Produced, Res,
     FIGURE_POINTS,
 };
-use serde::{Deserialize, Serialize};
-
 use super::{Earlier, Kind};
 use crate::analysis::Analysis;
 use crate::checker::{
@@ -63,12 +64,9 @@ impl Kind for Simulate {
     }
 }
 
-use figures::{Mark, Plot, Series};
-
 /// Samples per period of the motion below which the figures of an exact history are sampled
 /// again (a polyline through fewer shows beats that are not there).
 const FIGURE_SAMPLES_PER_PERIOD: f64 = 20.0;
-use studies::sweep::{run_point, Point};
 
 /// What a `simulate` analysis computes before its files are made: the LCO summary of
 /// `run_point` (Eq. 15), the sampled history of the same system and method, the notes and the

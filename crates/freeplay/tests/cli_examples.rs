@@ -649,6 +649,51 @@ fn goland_flutter_is_the_library_wing_and_survives_export_modal() {
     assert!((vm - cli).abs() < 1e-6, "modal {vm} vs wing {cli}");
 }
 
+/// Issue 25: the `modes` example. The mode that the flutter analysis of the same file finds
+/// undamped beyond its crossing is damped at the listed speed below the crossing and undamped
+/// at the one above, at the crossing's frequency; close speeds keep each oscillatory mode's
+/// shape (MAC to itself at the speed before), and the CSV has a row per eigenvalue and speed.
+#[test]
+fn goland_modes_show_the_flutter_mode_turning_undamped() {
+    let r = run_example("goland-modes");
+    let modes = result(&r, 0);
+    let flutter = result(&r, 1);
+    let vf = flutter["flutter_speed_m_s"].as_f64().unwrap();
+    let ff = flutter["flutter_frequency_hz"].as_f64().unwrap();
+    let speeds = modes["speeds"].as_array().unwrap();
+    let at = |v: f64| speeds.iter().find(|s| s["speed_m_s"] == v).unwrap();
+    let (below, above) = (at(136.0), at(137.0));
+    assert!(136.0 < vf && vf < 137.0, "{vf}");
+    let undamped = |s: &Value| -> Vec<f64> {
+        s["eigenvalues"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|e| e["frequency_hz"].as_f64().unwrap() > 0.1 && e["g"].as_f64().unwrap() > 0.0)
+            .map(|e| e["frequency_hz"].as_f64().unwrap())
+            .collect()
+    };
+    assert!(undamped(below).is_empty(), "{:?}", undamped(below));
+    let up = undamped(above);
+    assert_eq!(up.len(), 1, "{up:?}");
+    assert!(
+        (up[0] - ff).abs() < 0.05,
+        "{} Hz vs the crossing's {ff} Hz",
+        up[0]
+    );
+    let n = above["eigenvalues"].as_array().unwrap().len();
+    for (i, e) in above["eigenvalues"].as_array().unwrap().iter().enumerate() {
+        if e["frequency_hz"].as_f64().unwrap() > 0.1 && e["g"].as_f64().unwrap().abs() < 0.5 {
+            let k = e["previous"].as_u64().unwrap() as usize;
+            assert_eq!(k, i, "{e}");
+            assert!(e["mac_previous"][k].as_f64().unwrap() > 0.99, "{e}");
+        }
+    }
+    let dir = &example_run("goland-modes").1;
+    let csv = std::fs::read_to_string(dir.join("modes.modes.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + n * speeds.len());
+}
+
 /// Issue 13: aileron freeplay on the Goland wing with our aileron (DOFs by name): the
 /// increasing sweep has the requested speeds, LCOs beyond the gap at 80-120 m/s (the
 /// reproduction's onset is 0.52 V_F = 71 m/s), symmetric (symmetric freeplay), and the
@@ -696,6 +741,7 @@ fn every_example_is_run_by_a_test() {
         "custom-table1",
         "goland-aileron-freeplay",
         "goland-flutter",
+        "goland-modes",
     ];
     let found: Vec<String> = examples()
         .iter()

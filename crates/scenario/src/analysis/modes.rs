@@ -13,11 +13,12 @@
 
 use std::fmt::Write as _;
 
+use figures::{vgf_svg, VgfFigure, VgfPoint, VgfSeries};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::context::{c, err, Ctx, Produced, Res};
+use super::context::{c, err, svg_file, Ctx, Produced, Res};
 use super::{Earlier, Kind};
 use crate::analysis::Analysis;
 use crate::checker::{speed, Checker, MAX_GRID, MAX_SPEED};
@@ -49,7 +50,8 @@ pub struct ModesAtSpeed {
     /// The airspeed [m/s].
     pub speed_m_s: f64,
     /// Every eigenvalue: those with `Im λ > 0` by increasing frequency, then the real roots
-    /// by increasing `Re λ`, then the conjugates (`Im λ < 0`) in the order of their pairs.
+    /// (`|Im λ| ≤ 1e-6·max(|λ|, 1)`, the V-g-f tracking's rule) by increasing `Re λ`, then the
+    /// conjugates (`Im λ < 0`) in the order of their pairs.
     pub eigenvalues: Vec<Eigenvalue>,
 }
 
@@ -133,7 +135,7 @@ impl Kind for Modes {
 
 /// Roots with `|Im λ| ≤ REAL_TOL · max(|λ|, 1)` are real (the V-g-f tracking's rule,
 /// `dynsys::SweepSettings::real_tol`'s default).
-const REAL_TOL: f64 = 1e-9;
+const REAL_TOL: f64 = 1e-6;
 
 /// The shape `u = T q` of an eigenvector, scaled so that its largest entry is `1 + 0i`.
 fn shape(ctx: &Ctx, vector: &[Complex64]) -> Vec<Complex64> {
@@ -247,6 +249,18 @@ fn modes(ctx: &Ctx, a: &Analysis, m: &ModesSpec) -> Res<Produced<ModesResult>> {
         }
     }
     let mut warnings = Vec::new();
+    let mut files = vec![(format!("{}.modes.csv", a.name), csv.into_bytes())];
+    svg_file(
+        &format!("{}.modes.svg", a.name),
+        vgf_svg(&VgfFigure {
+            title: format!("{}: modes", ctx.title(a)),
+            subtitle: ctx.case_label(),
+            series: chains(&speeds),
+            markers: Vec::new(),
+        }),
+        &mut warnings,
+        &mut files,
+    );
     if !ctx.scenario.nonlinearities.is_empty() {
         warnings.push("the modes are those of the linear system: the nominal stiffnesses (outside every freeplay), friction ignored".into());
     }
@@ -256,6 +270,59 @@ fn modes(ctx: &Ctx, a: &Analysis, m: &ModesSpec) -> Res<Produced<ModesResult>> {
             speeds,
         },
         warnings,
-        files: vec![(format!("{}.modes.csv", a.name), csv.into_bytes())],
+        files,
     })
+}
+
+/// The oscillatory eigenvalues (`Im λ > 0`) as V-g-f series: each eigenvalue continues the
+/// series of its `previous` one (the best MAC at the speed before); when two claim the same,
+/// the one with the larger MAC continues it and the other starts a series of its own.
+fn chains(speeds: &[ModesAtSpeed]) -> Vec<VgfSeries> {
+    let mut series: Vec<VgfSeries> = Vec::new();
+    // Per eigenvalue of the speed before: the series it belongs to.
+    let mut owner: Vec<Option<usize>> = Vec::new();
+    for s in speeds {
+        let mut now = vec![None; s.eigenvalues.len()];
+        let mut claims: Vec<(f64, usize, usize)> = Vec::new();
+        for (i, e) in s.eigenvalues.iter().enumerate() {
+            // The oscillatory ones only: not the real (lag, divergence) roots, whose `g` is
+            // ±1, nor the near-zero lag roots at rest, whose `g` is round-off.
+            if order(Complex64::new(e.re_lambda, e.im_lambda)).0 != 0 {
+                continue;
+            }
+            match (e.previous, &e.mac_previous) {
+                (Some(k), Some(m)) if owner.get(k).copied().flatten().is_some() => {
+                    claims.push((m[k], i, k));
+                }
+                _ => claims.push((f64::NEG_INFINITY, i, usize::MAX)),
+            }
+        }
+        claims.sort_by(|x, y| y.0.total_cmp(&x.0));
+        let mut taken = vec![false; owner.len()];
+        for (_, i, k) in claims {
+            let e = &s.eigenvalues[i];
+            let point = VgfPoint {
+                speed_m_s: s.speed_m_s,
+                g: e.g,
+                freq_hz: e.frequency_hz,
+            };
+            let id = match owner.get(k).copied().flatten() {
+                Some(id) if !taken[k] => {
+                    taken[k] = true;
+                    id
+                }
+                _ => {
+                    series.push(VgfSeries {
+                        label: format!("mode {}", series.len() + 1),
+                        points: Vec::new(),
+                    });
+                    series.len() - 1
+                }
+            };
+            series[id].points.push(point);
+            now[i] = Some(id);
+        }
+        owner = now;
+    }
+    series
 }

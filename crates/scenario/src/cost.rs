@@ -207,3 +207,17 @@ pub(crate) fn priced(
         over_threshold: seconds > WARN_SECONDS,
     }
 }
+
+/// The estimate of one eigen-decomposition of `A(V)` at each of `speeds` speeds (`flutter`'s
+/// grid, `modes`' list).
+pub(crate) fn per_speed(name: &str, speeds: usize, n: usize) -> Estimate {
+    let s = speeds as u64;
+    priced(
+        name,
+        Operation::EigenDecomposition,
+        (1, s, s as f64),
+        format!("{s} speeds"),
+        false,
+        n,
+    )
+}

@@ -131,8 +131,7 @@ pub fn run_with(
         options,
         validate: Some(crate::validate::validate),
     };
-    let invalid = crate::analysis::invalid_message(&crate::validate::validate(scenario));
-    let (analyses, files) = run_all(&ctx, invalid);
+    let (analyses, files) = run_all(&ctx);
     RunOutput {
         results: Results {
             results_version: 1,

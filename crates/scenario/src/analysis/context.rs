@@ -102,6 +102,30 @@ pub struct RunOptions<'a> {
     pub supplied: Option<&'a super::map::CaseRecords>,
 }
 
+/// The options of a run that supplies and stores no `map` cases.
+const NO_OPTIONS: RunOptions<'static> = RunOptions {
+    case_store: None,
+    supplied: None,
+};
+
+impl<'a> Ctx<'a> {
+    /// A context outside `crate::run::run_with`: no case store or supplied cases, and no
+    /// whole-scenario validation (the pre-run checks and a lone `simulate` run no map).
+    pub(crate) fn plain(
+        built: &'a Built,
+        scenario: &'a Scenario,
+        progress: &'a dyn Progress,
+    ) -> Self {
+        Ctx {
+            built,
+            scenario,
+            progress,
+            options: &NO_OPTIONS,
+            validate: None,
+        }
+    }
+}
+
 impl Ctx<'_> {
     /// Figure title prefix: the scenario's name (when given and short) and the analysis'.
     pub(crate) fn title(&self, a: &Analysis) -> String {

@@ -204,13 +204,7 @@ pub fn start_problems(
     scenario: &crate::Scenario,
     built: &crate::Built,
 ) -> Vec<crate::problem::Problem> {
-    let ctx = Ctx {
-        built,
-        scenario,
-        progress: &crate::progress::NoProgress,
-        options: &crate::analysis::context::RunOptions::default(),
-        validate: None,
-    };
+    let ctx = Ctx::plain(built, scenario, &crate::progress::NoProgress);
     let mut out = Vec::new();
     for (i, a) in scenario.analyses.iter().enumerate() {
         let AnalysisSpec::LcoContinuation(k) = &a.spec else {
@@ -446,13 +440,7 @@ pub fn exploration(
     built: &crate::Built,
     k: &ContinuationSpec,
 ) -> Result<(AeroFamily, Exploration), String> {
-    let ctx = Ctx {
-        built,
-        scenario,
-        progress: &crate::progress::NoProgress,
-        options: &crate::analysis::context::RunOptions::default(),
-        validate: None,
-    };
+    let ctx = Ctx::plain(built, scenario, &crate::progress::NoProgress);
     let s = setup(&ctx, k)?;
     let (_, _, ex) = run_exploration(&ctx, k, &s)?;
     Ok((s.family, ex))

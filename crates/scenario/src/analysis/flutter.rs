@@ -12,7 +12,7 @@ use super::context::{c, err, svg_file, Ctx, Produced, Res};
 use super::{Earlier, Kind};
 use crate::analysis::Analysis;
 use crate::checker::{observe, positive, speed, speed_grid_count, Checker, MAX_GRID, MAX_SPEED};
-use crate::cost::{priced, Estimate, Operation};
+use crate::cost::{per_speed, Estimate};
 use crate::problem::Problem;
 use crate::spec::Nonlinearity;
 
@@ -33,16 +33,7 @@ impl Kind for Flutter {
 
     /// One eigen-decomposition per grid speed.
     fn estimate(name: &str, f: &FlutterSpec, n: usize, _: usize) -> Estimate {
-        let s = flutter_sweep(f).n_points as u64;
-        let what = format!("{s} speeds");
-        priced(
-            name,
-            Operation::EigenDecomposition,
-            (1, s, s as f64),
-            what,
-            false,
-            n,
-        )
+        per_speed(name, flutter_sweep(f).n_points, n)
     }
 
     fn run(ctx: &Ctx, a: &Analysis, f: &FlutterSpec, _: &Earlier) -> Res<Produced<FlutterResult>> {

@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
-use super::context::{c, j, Ctx, Produced, Res, RunOptions};
+use super::context::{c, j, Ctx, Produced, Res};
 use super::{AnalysisSpec, Earlier, Kind};
 use crate::analysis::Analysis;
 use crate::analysis::Scenario;
@@ -393,14 +393,10 @@ fn compute(
                 if unstable.is_empty() {
                     // As `crate::run::run` runs a scenario: validated again, then its analyses.
                     let case_ctx = Ctx {
-                        built: &b,
-                        scenario: &cs,
-                        progress: &NoProgress,
-                        options: &RunOptions::default(),
                         validate,
+                        ..Ctx::plain(&b, &cs, &NoProgress)
                     };
-                    let invalid = validate.and_then(|v| super::invalid_message(&v(&cs)));
-                    let (mut analyses, files) = super::run_all(&case_ctx, invalid);
+                    let (mut analyses, files) = super::run_all(&case_ctx);
                     let r = analyses
                         .pop()
                         .and_then(|r| serde_json::to_value(r).ok())

@@ -248,13 +248,7 @@ pub struct AnalysisResult {
 /// swept parameter (or the speed) where the limit is smallest. `run` refuses the same steps
 /// point by point; this lets `check` refuse them before anything runs.
 pub fn step_problems(scenario: &Scenario, built: &Built) -> Vec<crate::problem::Problem> {
-    let ctx = Ctx {
-        built,
-        scenario,
-        progress: &NoProgress,
-        options: &RunOptions::default(),
-        validate: None,
-    };
+    let ctx = Ctx::plain(built, scenario, &NoProgress);
     let mut out = Vec::new();
     for (i, a) in scenario.analyses.iter().enumerate() {
         out.extend(a.spec.check(&ctx, i));
@@ -384,16 +378,14 @@ pub(crate) fn large_angle_warning(result: &Value, dof_names: &[String]) -> Optio
     ))
 }
 
-/// Runs every analysis of `ctx`'s scenario, or fails each with `invalid` (the scenario's
-/// problems, when it did not validate): one result per analysis in file order, and every
-/// analysis' files. Two passes: an `lco-continuation` overlays the results of the scenario's
+/// Runs every analysis of `ctx`'s scenario, validated again first with `ctx.validate` (a
+/// scenario with problems fails each analysis with them): one result per analysis in file
+/// order, and every analysis' files. Two passes: an `lco-continuation` overlays the results of the scenario's
 /// other analyses (its bifurcation sweeps and describing-function branches) wherever they are
 /// in the file, so it runs after them ([`Kind::RUNS_LAST`]).
-pub(crate) fn run_all(
-    ctx: &Ctx,
-    invalid: Option<String>,
-) -> (Vec<AnalysisResult>, Vec<(String, Vec<u8>)>) {
+pub(crate) fn run_all(ctx: &Ctx) -> (Vec<AnalysisResult>, Vec<(String, Vec<u8>)>) {
     let scenario = ctx.scenario;
+    let invalid = ctx.validate.and_then(|v| invalid_message(&v(scenario)));
     let mut slots: Vec<Option<AnalysisResult>> = vec![None; scenario.analyses.len()];
     let mut files = Vec::new();
     for second in [false, true] {
@@ -446,7 +438,7 @@ pub(crate) fn run_all(
 }
 
 /// The message that fails every analysis of a scenario with `problems` (`None`: valid).
-pub(crate) fn invalid_message(problems: &[Problem]) -> Option<String> {
+fn invalid_message(problems: &[Problem]) -> Option<String> {
     (!problems.is_empty()).then(|| {
         let list: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
         format!("invalid scenario: {}", list.join("; "))

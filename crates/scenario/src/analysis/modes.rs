@@ -22,7 +22,7 @@ use super::context::{c, err, svg_file, Ctx, Produced, Res};
 use super::{Earlier, Kind};
 use crate::analysis::Analysis;
 use crate::checker::{speed, Checker, MAX_GRID, MAX_SPEED};
-use crate::cost::{priced, Estimate, Operation};
+use crate::cost::{per_speed, Estimate};
 use crate::problem::Problem;
 use crate::spec::Nonlinearity;
 
@@ -116,16 +116,7 @@ impl Kind for Modes {
 
     /// One eigen-decomposition per speed.
     fn estimate(name: &str, m: &ModesSpec, n: usize, _: usize) -> Estimate {
-        let s = m.speeds_m_s.len() as u64;
-        let what = format!("{s} speeds");
-        priced(
-            name,
-            Operation::EigenDecomposition,
-            (1, s, s as f64),
-            what,
-            false,
-            n,
-        )
+        per_speed(name, m.speeds_m_s.len(), n)
     }
 
     fn run(ctx: &Ctx, a: &Analysis, m: &ModesSpec, _: &Earlier) -> Res<Produced<ModesResult>> {

@@ -98,13 +98,7 @@ pub fn simulate_run(
     progress: &dyn crate::progress::Progress,
     record_events: bool,
 ) -> Res<SimulateRun> {
-    let ctx = Ctx {
-        built,
-        scenario,
-        progress,
-        options: &crate::analysis::context::RunOptions::default(),
-        validate: None,
-    };
+    let ctx = Ctx::plain(built, scenario, progress);
     match scenario.analyses.get(index).map(|a| (a, &a.spec)) {
         Some((a, crate::analysis::AnalysisSpec::Simulate(s))) => compute(&ctx, a, s, record_events),
         _ => Err(format!("analyses[{index}] is not a simulate analysis")),

@@ -1,29 +1,19 @@
 #!/usr/bin/env bash
-# The Python package's tests (crates/python/tests, pytest) in a fresh virtual environment:
-# installs python3-venv and python3-pip when missing (as root or through sudo), creates the
-# environment under the target directory, installs maturin, pytest and numpy from the package
-# registry, builds and installs ./crates/python (maturin as the PEP 517 backend, into the
-# workspace's target directory so the Rust crates are not compiled again), and runs pytest
-# against the `freeplay` program of the same checkout.
+# The Python package's tests (crates/python/tests, pytest) in a fresh virtual environment
+# (tests/python/setup.sh: python3-venv when missing, maturin, pytest, numpy, PanelAero and
+# pyNastran from the package registry; skipped when FREEPLAY_PYTHON_ENV_READY is set because
+# tests/run.sh ran it already), builds and installs ./crates/python (maturin as the PEP 517
+# backend, into the workspace's target directory so the Rust crates are not compiled again),
+# and runs pytest against the `freeplay` program of the same checkout.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$root/target}
 
-if ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then
-    sudo=""
-    [ "$(id -u)" -eq 0 ] || sudo="sudo"
-    $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq python3-venv python3-pip >/dev/null
-fi
-
 venv=$CARGO_TARGET_DIR/python-venv
-rm -rf "$venv"
-python3 -m venv "$venv"
-"$venv/bin/python" -m pip install --quiet --upgrade pip
-# panelaero: the reference of crates/python/tests/test_dlm_panelaero.py; pyNastran (with
-# scipy): the third-party op4 writer and reader of crates/python/tests/test_op4_pynastran.py.
-"$venv/bin/python" -m pip install --quiet "maturin>=1.9.4,<2" pytest numpy panelaero "pyNastran==1.4.1"
+if [ -z "${FREEPLAY_PYTHON_ENV_READY:-}" ]; then
+    bash tests/python/setup.sh
+fi
 # First the program the tests compare with (and the crates the wheel reuses), as
 # `cargo test --release --workspace` (tests/run.sh) builds it: after that command nothing is
 # compiled, and a changed source is rebuilt. `cargo build --workspace` would unify features

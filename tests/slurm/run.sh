@@ -2,7 +2,8 @@
 # A real single-node Slurm cluster in this machine (or container), running the example map
 # sharded 4 ways as a job array (issue 15):
 #   1. installs Slurm and munge from the distribution's packages (slurm-wlm) when `sbatch` is
-#      missing (as root, or through sudo);
+#      missing (as root, or through sudo; tests/slurm/install.sh, which tests/run.sh starts in
+#      the background while cargo compiles);
 #   2. writes a single-node slurm.conf for this host in a temporary directory
 #      (proctrack/linuxproc, task/none, no cgroups, no accounting: runs unprivileged in a
 #      container), starts munged (unless one runs already), slurmctld and slurmd;
@@ -22,12 +23,7 @@ cd "$repo"
 
 as_root=()
 if [ "$(id -u)" -ne 0 ]; then as_root=(sudo); fi
-if ! command -v sbatch >/dev/null || ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
-    echo "slurm test: installing slurm-wlm and munge from the package registry"
-    "${as_root[@]}" apt-get update -q
-    "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive \
-        apt-get install -y -q --no-install-recommends slurm-wlm munge
-fi
+bash tests/slurm/install.sh
 
 # The program as `cargo test --release --workspace` (tests/run.sh) builds it: nothing to compile
 # after that command. `cargo build --workspace` would unify features without the

@@ -3,16 +3,46 @@
 
 use super::*;
 
+/// The flag of `freeplay shard` that sets a [`scenario::shard::ShardRequest`] field.
+fn flag(parameter: &str) -> &str {
+    match parameter {
+        "n_shards" => "--shards",
+        "cpus_per_task" => "--cpus-per-task",
+        other => other,
+    }
+}
+
+/// A bad-input refusal of the shard library in the program's words: its parameters named by
+/// their flags.
+fn refusal_message(e: &scenario::shard::ShardError) -> Option<String> {
+    use scenario::shard::ShardError;
+    match e {
+        ShardError::Invalid(m) => Some(m.clone()),
+        ShardError::OutOfRange {
+            parameter,
+            value,
+            allowed,
+        } => {
+            let f = flag(parameter);
+            Some(format!(
+                "{f}: value {value} is out of range: allowed {}",
+                allowed.replace(parameter, f.trim_start_matches('-'))
+            ))
+        }
+        ShardError::NotEmpty { dir } => Some(format!(
+            "{} exists and is not empty: choose a new directory, or give --only-missing to re-create the missing shards of an earlier `freeplay shard` there",
+            dir.display()
+        )),
+        ShardError::Incomplete(_) | ShardError::Io { .. } => None,
+    }
+}
+
 pub(crate) fn shard_error(e: &scenario::shard::ShardError) -> ExitCode {
     use scenario::shard::ShardError;
     match e {
         ShardError::Io { .. } => {
             note!("error: {e}");
             ExitCode::from(1)
-        }
-        ShardError::Invalid(_) => {
-            note!("error: {e}");
-            ExitCode::from(2)
         }
         ShardError::Incomplete(p) => {
             note!(
@@ -25,6 +55,13 @@ pub(crate) fn shard_error(e: &scenario::shard::ShardError) -> ExitCode {
             note!("re-create the missing shards with `freeplay shard SCENARIO --shards N --out DIR --only-missing` and run them (sbatch --array=LIST submit.sbatch)");
             ExitCode::from(2)
         }
+        _ => {
+            note!(
+                "error: {}",
+                refusal_message(e).unwrap_or_else(|| e.to_string())
+            );
+            ExitCode::from(2)
+        }
     }
 }
 
@@ -34,10 +71,10 @@ pub(crate) fn shard_error(e: &scenario::shard::ShardError) -> ExitCode {
 /// problems object, as for every subcommand.
 pub(crate) fn shard_refusal(e: &scenario::shard::ShardError, json: bool) -> ExitCode {
     use scenario::shard::ShardError;
-    let lines: Vec<String> = match e {
-        ShardError::Invalid(m) => vec![m.clone()],
-        ShardError::Incomplete(p) => p.clone(),
-        ShardError::Io { .. } => Vec::new(),
+    let lines: Vec<String> = match (e, refusal_message(e)) {
+        (_, Some(m)) => vec![m],
+        (ShardError::Incomplete(p), None) => p.clone(),
+        _ => Vec::new(),
     };
     if json && !lines.is_empty() {
         let problems: Vec<Problem> = lines.into_iter().map(|l| Problem::new("$", l)).collect();

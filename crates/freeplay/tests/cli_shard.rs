@@ -260,7 +260,29 @@ fn bad_shard_requests_exit_2_and_write_nothing() {
     // A non-empty directory is refused without --only-missing.
     let o = shard(&scen, 2, &root, &[]);
     assert_eq!(o.code, 2);
-    assert!(o.stderr.contains("is not empty"), "{}", o.stderr);
+    assert!(
+        o.stderr
+            .contains("is not empty: choose a new directory, or give --only-missing"),
+        "{}",
+        o.stderr
+    );
+    // The shard library's parameters by the program's flags.
+    let o = shard(&scen, 0, &root.join("zero"), &[]);
+    assert_eq!(o.code, 2);
+    assert!(
+        o.stderr
+            .contains("error: --shards: value 0 is out of range: allowed 1 <= shards <= "),
+        "{}",
+        o.stderr
+    );
+    let o = shard(&scen, 2, &root.join("cpus"), &["--cpus-per-task", "0"]);
+    assert_eq!(o.code, 2);
+    assert!(
+        o.stderr
+            .contains("error: --cpus-per-task: value 0 is out of range: allowed 1 to 4096"),
+        "{}",
+        o.stderr
+    );
     // A task index beyond the shards.
     let dir = root.join("ok");
     assert_eq!(shard(&scen, 2, &dir, &[]).code, 0);

@@ -36,9 +36,28 @@ pub const FORMAT: u32 = 1;
 /// Why sharding or merging did not happen.
 #[derive(Debug, thiserror::Error)]
 pub enum ShardError {
-    /// The request does not fit the scenario (no map, more shards than cases, …): bad input.
+    /// The request does not fit the scenario (no map, another scenario's shard directory, …):
+    /// bad input.
     #[error("{0}")]
     Invalid(String),
+    /// A number of the request ([`ShardRequest`]'s field `parameter`) is out of its range: bad
+    /// input. The library names its own parameter; a front end maps it to its flag.
+    #[error("{parameter}: value {value} is out of range: allowed {allowed}")]
+    OutOfRange {
+        /// The parameter: `n_shards` or `cpus_per_task`.
+        parameter: &'static str,
+        /// The value given.
+        value: usize,
+        /// The allowed range, with why where it depends on the scenario.
+        allowed: String,
+    },
+    /// The shard directory exists and is not empty, and the request is not `only_missing`
+    /// (which re-creates the missing shards of an earlier [`write`] there): bad input.
+    #[error("{} exists and is not empty: choose a new directory, or ask for only the missing shards (only_missing) of an earlier shard run there", .dir.display())]
+    NotEmpty {
+        /// The directory.
+        dir: PathBuf,
+    },
     /// The shard directory cannot be merged (shards missing, failed, mixed up); every problem,
     /// each naming its shard.
     #[error("{}", .0.join("\n"))]
@@ -87,7 +106,8 @@ pub struct ShardPlan {
 /// order) goes to shard `u mod N`, so neighbouring cases — of similar cost — are spread.
 ///
 /// # Errors
-/// [`ShardError::Invalid`] without a `map` analysis, or with `N` = 0 or more than the cases.
+/// [`ShardError::Invalid`] without a `map` analysis; [`ShardError::OutOfRange`] with `N` = 0 or
+/// more than the cases.
 pub fn plan(s: &Scenario, n: usize) -> Result<Vec<ShardPlan>, ShardError> {
     let maps: Vec<(usize, Vec<usize>)> = s
         .analyses
@@ -108,10 +128,14 @@ pub fn plan(s: &Scenario, n: usize) -> Result<Vec<ShardPlan>, ShardError> {
         .flat_map(|(i, cs)| cs.iter().map(move |&c| (*i, c)))
         .collect();
     if n == 0 || n > units.len() {
-        return Err(ShardError::Invalid(format!(
-            "--shards: value {n} is out of range: allowed 1 <= shards <= {} (the cases of the scenario's maps)",
-            units.len()
-        )));
+        return Err(ShardError::OutOfRange {
+            parameter: "n_shards",
+            value: n,
+            allowed: format!(
+                "1 <= n_shards <= {} (the cases of the scenario's maps)",
+                units.len()
+            ),
+        });
     }
     let mut out = Vec::with_capacity(n);
     for k in 0..n {
@@ -240,15 +264,17 @@ pub struct ShardRequest<'a> {
 /// only the shard files of the shards [`status`] finds incomplete.
 ///
 /// # Errors
-/// [`ShardError::Invalid`] for a request that does not fit (see [`plan`]), a non-empty `dir`
-/// without `only_missing`, or a `dir` of another scenario with it; [`ShardError::Io`].
+/// [`ShardError::Invalid`] or [`ShardError::OutOfRange`] for a request that does not fit (see
+/// [`plan`]; `cpus_per_task` outside 1–4096), or a `dir` of another scenario with
+/// `only_missing`; [`ShardError::NotEmpty`] for a non-empty `dir` without it; [`ShardError::Io`].
 pub fn write(dir: &Path, req: &ShardRequest) -> Result<Written, ShardError> {
     let plans = plan(req.scenario, req.n_shards)?;
     if req.cpus_per_task == 0 || req.cpus_per_task > 4096 {
-        return Err(ShardError::Invalid(format!(
-            "--cpus-per-task: value {} is out of range: allowed 1 to 4096",
-            req.cpus_per_task
-        )));
+        return Err(ShardError::OutOfRange {
+            parameter: "cpus_per_task",
+            value: req.cpus_per_task,
+            allowed: "1 to 4096".into(),
+        });
     }
     let hash = scenario_hash(req.scenario);
     let n_cases: usize = plans
@@ -274,10 +300,9 @@ pub fn write(dir: &Path, req: &ShardRequest) -> Result<Written, ShardError> {
     } else {
         if let Ok(mut rd) = std::fs::read_dir(dir) {
             if rd.next().is_some() {
-                return Err(ShardError::Invalid(format!(
-                    "{} exists and is not empty: choose a new directory, or give --only-missing to re-create the missing shards of an earlier `freeplay shard` there",
-                    dir.display()
-                )));
+                return Err(ShardError::NotEmpty {
+                    dir: dir.to_path_buf(),
+                });
             }
         }
         (0..req.n_shards).collect()

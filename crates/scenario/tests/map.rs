@@ -335,10 +335,15 @@ fn shards_merged_through_the_library_equal_one_run() {
         );
         assert_eq!(output::files(&merged), output::files(&single), "{n} shards");
     }
-    assert!(
-        scenario::shard::plan(&s, 5).is_err(),
-        "more shards than cases"
-    );
+    // More shards than cases: the library names its own parameter (the program maps it to
+    // `--shards`, crates/freeplay/tests/cli_shard.rs).
+    match scenario::shard::plan(&s, 5) {
+        Err(e @ scenario::shard::ShardError::OutOfRange { .. }) => assert_eq!(
+            e.to_string(),
+            "n_shards: value 5 is out of range: allowed 1 <= n_shards <= 4 (the cases of the scenario's maps)"
+        ),
+        other => panic!("more shards than cases: {other:?}"),
+    }
 }
 
 /// Every case entry of a map run equals the standalone run of its case scenario.

@@ -113,7 +113,7 @@ fn a1_results_are_the_library_calls_bit_for_bit() {
         scenario::analysis::AnalysisSpec::LcoContinuation(k) => k,
         _ => unreachable!(),
     };
-    let (_, again) = scenario::run::exploration(&s, &b, k).unwrap();
+    let (_, _, again) = scenario::run::exploration(&s, &b, k).unwrap();
     assert_eq!(again.branches[0].points.len(), ex.branches[0].points.len());
 }
 

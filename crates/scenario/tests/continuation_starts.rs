@@ -80,7 +80,7 @@ fn a_time_run_start_holding_three_cycles_is_reduced_to_its_minimal_period() {
     // of it by the exact propagator, comes back to itself.
     let (sc, b) = checked(&s);
     let (fam, _) = scenario::run::exploration(&sc, &b, spec(&sc))
-        .map(|(fam, ex)| (fam, ex.branches.len()))
+        .map(|(fam, _, ex)| (fam, ex.branches.len()))
         .unwrap();
     let v0 = 10.231839256168996;
     let mut x0 = vec![0.0; fam.case.model.n_states()];
@@ -188,23 +188,24 @@ fn a_describing_function_start_that_failed_reaches_the_unstable_lco() {
         "analyses": [{"kind": "lco-continuation", "parameter": "airspeed", "from": 19, "to": 21,
             "start": {"describing_function": {"speed_m_s": 20, "branch": 0}}}]
     });
-    let out = run(&s);
-    let a = &out["analyses"][0];
-    assert!(a["error"].is_null(), "{}", a["error"]);
-    let r = &a["result"];
-    let df = &r["start"]["describing_function"];
-    let f_root = f(&df["frequency_hz"]);
-    assert_eq!(df["observable"], false);
-    let attempts = r["start"]["attempts"].as_array().unwrap();
+    // One run: the exploration with the start as the result reports it (the analysis' JSON
+    // is this typed start serialised; the run twice cost 31 s of the test command).
+    let (sc, b) = checked(&s);
+    let (fam, start, ex) = scenario::run::exploration(&sc, &b, spec(&sc)).unwrap();
+    let df = start
+        .describing_function
+        .as_ref()
+        .expect("the start's describing-function root");
+    let f_root = df.frequency_hz.expect("the root's frequency");
+    assert!(!df.observable);
+    let attempts = &start.attempts;
     assert!(attempts.len() >= 2, "{attempts:?}");
     assert_eq!(
-        attempts.iter().filter(|a| a["accepted"] == true).count(),
+        attempts.iter().filter(|a| a.accepted).count(),
         1,
         "{attempts:?}"
     );
 
-    let (sc, b) = checked(&s);
-    let (fam, ex) = scenario::run::exploration(&sc, &b, spec(&sc)).unwrap();
     let p0 = ex.branches[0]
         .points
         .iter()

@@ -33,7 +33,7 @@ pub mod result;
 mod run;
 pub mod spec;
 
-pub use result::ContinuationResult;
+pub use result::{ContinuationResult, StartResult};
 use spec::validate_continuation;
 pub use spec::{
     ContinuationSpec, ContinuationStart, DfStart, DEFAULT_START_DT, DEFAULT_T_SETTLE,
@@ -348,15 +348,17 @@ fn settings(k: &ContinuationSpec, s: &Setup) -> Res<ContinuationSettings> {
 }
 
 /// The exploration an `lco-continuation` analysis of a checked scenario computes, with the
-/// library's values (the parameter in the library's unit): what its results are made of, for
-/// tests that compare them with the library bit for bit.
+/// library's values (the parameter in the library's unit), and its start as the result
+/// reports it: what its results are made of, for tests that compare them with the library bit
+/// for bit (one run gives both the typed orbits and the start's attempts).
 pub fn exploration(
     scenario: &crate::Scenario,
     built: &crate::Built,
     k: &ContinuationSpec,
-) -> Result<(AeroFamily, Exploration), AnalysisError> {
+) -> Result<(AeroFamily, StartResult, Exploration), AnalysisError> {
     let ctx = Ctx::plain(built, scenario, &crate::progress::NoProgress);
     let s = setup(&ctx, k)?;
-    let (_, _, ex) = run_exploration(&ctx, k, &s)?;
-    Ok((s.family, ex))
+    let (st, (solved, root), ex) = run_exploration(&ctx, k, &s)?;
+    let start = run::start_result(k, &st, &solved, root.as_ref());
+    Ok((s.family, start, ex))
 }

@@ -364,28 +364,7 @@ pub(super) fn continuation(
     } else {
         None
     };
-    let so = &solved_start.orbit;
-    let start_result = StartResult {
-        value: fin(k.start_value()),
-        speed_m_s: fin(k.start_speed()),
-        period_s: fin(st.period),
-        orbit_period_s: fin(so.period),
-        orbit_frequency_hz: fin(so.frequency()),
-        orbit_switchings_per_period: so.switchings(),
-        orbit_stable: so.is_stable(),
-        cover: solved_start.report.cover,
-        moved_off_surface: solved_start.report.moved_off_surface,
-        attempts: solved_start
-            .attempts
-            .iter()
-            .map(|a| StartAttemptResult {
-                what: a.what.clone(),
-                accepted: a.accepted,
-                outcome: a.outcome.clone(),
-            })
-            .collect(),
-        describing_function: root.as_ref().map(DfRootResult::new),
-    };
+    let start_result = start_result(k, &st, &solved_start, root.as_ref());
     Ok(Produced {
         result: ContinuationResult {
             parameter: pname,
@@ -408,6 +387,38 @@ pub(super) fn continuation(
         warnings,
         files,
     })
+}
+
+/// What the start of a continuation gave: the period guess, the orbit solved, and every
+/// attempt.
+pub(super) fn start_result(
+    k: &ContinuationSpec,
+    st: &orbits::Start,
+    solved_start: &studies::continuation::SolvedStart,
+    root: Option<&freqdomain::SpeedRoot>,
+) -> StartResult {
+    let so = &solved_start.orbit;
+    StartResult {
+        value: fin(k.start_value()),
+        speed_m_s: fin(k.start_speed()),
+        period_s: fin(st.period),
+        orbit_period_s: fin(so.period),
+        orbit_frequency_hz: fin(so.frequency()),
+        orbit_switchings_per_period: so.switchings(),
+        orbit_stable: so.is_stable(),
+        cover: solved_start.report.cover,
+        moved_off_surface: solved_start.report.moved_off_surface,
+        attempts: solved_start
+            .attempts
+            .iter()
+            .map(|a| StartAttemptResult {
+                what: a.what.clone(),
+                accepted: a.accepted,
+                outcome: a.outcome.clone(),
+            })
+            .collect(),
+        describing_function: root.map(DfRootResult::new),
+    }
 }
 
 /// The freeplay envelope of an airspeed continuation from its branches, its `report_at`

@@ -46,7 +46,7 @@ use crate::rfa::{RfaSettings, RogerRfa};
 
 use modes::{BendingMode, Cantilever};
 
-pub use modes::cantilever_root;
+pub use modes::{cantilever_root, gauss_legendre, GAUSS_POINTS};
 
 /// One span-wise segment of uniform properties (per unit span, SI).
 #[derive(
@@ -589,95 +589,5 @@ impl Wing {
             .unwrap_or_default();
         w.sort_by(f64::total_cmp);
         w
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Ailerons must not overlap span-wise; touching edges are fine.
-    #[test]
-    fn overlapping_ailerons_are_rejected() {
-        let a = goland_aileron();
-        let mid = 0.5 * (a.y_start + a.y_end);
-        let p = WingParams::goland(2, 2)
-            .with_aileron(Aileron {
-                y_end: mid + 0.1,
-                ..a
-            })
-            .with_aileron(Aileron { y_start: mid, ..a });
-        match p.validate() {
-            Err(ParamError::OutOfRange { field, allowed, .. }) => {
-                assert_eq!(field, "ailerons[1].y_start");
-                assert!(allowed.contains("ailerons[0]"), "{allowed}");
-            }
-            other => panic!("{other:?}"),
-        }
-        // Touching, and in either order.
-        let p = WingParams::goland(2, 2)
-            .with_aileron(Aileron { y_start: mid, ..a })
-            .with_aileron(Aileron { y_end: mid, ..a });
-        p.validate().unwrap();
-        // One inside another.
-        let p = WingParams::goland(2, 2)
-            .with_aileron(a)
-            .with_aileron(Aileron {
-                y_start: mid,
-                y_end: mid + 0.1,
-                ..a
-            });
-        assert!(
-            matches!(p.validate(), Err(ParamError::OutOfRange { field, .. }) if field == "ailerons[1].y_start")
-        );
-    }
-
-    /// The modal model of the wing validates and carries the wing's matrices and GAFs.
-    #[test]
-    fn modal_model_of_the_wing_validates() {
-        let w = Wing::new(WingParams::goland_with_aileron(3, 3)).unwrap();
-        let ks = RfaSettings::default().grid();
-        let mm = w.modal_model(&ks);
-        mm.validate().unwrap();
-        assert_eq!(mm.hinge_dofs(), vec![6]);
-        assert_eq!(mm.gaf[5], w.gaf(ks[5]));
-        assert_eq!(mm.stiffness, *w.stiffness());
-        let w = Wing::new(WingParams::goland_with_ailerons(3, 3, 3)).unwrap();
-        let mm = w.modal_model(&ks);
-        mm.validate().unwrap();
-        assert_eq!(mm.hinge_dofs(), vec![6, 7, 8]);
-        assert_eq!(mm.names[8], "aileron_3");
-    }
-
-    /// Bad input names its field.
-    #[test]
-    fn bad_input_names_the_field() {
-        let field = |p: WingParams| match p.validate() {
-            Err(ParamError::OutOfRange { field, .. })
-            | Err(ParamError::NotFinite { field, .. }) => field,
-            Err(ParamError::BadLength { field, .. }) => field,
-            other => panic!("{other:?}"),
-        };
-        let mut p = WingParams::goland(2, 2);
-        p.segments[0].gj = -1.0;
-        assert_eq!(field(p), "segments[0].gj");
-        let mut p = WingParams::goland(2, 2);
-        p.segments[0].i_alpha = 0.5;
-        assert_eq!(field(p), "segments[0].i_alpha");
-        let mut p = WingParams::goland(2, 2);
-        p.n_torsion = 0;
-        assert_eq!(field(p), "n_torsion");
-        let mut p = WingParams::goland_with_aileron(2, 2);
-        p.ailerons[0].y_end = 7.0;
-        assert_eq!(field(p), "ailerons[0].y_end");
-        let mut p = WingParams::goland_with_aileron(2, 2);
-        p.ailerons[0].hinge = 0.2;
-        assert_eq!(field(p), "ailerons[0].hinge");
-        let mut p = WingParams::goland(2, 2);
-        p.segments[0].chord = f64::NAN;
-        assert_eq!(field(p), "segments[0].chord");
-        let mut p = WingParams::goland(2, 2);
-        p.segments.clear();
-        assert_eq!(field(p), "segments");
     }
 }

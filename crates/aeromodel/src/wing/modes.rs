@@ -6,9 +6,10 @@
 
 use std::f64::consts::PI;
 
-/// Gauss–Legendre nodes and weights on [−1, 1] by Newton's iteration on `P_n` (a few lines;
-/// exact for polynomials of degree `2n − 1`, tested).
-pub(super) fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+/// The `n`-point Gauss–Legendre rule on [−1, 1]: nodes (from +1 down) and weights, by Newton's
+/// iteration on the Legendre polynomial `P_n`; exact for polynomials of degree up to `2n − 1`.
+/// The strip wing's span-wise integrals use it with [`GAUSS_POINTS`] points per panel.
+pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     let mut x = vec![0.0; n];
     let mut w = vec![0.0; n];
     for i in 0..n {
@@ -158,38 +159,6 @@ impl Shapes for Cantilever {
     }
 }
 
-/// Gauss points per panel of the span-wise quadrature.
-pub(super) const GAUSS_POINTS: usize = 12;
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Gauss–Legendre with n points integrates x^(2n−1) and x^(2n−2) exactly.
-    #[test]
-    fn gauss_legendre_is_exact_to_degree_2n_minus_1() {
-        let (x, w) = gauss_legendre(GAUSS_POINTS);
-        for deg in 0..2 * GAUSS_POINTS {
-            let q: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(deg as i32)).sum();
-            let exact = if deg % 2 == 0 {
-                2.0 / (deg as f64 + 1.0)
-            } else {
-                0.0
-            };
-            assert!((q - exact).abs() < 1e-14, "degree {deg}: {q} vs {exact}");
-        }
-    }
-
-    /// βL of the clamped–free beam (Blevins, Formulas for Natural Frequency, Table 8-1:
-    /// 1.87510407, 4.69409113, 7.85475744, 10.99554073) and the asymptote (i − ½)π.
-    #[test]
-    fn cantilever_roots_match_tables() {
-        for (i, r) in [1.87510407, 4.69409113, 7.85475744, 10.99554073]
-            .iter()
-            .enumerate()
-        {
-            assert!((cantilever_root(i + 1) - r).abs() < 1e-8);
-        }
-        assert!((cantilever_root(30) - 29.5 * PI).abs() < 1e-12);
-    }
-}
+/// Gauss–Legendre points per panel of the strip wing's span-wise integrals
+/// ([`gauss_legendre`]).
+pub const GAUSS_POINTS: usize = 12;

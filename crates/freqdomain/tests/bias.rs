@@ -7,10 +7,15 @@
 //! `U₀'` and the orbit's `U₀` satisfy `|U₀' − U₀| ≤ d |N₀(U₀, U₁) − ⟨f^δ⟩| ≤ d k ⟨|r|⟩`, `r` the
 //! orbit's hinge motion minus its mean and first harmonic (`f^δ` is `k`-Lipschitz): the
 //! accuracy the DF can claim, computed from the orbit itself.
+//!
+//! Below, the biased describing function `(N₀, N₁)` itself (src/bias.rs): against a midpoint
+//! quadrature of Eq. 1 over the motion, and its reduction to Eq. 16 without a bias.
+
+use std::f64::consts::PI;
 
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroPiecewise, AeroelasticModel, Freeplay, Nonlinearities, SteadyLoads};
-use freqdomain::{biased_freeplay, mean_balance, mean_deflection};
+use freqdomain::{biased_freeplay, mean_balance, mean_deflection, FreeplayDf};
 use henon::{ExactAffine, Integrator, LcoSettings, Observer, Settings, StopReason};
 
 #[test]
@@ -107,4 +112,52 @@ fn df_mean_term_matches_the_lco_mean_within_its_own_bound() {
     );
     // The load matters: the mean is far from zero on the scale of the gap.
     assert!(mean.abs() > 0.1 * fp.delta_right.abs());
+}
+
+/// `(N₀, N₁)` by a midpoint quadrature of Eq. 1 over the motion.
+fn quadrature(fp: &Freeplay, k: f64, u0: f64, u1: f64) -> (f64, f64) {
+    let n = 400_000;
+    let (mut m, mut s) = (0.0, 0.0);
+    for i in 0..n {
+        let th = 2.0 * PI * (i as f64 + 0.5) / n as f64;
+        let f = fp.force(u0 + u1 * th.sin(), k);
+        m += f;
+        s += f * th.sin();
+    }
+    (m / n as f64, 2.0 * s / n as f64 / u1)
+}
+
+#[test]
+fn matches_quadrature_for_offset_bands_and_biased_motions() {
+    let k = 2.5;
+    let bands = [
+        Freeplay::symmetric(2, 0.3),
+        Freeplay::symmetric(2, 0.3).shifted(0.5),
+        Freeplay {
+            dof: 2,
+            delta_left: 0.1,
+            delta_right: 0.7,
+        },
+    ];
+    for fp in &bands {
+        for &(u0, u1) in &[(0.0, 1.0), (0.2, 0.6), (-0.4, 0.9), (0.5, 0.15), (3.0, 0.5)] {
+            let (n0, n1) = biased_freeplay(fp, k, u0, u1).unwrap();
+            let (q0, q1) = quadrature(fp, k, u0, u1);
+            assert!(
+                (n0 - q0).abs() < 1e-8 && (n1 - q1).abs() < 1e-8,
+                "{fp:?} {u0} {u1}: ({n0}, {n1}) vs ({q0}, {q1})"
+            );
+        }
+    }
+}
+
+/// `U₀ = 0` in a symmetric gap: no mean, and Eq. 16's `k̂`.
+#[test]
+fn reduces_to_eq16_without_bias() {
+    let df = FreeplayDf::new(0.3, 2.5).unwrap();
+    for &u1 in &[0.3, 0.31, 0.5, 1.0, 10.0] {
+        let (n0, n1) = biased_freeplay(&Freeplay::symmetric(2, 0.3), 2.5, 0.0, u1).unwrap();
+        assert!(n0.abs() < 1e-15 * u1);
+        assert!((n1 - df.equivalent_stiffness(u1).unwrap()).abs() < 1e-14);
+    }
 }

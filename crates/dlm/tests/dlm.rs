@@ -7,8 +7,6 @@ use dlm::{
     ControlSurface, Division, DlmError, Mesh, Method, Modes, Surface, Symmetry,
 };
 
-mod spline;
-
 fn rect(chord: f64, semispan: f64, nc: usize, ns: usize) -> Surface {
     Surface::trapezoid("wing", [0.0; 3], chord, semispan, chord, 0.0, 0.0, nc, ns)
 }

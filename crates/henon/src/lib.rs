@@ -8,6 +8,8 @@
 //! - [`Integrator`]: fixed-step integration with every crossing located (shared driver):
 //!   [`RkHenon`] (RK + the Hénon step, Eq. 13) and [`ExactAffine`] (matrix exponential of the
 //!   augmented affine system, [`expm`]).
+//! - [`bracketed_root`], [`hermite`], [`Surface::project`]: the landing numerics of the
+//!   built-in integrators, for an own [`Integrator::land`].
 //! - [`Observer`]: extremes and Poincaré sections located without changing region (§3.3).
 //! - [`LcoDetector`]: packages of extremes compared by Eq. (15), with the package length made a
 //!   multiple of the detected number of extremes per period.
@@ -28,15 +30,16 @@ mod system;
 mod tableau;
 
 pub use driver::{
-    run, Event, EventKind, EventLocation, Integrator, Landed, LandingProblem, Observer,
-    ObserverKind, Outcome, Sample, Settings, Stats, StopReason, SurfaceId,
-    DEFAULT_MAX_EVENTS_PER_STEP, DEFAULT_MAX_SUBDIVISIONS,
+    bracketed_root, bracketed_root_from, hermite, hermite_critical_points, hermite_slope, run,
+    Event, EventKind, EventLocation, Integrator, Landed, LandingProblem, Observer, ObserverKind,
+    Outcome, Sample, Settings, Stats, StopReason, SurfaceId, DEFAULT_MAX_EVENTS_PER_STEP,
+    DEFAULT_MAX_SUBDIVISIONS,
 };
 pub use error::HenonError;
 pub use exact::{
     ExactAffine, AUTO_BALANCE_MIN_SAVING, DEFAULT_CACHE_LIMIT, DEFAULT_TAYLOR_NORM, MAX_TAYLOR_NORM,
 };
-pub use expm::{expm, norm1};
+pub use expm::{expm, expm_halvings, norm1};
 pub use lco::{
     package_distance, LcoDetector, LcoReport, LcoSettings, DEFAULT_IDENTICAL_PACKAGES,
     DEFAULT_LCO_TOL, DEFAULT_MIN_PEAK_TO_PEAK, DEFAULT_PACKAGE_LEN,

@@ -4,9 +4,18 @@
 
 mod common;
 mod convergence;
+mod exact;
+mod expm;
 mod friction;
 mod lazy;
 mod lco;
+mod lco_detector;
 mod observers;
+mod search;
+mod settings;
+mod stability;
 mod stops;
 mod stress;
+mod surface;
+mod system;
+mod tableau;

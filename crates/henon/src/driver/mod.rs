@@ -25,7 +25,9 @@ mod run;
 mod search;
 
 pub use run::run;
-pub(crate) use search::{bracketed_root, bracketed_root_from, hermite, hermite_slope};
+pub use search::{
+    bracketed_root, bracketed_root_from, hermite, hermite_critical_points, hermite_slope,
+};
 
 use crate::error::HenonError;
 use crate::lco::{LcoReport, LcoSettings};
@@ -498,30 +500,5 @@ pub trait Integrator {
         observers: &[Observer],
     ) -> Result<Outcome, HenonError> {
         run(self, t0, x0, settings, observers)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn bad_settings_name_the_field() {
-        assert!(matches!(
-            Settings::new(0.0, 1.0),
-            Err(HenonError::OutOfRange { field: "dt", .. })
-        ));
-        assert!(matches!(
-            Settings::new(f64::NAN, 1.0),
-            Err(HenonError::OutOfRange { field: "dt", .. })
-        ));
-        assert!(matches!(
-            Settings::new(0.1, f64::INFINITY),
-            Err(HenonError::OutOfRange { field: "t_end", .. })
-        ));
-        let s = Settings::new(0.1, 1.0).unwrap();
-        assert!(s.clone().with_divergence_bound(f64::NAN).is_err());
-        assert!(s.clone().with_max_events_per_step(0).is_err());
-        assert!(s.with_max_subdivisions(41).is_err());
     }
 }

@@ -8,8 +8,15 @@ use super::Integrator;
 use crate::surface::Surface;
 
 /// Safeguarded Newton on a bracketed sign change: `g(τ) = (s(τ), ṡ(τ))`, `s(lo)` and `s(hi)`
-/// of opposite signs. Converges to the last few ulps of `τ`; never leaves `[lo, hi]`.
-pub(crate) fn bracketed_root(
+/// of opposite signs. Converges to the last few ulps of `τ`; never leaves `[lo, hi]` (a Newton
+/// iterate outside the current bracket is replaced by its midpoint).
+///
+/// The landing step of thesis §3.1.1 (step 2) solved in time: both built-in integrators land
+/// with it ([`RkHenon`](crate::RkHenon) on its dense solution when the Hénon step is
+/// ill-conditioned, [`ExactAffine`](crate::ExactAffine) on the exact solution), and an own
+/// [`Integrator::land`] can too. Returns `lo` when `s(lo) = 0` and `hi` when `s(hi) = 0` or
+/// the ends have the same sign.
+pub fn bracketed_root(
     g: impl FnMut(f64) -> (f64, f64),
     lo: f64,
     hi: f64,
@@ -19,9 +26,9 @@ pub(crate) fn bracketed_root(
     bracketed_root_from(g, lo, hi, s_lo, s_hi, None)
 }
 
-/// [`bracketed_root`] started from `guess` (e.g. the root of a cubic Hermite interpolant)
-/// instead of the secant.
-pub(crate) fn bracketed_root_from(
+/// [`bracketed_root`] started from `guess` (e.g. the root of a cubic Hermite interpolant,
+/// [`hermite`]) instead of the secant; a guess outside `(lo, hi)` starts at the midpoint.
+pub fn bracketed_root_from(
     mut g: impl FnMut(f64) -> (f64, f64),
     lo: f64,
     hi: f64,
@@ -84,9 +91,14 @@ pub(super) enum Verdict {
 /// steps.
 const GRAZING_RATIO: f64 = 1.0;
 
-/// Critical points in `(0, 1)` of the cubic Hermite interpolant with values `ya, yb` and
-/// derivatives (per unit of the normalised variable) `ga, gb`.
-fn hermite_critical_points(ya: f64, ga: f64, yb: f64, gb: f64) -> [Option<f64>; 2] {
+/// Critical points in `(0, 1)` of the cubic Hermite interpolant [`hermite`] with values
+/// `ya, yb` and derivatives (per unit of the normalised variable) `ga, gb`: the roots of the
+/// quadratic [`hermite_slope`] inside the interval (`None` for a root outside it or absent).
+///
+/// The driver's in-step crossing search (thesis §3.1.1 step 2) bisects a step whose
+/// interpolant of `s` has an interior extreme at or near the surface, so that a motion that
+/// dips through a surface and back within one step is not missed.
+pub fn hermite_critical_points(ya: f64, ga: f64, yb: f64, gb: f64) -> [Option<f64>; 2] {
     let a2 = 6.0 * (ya - yb) + 3.0 * (ga + gb);
     let a1 = -6.0 * (ya - yb) - (4.0 * ga + 2.0 * gb);
     let a0 = ga;
@@ -112,8 +124,10 @@ fn hermite_critical_points(ya: f64, ga: f64, yb: f64, gb: f64) -> [Option<f64>; 
 }
 
 /// Cubic Hermite interpolant on `u ∈ [0, 1]` from end values `ya, yb` and end slopes `ga, gb`
-/// (slopes per unit `u`, i.e. rates times the interval length).
-pub(crate) fn hermite(ya: f64, ga: f64, yb: f64, gb: f64, u: f64) -> f64 {
+/// (slopes per unit `u`, i.e. rates times the interval length): exact for cubics, `O(h⁴)`
+/// for a smooth `s(t)` on a step of length `h`. The driver's model of `s = w·x − c` between
+/// two evaluations (thesis §3.1.1 step 2), and a starting guess for [`bracketed_root_from`].
+pub fn hermite(ya: f64, ga: f64, yb: f64, gb: f64, u: f64) -> f64 {
     let u2 = u * u;
     let u3 = u2 * u;
     ya * (2.0 * u3 - 3.0 * u2 + 1.0)
@@ -122,8 +136,8 @@ pub(crate) fn hermite(ya: f64, ga: f64, yb: f64, gb: f64, u: f64) -> f64 {
         + gb * (u3 - u2)
 }
 
-/// `d/du` of [`hermite`].
-pub(crate) fn hermite_slope(ya: f64, ga: f64, yb: f64, gb: f64, u: f64) -> f64 {
+/// `d/du` of [`hermite`] (same arguments).
+pub fn hermite_slope(ya: f64, ga: f64, yb: f64, gb: f64, u: f64) -> f64 {
     let u2 = u * u;
     ya * (6.0 * u2 - 6.0 * u)
         + ga * (3.0 * u2 - 4.0 * u + 1.0)
@@ -264,68 +278,5 @@ impl<I: Integrator + ?Sized> Scan<'_, I> {
             depth: node.depth + 1,
             ..node
         });
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn hermite_reproduces_cubic_and_finds_its_critical_points() {
-        // p(u) = (u − 0.3)(u − 0.8)·u·... use p(u) = u³ − 1.5u² + 0.56u (p' roots 0.2 and ~0.8).
-        let p = |u: f64| u * u * u - 1.5 * u * u + 0.56 * u;
-        let dp = |u: f64| 3.0 * u * u - 3.0 * u + 0.56;
-        let (ya, ga, yb, gb) = (p(0.0), dp(0.0), p(1.0), dp(1.0));
-        for k in 0..=10 {
-            let u = k as f64 / 10.0;
-            assert!((hermite(ya, ga, yb, gb, u) - p(u)).abs() < 1e-14);
-        }
-        let mut crit: Vec<f64> = hermite_critical_points(ya, ga, yb, gb)
-            .iter()
-            .flatten()
-            .copied()
-            .collect();
-        crit.sort_by(f64::total_cmp);
-        assert_eq!(crit.len(), 2);
-        for c in crit {
-            assert!(dp(c).abs() < 1e-12);
-        }
-    }
-
-    #[test]
-    fn verdicts_for_simple_double_and_far_cases() {
-        // Straight crossing.
-        assert!(matches!(
-            verdict(1.0, 1.0, 1.0, -2.0, -1.0, -2.0),
-            Verdict::Crossing
-        ));
-        // Dip through the surface and back: s = (t − 0.5)² − 0.01, both ends above.
-        assert!(matches!(
-            verdict(1.0, 1.0, 0.24, -1.0, 0.24, 1.0),
-            Verdict::Unclear
-        ));
-        // Extreme far above the surface.
-        assert!(matches!(
-            verdict(1.0, 1.0, 10.24, -1.0, 10.24, 1.0),
-            Verdict::Clear
-        ));
-        // Moving away.
-        assert!(matches!(
-            verdict(1.0, 1.0, 0.0, 1.0, 1.0, 1.0),
-            Verdict::Clear
-        ));
-    }
-
-    #[test]
-    fn bracketed_root_converges_to_machine_precision() {
-        let root = bracketed_root(
-            |t| (t.cos() - t, -t.sin() - 1.0),
-            0.0,
-            1.0,
-            1.0,
-            1f64.cos() - 1.0,
-        );
-        assert!((root - 0.739_085_133_215_160_6).abs() < 2e-16);
     }
 }

@@ -423,6 +423,19 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
         self.cache[r].as_ref().expect("built above")
     }
 
+    /// The exact solution of region `r` from `x` after `τ ∈ [0, Δt]` of the prepared step,
+    /// written to `out`: `x(τ) = [e^{M τ} [x; 1]]_{0..N}` (thesis §3.1, sub-linear region
+    /// `ẋ = A_r x + b_r`), the dyadic product of the cached halvings times the Taylor
+    /// remainder. The same flow as [`Integrator::advance`](crate::Integrator::advance) without
+    /// its start rate: a `τ` that is `Δt` up to round-off takes its first-order correction from
+    /// `A_r x + b_r` computed here. Call after [`Integrator::prepare`](crate::Integrator::prepare)
+    /// (a region not yet built is built now; one whose halvings overflow gives NaN states).
+    pub fn flow(&mut self, r: usize, x: &[f64], tau: f64, out: &mut [f64]) {
+        self.load(x);
+        self.propagate(r, tau, None);
+        out.copy_from_slice(&self.z[..self.n]);
+    }
+
     /// `z = [x; 1]`.
     fn load(&mut self, x: &[f64]) {
         let n = self.n;
@@ -498,217 +511,5 @@ impl<'s, S: PiecewiseAffine + ?Sized> ExactAffine<'s, S> {
             term: &mut self.term,
             next: &mut self.z2,
         });
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::driver::Integrator;
-    use crate::expm::expm;
-    use crate::system::{intervals, AffineSystem};
-
-    /// SplitMix64 in `[-1, 1)`.
-    pub(super) struct Rng(pub(super) u64);
-
-    impl Rng {
-        pub(super) fn unit(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        }
-    }
-
-    /// A random system whose norm (`~scale`) far exceeds its slowest rates, like the
-    /// aeroelastic models: several dyadic levels and Taylor terms are exercised.
-    pub(super) fn random_system(n: usize, scale: f64, seed: u64) -> AffineSystem {
-        let mut rng = Rng(seed);
-        let a = Mat::from_fn(n, n, |i, j| {
-            scale * rng.unit() / n as f64 - if i == j { 0.6 * scale } else { 0.0 }
-        });
-        let b = (0..n).map(|_| rng.unit()).collect();
-        AffineSystem::new(vec![(a, b)], vec![], intervals()).unwrap()
-    }
-
-    /// `e^{M τ} [x; 1]` from a fresh `expm` (no cache, no Taylor series).
-    pub(super) fn reference(ex: &ExactAffine<'_, AffineSystem>, x: &[f64], tau: f64) -> Vec<f64> {
-        let m = ex.augmented(0);
-        let e = expm(Mat::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] * tau).as_ref()).unwrap();
-        let n = x.len();
-        (0..n)
-            .map(|i| (0..n).map(|j| e[(i, j)] * x[j]).sum::<f64>() + e[(i, n)])
-            .collect()
-    }
-
-    pub(super) fn max_rel(got: &[f64], want: &[f64]) -> f64 {
-        let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        got.iter()
-            .zip(want)
-            .fold(0.0f64, |m, (g, w)| m.max((g - w).abs()))
-            / scale
-    }
-
-    /// Undamped oscillators `ẍ = −ω² x` in `[x, v]` coordinates: `A = diag([[0, 1], [−ω², 0]])`.
-    fn oscillators(omegas: &[f64]) -> Mat<f64> {
-        let n = 2 * omegas.len();
-        let mut a = Mat::<f64>::zeros(n, n);
-        for (k, w) in omegas.iter().enumerate() {
-            a[(2 * k, 2 * k + 1)] = 1.0;
-            a[(2 * k + 1, 2 * k)] = -w * w;
-        }
-        a
-    }
-
-    /// Balancing (`with_balancing`) on undamped oscillators `ẍ = −ω² x` with ω from 10 to
-    /// 10⁴ rad/s in `[x, v]` coordinates: `‖M‖₁ = ω_max²` while the spectral radius is
-    /// `ω_max`, so the balanced depth is at least 8 levels shallower, and the balanced flow
-    /// matches the closed form `x = x₀ cos ωτ + (v₀/ω) sin ωτ`, `v = −x₀ ω sin ωτ + v₀ cos ωτ`
-    /// to 1e-11 of each oscillator's amplitude `√(x₀²ω² + v₀²)`, on and between the dyadic
-    /// grid — more accurately than without balancing (whose error on the fastest oscillator
-    /// is ~1e-8 here: the Padé and squaring errors scale with the inflated norm).
-    #[test]
-    fn balancing_cuts_the_depth_of_badly_scaled_systems_and_keeps_the_flow() {
-        let omegas = [10.0, 100.0, 1000.0, 1e4];
-        let (a, n) = (oscillators(&omegas), 2 * omegas.len());
-        let sys = AffineSystem::new(vec![(a, vec![0.0; n])], vec![], intervals()).unwrap();
-        let x0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7 + 0.3).sin()).collect();
-        let dt = 2e-3;
-        let mut plain = ExactAffine::new(&sys).unwrap();
-        plain.prepare(dt).unwrap();
-        let mut bal = ExactAffine::new(&sys).unwrap().with_balancing();
-        bal.prepare(dt).unwrap();
-        assert!(
-            bal.levels() + 8 <= plain.levels(),
-            "levels {} (balanced) vs {}",
-            bal.levels(),
-            plain.levels()
-        );
-        let mut worst = [0.0f64; 2];
-        // A state of order 1 and one far below the affine component's 1 (a decayed motion:
-        // the balanced Taylor series once stopped after one term there, 3 % off).
-        let mut tiny = [0.0f64; 2];
-        for size in [1.0, 1e-40] {
-            let x0: Vec<f64> = x0.iter().map(|v| v * size).collect();
-            for tau in [dt / 1024.0, dt / 3.0, 0.5 * dt, 0.7 * dt, dt] {
-                for (e, ex) in [&mut plain, &mut bal].into_iter().enumerate() {
-                    ex.load(&x0);
-                    ex.propagate(0, tau, None);
-                    for (k, w) in omegas.iter().enumerate() {
-                        let (x, v) = (x0[2 * k], x0[2 * k + 1]);
-                        let (c, s) = ((w * tau).cos(), (w * tau).sin());
-                        let amp = (x * x * w * w + v * v).sqrt();
-                        let ex_ = (ex.z[2 * k] - (x * c + v / w * s)).abs() * w / amp;
-                        let ev = (ex.z[2 * k + 1] - (-x * w * s + v * c)).abs() / amp;
-                        let slot = if size == 1.0 { &mut worst } else { &mut tiny };
-                        slot[e] = slot[e].max(ex_).max(ev);
-                    }
-                }
-            }
-        }
-        assert!(tiny[1] < 1e-11, "balanced, tiny state {:e}", tiny[1]);
-        assert!(
-            worst[1] < 1e-11,
-            "balanced {:e}, plain {:e}",
-            worst[1],
-            worst[0]
-        );
-        assert!(
-            worst[1] <= worst[0],
-            "balanced {:e}, plain {:e}",
-            worst[1],
-            worst[0]
-        );
-    }
-
-    /// `with_auto_balancing` chooses the balanced halvings where they save at least
-    /// [`AUTO_BALANCE_MIN_SAVING`] levels (the badly scaled oscillators above: its flow is then
-    /// bit for bit `with_balancing`'s) and the plain ones otherwise (a random, well-scaled
-    /// system: bit for bit `new`'s), on and between the dyadic grid.
-    #[test]
-    fn auto_balancing_balances_only_where_it_saves_levels() {
-        let omegas = [10.0, 100.0, 1000.0, 1e4];
-        let (a, n) = (oscillators(&omegas), 2 * omegas.len());
-        let stiff = AffineSystem::new(vec![(a, vec![0.0; n])], vec![], intervals()).unwrap();
-        let tame = random_system(6, 50.0, 3);
-        let dt = 2e-3;
-        for (label, sys, want_balanced) in [("stiff", &stiff, true), ("tame", &tame, false)] {
-            let n = crate::system::Switching::n_states(sys);
-            let x0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7 + 0.3).sin()).collect();
-            let mut auto = ExactAffine::new(sys).unwrap().with_auto_balancing();
-            auto.prepare(dt).unwrap();
-            let mut twin = if want_balanced {
-                ExactAffine::new(sys).unwrap().with_balancing()
-            } else {
-                ExactAffine::new(sys).unwrap()
-            };
-            twin.prepare(dt).unwrap();
-            let mut plain = ExactAffine::new(sys).unwrap();
-            plain.prepare(dt).unwrap();
-            let mut bal = ExactAffine::new(sys).unwrap().with_balancing();
-            bal.prepare(dt).unwrap();
-            assert_eq!(auto.balanced(), want_balanced, "{label}");
-            assert_eq!(
-                plain.levels() >= bal.levels() + AUTO_BALANCE_MIN_SAVING,
-                want_balanced,
-                "{label}: levels {} plain, {} balanced",
-                plain.levels(),
-                bal.levels()
-            );
-            assert_eq!(auto.levels(), twin.levels(), "{label}");
-            for tau in [dt / 1024.0, dt / 3.0, 0.7 * dt, dt] {
-                for ex in [&mut auto, &mut twin] {
-                    ex.load(&x0);
-                    ex.propagate(0, tau, None);
-                }
-                let bits = |ex: &ExactAffine<'_, AffineSystem>| -> Vec<u64> {
-                    ex.z[..n].iter().map(|v| v.to_bits()).collect()
-                };
-                assert_eq!(bits(&auto), bits(&twin), "{label} at {tau}");
-            }
-        }
-    }
-
-    #[test]
-    fn propagation_matches_a_fresh_exponential_at_any_offset() {
-        // ‖M‖₁ Δt ≈ 30: eight dyadic levels; offsets on and between the dyadic grid, and full
-        // steps off by round-off (the first-order correction, with and without the start rate).
-        let n = 9;
-        let sys = random_system(n, 1000.0, 3);
-        let mut ex = ExactAffine::new(&sys).unwrap();
-        let dt = 0.03;
-        ex.prepare(dt).unwrap();
-        assert!(ex.levels >= 6, "levels {}", ex.levels);
-        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
-        let mut fx = vec![0.0; n];
-        ex.rate(0, 0.0, &x, &mut fx);
-        let mut out = vec![0.0; n];
-        for tau in [
-            0.0,
-            1e-9,
-            dt / 1024.0,
-            dt / 3.0,
-            0.5 * dt,
-            0.7 * dt,
-            dt * (1.0 - 1e-7),
-            dt * (1.0 - 1e-12),
-            dt,
-            dt * (1.0 + 1e-12),
-        ] {
-            let want = reference(&ex, &x, tau);
-            ex.advance(0, 0.0, &x, &fx, tau, &mut out);
-            let e1 = max_rel(&out, &want);
-            ex.load(&x);
-            ex.propagate(0, tau, None);
-            let e2 = max_rel(&ex.z[..n], &want);
-            assert!(e1 < 1e-13 && e2 < 1e-13, "τ = {tau:e}: {e1:e}, {e2:e}");
-        }
-        // The rate is A x + b.
-        let a = sys.matrix(0);
-        for i in 0..n {
-            let want: f64 = (0..n).map(|j| a[(i, j)] * x[j]).sum::<f64>() + sys.offset(0)[i];
-            assert!((fx[i] - want).abs() < 1e-12 * want.abs().max(1.0));
-        }
     }
 }

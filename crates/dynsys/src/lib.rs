@@ -34,7 +34,7 @@ pub use exact::{exact_flutter_points, ExactFlutterPoint};
 pub use flutter::{
     changes_sign, find_crossings, flutter_onset, refine_crossing, Crossing, Direction,
 };
-pub use mgcs::Mgcs;
+pub use mgcs::{inverse_sqrt, Mgcs};
 pub use modal::{HingeReduction, ReductionInfo};
 pub use model::{AeroelasticModel, FitSummary, LagStates};
 pub use nonlinear::{Freeplay, Friction, Zone};

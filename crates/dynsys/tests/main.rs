@@ -2,8 +2,18 @@
 //! module (issue 25: one binary to link per crate instead of one per file; see
 //! docs/testing.md). A new test file is added here as `mod name;`.
 
+mod eigen;
+mod exact;
+mod flutter;
+mod mgcs;
 mod minstate;
+mod modal;
+mod model;
+mod nonlinear;
 mod piecewise;
 mod pitch_plunge;
 mod preload;
+mod sublinear;
+mod tracking;
+mod wing;
 mod wing_dlm;

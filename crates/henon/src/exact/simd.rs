@@ -2,7 +2,8 @@
 //! rows padded to whole SIMD vectors, the mat-vec `y = A x` and the Taylor series of
 //! `e^{M δ} z`, run under faer's runtime SIMD dispatch (pulp). Separate from the propagator
 //! because it is the only SIMD code of the crate and is tested on its own for every vector
-//! width (scalar, the dispatched one, 8 lanes).
+//! width (scalar, the dispatched one, 8 lanes): tests/exact.rs compiles this file into the test
+//! binary, so it imports nothing of the crate (only faer).
 
 use faer::traits::pulp::{Simd, WithSimd};
 use faer::MatRef;

@@ -2,7 +2,8 @@
 //! rows padded to whole SIMD vectors, the mat-vec `y = A x` and the Taylor series of
 //! `e^{M δ} z`, run under faer's runtime SIMD dispatch (pulp). Separate from the propagator
 //! because it is the only SIMD code of the crate and is tested on its own for every vector
-//! width (scalar, the dispatched one, 8 lanes).
+//! width (scalar, the dispatched one, 8 lanes): tests/exact.rs compiles this file into the test
+//! binary, so it imports nothing of the crate (only faer).
 
 use faer::traits::pulp::{Simd, WithSimd};
 use faer::MatRef;
@@ -278,109 +279,6 @@ pub(super) fn mat_vec_ref(a: faer::MatRef<'_, f64>, x: &[f64], y: &mut [f64]) {
                     *yi += col[i] * xj;
                 }
             }
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::super::tests::{max_rel, random_system, reference, Rng};
-    use super::*;
-    use crate::driver::Integrator;
-    use crate::exact::ExactAffine;
-    use faer::traits::pulp::Arch;
-    use faer::Mat;
-
-    /// `A x` by [`MatVec`] under `simd`, checked against the plain sum for many sizes.
-    fn check_mat_vec<S: Simd>(simd: S, label: &str) {
-        // Sizes cover one to nine vectors per column (every row-block split) and sizes that
-        // are not a multiple of the padding.
-        let mut rng = Rng(7);
-        for size in [1, 2, 3, 4, 5, 7, 8, 9, 16, 28, 31, 33, 37, 41, 64, 70] {
-            let m = Mat::from_fn(size, size, |_, _| rng.unit());
-            let d = Dense::new(m.as_ref());
-            assert_eq!(d.ld % ROW_PAD, 0);
-            // Entries past the column count must not be read.
-            let mut x = vec![f64::NAN; d.ld];
-            for v in x.iter_mut().take(size) {
-                *v = rng.unit();
-            }
-            let mut y = vec![f64::NAN; d.ld];
-            MatVec {
-                a: &d,
-                x: &x,
-                y: &mut y,
-            }
-            .with_simd(simd);
-            for i in 0..size {
-                let want: f64 = (0..size).map(|j| m[(i, j)] * x[j]).sum();
-                let tol =
-                    4.0 * f64::EPSILON * (0..size).map(|j| (m[(i, j)] * x[j]).abs()).sum::<f64>();
-                assert!(
-                    (y[i] - want).abs() <= tol,
-                    "{label}, size {size}, row {i}: {} vs {want}",
-                    y[i]
-                );
-            }
-            assert!(
-                y[size..].iter().all(|v| *v == 0.0),
-                "{label} {size}: padding"
-            );
-        }
-    }
-
-    #[test]
-    fn simd_mat_vec_matches_the_plain_product_for_all_block_shapes() {
-        use faer::traits::pulp::{Scalar, Scalar512b};
-        struct Dispatched;
-        impl WithSimd for Dispatched {
-            type Output = ();
-            fn with_simd<S: Simd>(self, simd: S) {
-                check_mat_vec(simd, "dispatched");
-            }
-        }
-        Arch::new().dispatch(Dispatched);
-        // The fallback without SIMD, and 8-lane vectors wider than the padding (the AVX-512
-        // layout: the rows past the last whole vector take the scalar tail).
-        check_mat_vec(Scalar, "scalar");
-        check_mat_vec(Scalar512b, "8 lanes");
-    }
-
-    #[test]
-    fn taylor_series_is_the_same_for_every_simd_width() {
-        use faer::traits::pulp::{Scalar, Scalar512b};
-        let n = 6;
-        let sys = random_system(n, 1000.0, 5);
-        let mut ex = ExactAffine::new(&sys).unwrap();
-        ex.prepare(0.01).unwrap();
-        let x: Vec<f64> = (0..n).map(|i| 0.3 + (i as f64).cos()).collect();
-        let delta = 0.2 / ex.aug_norm;
-        let want = reference(&ex, &x, delta);
-        let ld = ex.region(0).aug.ld;
-        let run = |f: &dyn Fn(TaylorOp<'_>)| {
-            let mut z = vec![0.0; ld];
-            z[..n].copy_from_slice(&x);
-            z[n] = 1.0;
-            let (mut term, mut next) = (vec![0.0; ld], vec![0.0; ld]);
-            f(TaylorOp {
-                aug: &ex.cache[0].as_ref().unwrap().aug,
-                delta,
-                weights: &ex.weights,
-                z: &mut z,
-                term: &mut term,
-                next: &mut next,
-            });
-            z
-        };
-        let arch = ex.arch;
-        for (label, z) in [
-            ("dispatched", run(&|op| arch.dispatch(op))),
-            ("scalar", run(&|op| op.with_simd(Scalar))),
-            ("8 lanes", run(&|op| op.with_simd(Scalar512b))),
-        ] {
-            let err = max_rel(&z[..n], &want);
-            assert!(err < 1e-14, "{label}: {err:e}");
-            assert_eq!(z[n], 1.0, "{label}");
         }
     }
 }

@@ -228,23 +228,3 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
     }
     Ok(())
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn clip_run_interpolates_where_a_line_leaves_and_reenters() {
-        let run = vec![(0.0, 0.0), (1.0, 2.0), (2.0, 0.0), (3.0, 0.5)];
-        let (pieces, exits) = clip_run(&run, -1.0, 1.0);
-        assert_eq!(pieces.len(), 2);
-        assert_eq!(pieces[0], vec![(0.0, 0.0), (0.5, 1.0)]);
-        assert_eq!(pieces[1], vec![(1.5, 1.0), (2.0, 0.0), (3.0, 0.5)]);
-        assert_eq!(exits, vec![(0.5, true)]);
-        // A single point outside is an exit marker only.
-        assert_eq!(
-            clip_run(&[(1.0, -5.0)], -1.0, 1.0),
-            (vec![], vec![(1.0, false)])
-        );
-    }
-}

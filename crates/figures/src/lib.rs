@@ -26,8 +26,6 @@ pub mod heatmap;
 pub mod line;
 pub mod mesh;
 pub mod style;
-#[cfg(test)]
-mod test_support;
 pub mod vgf;
 
 pub use branches::{amplitude_series, bifurcation_series, lco_branch_series};

@@ -1,8 +1,8 @@
-//! Helpers of the figure tests: a well-formedness check of the SVG and look-ups of what
+//! Helpers of the figure tests (`crate::common`): a well-formedness check of the SVG and look-ups of what
 //! plotters' SVG backend writes (markers by colour, text positions, legend entries).
 
 /// Minimal well-formedness check: one root `<svg …>…</svg>`, every tag closed in order.
-pub(crate) fn assert_well_formed(svg: &str) {
+pub fn assert_well_formed(svg: &str) {
     assert!(svg.starts_with("<svg"), "does not start with <svg");
     assert!(svg.trim_end().ends_with("</svg>"));
     let mut stack: Vec<String> = Vec::new();
@@ -26,7 +26,7 @@ pub(crate) fn assert_well_formed(svg: &str) {
 }
 
 /// Number of circles drawn filled with / outlined in colour `hex`.
-pub(crate) fn circles(svg: &str, hex: &str) -> (usize, usize) {
+pub fn circles(svg: &str, hex: &str) -> (usize, usize) {
     let circles: Vec<_> = svg.lines().filter(|l| l.contains("<circle")).collect();
     let filled = format!(r#"fill="{hex}" stroke="none""#);
     let hollow = format!(r#"fill="none" stroke="{hex}""#);
@@ -37,7 +37,7 @@ pub(crate) fn circles(svg: &str, hex: &str) -> (usize, usize) {
 }
 
 /// x positions of every text element whose content is `text`.
-pub(crate) fn text_x(svg: &str, text: &str) -> Vec<f64> {
+pub fn text_x(svg: &str, text: &str) -> Vec<f64> {
     svg.split("<text")
         .skip(1)
         .filter(|t| {
@@ -54,7 +54,7 @@ pub(crate) fn text_x(svg: &str, text: &str) -> Vec<f64> {
 /// The legend marker of the entry labelled `label`: its element (`circle` or `polygon`),
 /// fill colour and, for a polygon, its corners relative to the first one (the legend row
 /// moves a marker, not its shape).
-pub(crate) fn legend_marker(svg: &str, label: &str) -> (String, String, Vec<(i64, i64)>) {
+pub fn legend_marker(svg: &str, label: &str) -> (String, String, Vec<(i64, i64)>) {
     let at = svg
         .find(&legend_text(label))
         .unwrap_or_else(|| panic!("no legend entry {label}"));
@@ -98,12 +98,12 @@ pub(crate) fn legend_marker(svg: &str, label: &str) -> (String, String, Vec<(i64
 }
 
 /// A legend label as plotters' SVG backend writes it: the text on a line of its own.
-pub(crate) fn legend_text(label: &str) -> String {
+pub fn legend_text(label: &str) -> String {
     format!(">\n{label}\n</text>")
 }
 
 /// The stroke colour of the legend line sample right before `label`.
-pub(crate) fn legend_line(svg: &str, label: &str) -> String {
+pub fn legend_line(svg: &str, label: &str) -> String {
     let at = svg.find(&legend_text(label)).unwrap();
     let before = &svg[..at];
     let el = before
@@ -116,4 +116,13 @@ pub(crate) fn legend_line(svg: &str, label: &str) -> String {
         .and_then(|r| r.split('"').next())
         .unwrap()
         .to_string()
+}
+
+/// The `width` attribute of the SVG root.
+pub fn svg_width(svg: &str) -> f64 {
+    svg.split("width=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .and_then(|w| w.parse().ok())
+        .expect("an svg width")
 }

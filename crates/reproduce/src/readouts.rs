@@ -5,18 +5,18 @@ use super::{record, ReproError};
 use studies::report::Record;
 
 /// 1 when `b` holds, 0 otherwise.
-pub(super) fn flag(b: bool) -> f64 {
+pub fn flag(b: bool) -> f64 {
     f64::from(u8::from(b))
 }
 
 /// A 0/1 record of a claim the thesis asserts (thesis value 1; ours 0 when it fails).
-pub(super) fn claim(id: &str, source: &str, holds: bool) -> Result<Record, ReproError> {
+pub(crate) fn claim(id: &str, source: &str, holds: bool) -> Result<Record, ReproError> {
     record(id, source, Some(1.0), flag(holds), "bool")
 }
 
 /// Whether `ys` (at least two values, in parameter order) never rises (`decreasing`) or never
 /// falls (otherwise) by more than `tol`.
-pub(super) fn monotone(ys: &[f64], decreasing: bool, tol: f64) -> bool {
+pub fn monotone(ys: &[f64], decreasing: bool, tol: f64) -> bool {
     ys.len() >= 2
         && ys.windows(2).all(|w| {
             if decreasing {
@@ -28,7 +28,7 @@ pub(super) fn monotone(ys: &[f64], decreasing: bool, tol: f64) -> bool {
 }
 
 /// The longest run of consecutive `true` flags (the first of equally long ones), if any.
-pub(super) fn longest_run(flags: &[bool]) -> Option<std::ops::Range<usize>> {
+pub fn longest_run(flags: &[bool]) -> Option<std::ops::Range<usize>> {
     let (mut best, mut start) = (0..0, None::<usize>);
     for (i, &b) in flags.iter().chain(std::iter::once(&false)).enumerate() {
         match (b, start) {
@@ -46,7 +46,7 @@ pub(super) fn longest_run(flags: &[bool]) -> Option<std::ops::Range<usize>> {
 }
 
 /// The fraction of `flags` that hold (0 when empty).
-pub(super) fn fraction(flags: impl IntoIterator<Item = bool>) -> f64 {
+pub fn fraction(flags: impl IntoIterator<Item = bool>) -> f64 {
     let (n, k) = flags
         .into_iter()
         .fold((0usize, 0usize), |(n, k), b| (n + 1, k + usize::from(b)));
@@ -54,27 +54,5 @@ pub(super) fn fraction(flags: impl IntoIterator<Item = bool>) -> f64 {
         0.0
     } else {
         k as f64 / n as f64
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn runs_monotonicity_and_fractions() {
-        assert_eq!(
-            longest_run(&[true, false, true, true, false, true, true]),
-            Some(2..4)
-        );
-        assert_eq!(longest_run(&[false, false]), None);
-        assert_eq!(longest_run(&[true, true]), Some(0..2));
-        assert!(monotone(&[3.0, 2.0, 2.0, 1.0], true, 0.0));
-        assert!(!monotone(&[3.0, 2.0, 2.5], true, 0.1));
-        assert!(monotone(&[1.0, 2.0], false, 0.0));
-        assert!(!monotone(&[1.0], false, 0.0));
-        assert_eq!(fraction([true, false, true, true]), 0.75);
-        assert_eq!(fraction(std::iter::empty()), 0.0);
-        assert_eq!(flag(true), 1.0);
     }
 }

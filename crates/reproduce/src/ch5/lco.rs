@@ -35,7 +35,7 @@ pub(super) fn complex(p: &Point) -> bool {
 /// a small secondary extreme that one run resolves and the other does not (it appears and
 /// disappears as the orbit grazes a zero of the rate) would otherwise split one orbit in two
 /// (§5.4, scenario iii).
-pub(super) fn same(a: &Point, b: &Point) -> bool {
+pub fn same(a: &Point, b: &Point) -> bool {
     a.class == Classification::Lco
         && b.class == Classification::Lco
         && same_signature(&signature(a), &signature(b))
@@ -43,7 +43,7 @@ pub(super) fn same(a: &Point, b: &Point) -> bool {
 
 /// Relative tolerance on the frequency of two runs of one LCO (the detector's frequencies of
 /// one orbit agree to ~1e-8; distinct LCOs of chapter 5 differ by per cents).
-pub(super) const FREQ_TOL: f64 = 1e-4;
+pub const FREQ_TOL: f64 = 1e-4;
 
 /// The LCO's frequency: the detector's (events), else the spectrum's.
 fn frequency(p: &Point) -> f64 {
@@ -62,7 +62,7 @@ pub(super) fn not_simple(p: &Point) -> bool {
 
 /// An LCO's identity, independent of where its period starts: per observed DOF the smallest
 /// and largest inversion point `[min, max]`, then `[f]`, the frequency.
-pub(super) fn signature(p: &Point) -> Vec<Vec<f64>> {
+pub fn signature(p: &Point) -> Vec<Vec<f64>> {
     let mut sig: Vec<Vec<f64>> = p
         .extremes
         .iter()
@@ -77,7 +77,7 @@ pub(super) fn signature(p: &Point) -> Vec<Vec<f64>> {
 }
 
 /// The mirror image of an LCO (every extreme negated; the frequency kept).
-pub(super) fn mirror(sig: &[Vec<f64>]) -> Vec<Vec<f64>> {
+pub fn mirror(sig: &[Vec<f64>]) -> Vec<Vec<f64>> {
     sig.iter()
         .map(|e| {
             if e.len() == 1 {
@@ -91,7 +91,7 @@ pub(super) fn mirror(sig: &[Vec<f64>]) -> Vec<Vec<f64>> {
 }
 
 /// Same orbit: extremes to [`DISTINCT_TOL`] rad, frequency to [`FREQ_TOL`] (see [`same`]).
-pub(super) fn same_signature(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
+pub fn same_signature(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
     a.len() == b.len()
         && a.iter()
             .zip(b)
@@ -101,43 +101,4 @@ pub(super) fn same_signature(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
                     x.len() == y.len() && x.iter().zip(y).all(|(u, v)| (u - v).abs() < DISTINCT_TOL)
                 }
             })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn point(extremes: Vec<Vec<f64>>, f: f64) -> Point {
-        Point {
-            value: 10.0,
-            class: Classification::Lco,
-            extremes,
-            f1_hz: f,
-            harmonics: vec![],
-            mean: 0.0,
-            lco_frequency_hz: Some(f),
-            t_stop: 1.0,
-            periodicity: None,
-            spectrum_dt: 1e-3,
-            chattered: false,
-            still_decaying: false,
-            x_end: vec![],
-        }
-    }
-
-    /// One orbit whose small secondary extreme one run resolves and the other does not is
-    /// one LCO (the §5.4 read-out); a different amplitude or frequency is not.
-    #[test]
-    fn same_lco_ignores_the_count_of_inversion_points() {
-        let a = point(vec![vec![0.01, -0.008], vec![0.003, -0.003]], 12.0);
-        let b = point(
-            vec![vec![0.01, 0.0041, 0.00409, -0.008], vec![0.003, -0.003]],
-            12.0 * (1.0 + 1e-7),
-        );
-        assert!(same(&a, &b) && same(&b, &a));
-        let c = point(vec![vec![0.0101, -0.008], vec![0.003, -0.003]], 12.0);
-        assert!(!same(&a, &c));
-        let d = point(vec![vec![0.01, -0.008], vec![0.003, -0.003]], 12.1);
-        assert!(!same(&a, &d));
-    }
 }

@@ -38,6 +38,9 @@ mod portraits;
 mod sections;
 mod statements;
 
+pub use lco::{mirror, same, same_signature, signature, FREQ_TOL};
+pub use modal::on_branch;
+
 use aeromodel::{AeroConfig, Preset, TypicalSection};
 use dynsys::{AeroelasticModel, Freeplay, Nonlinearities};
 use studies::progress::Progress;
@@ -607,8 +610,8 @@ pub fn run(progress: &dyn Progress) -> Result<Output, ReproError> {
 const V_F2_GAMMA: f64 = 5.56;
 /// `V_F3^γ` of the inner-of-tab sub-linear system (Table 5: 13.73 m/s; ours 13.74 m/s).
 const V_F3_GAMMA: f64 = 13.74;
-/// Distinct section points / LCOs are told apart at this distance [rad] (or [m] for h).
-const DISTINCT_TOL: f64 = 1e-6;
+/// Distinct section points / LCOs are told apart at this distance \[rad\] (or \[m\] for h).
+pub const DISTINCT_TOL: f64 = 1e-6;
 
 /// What the §5.3.1–5.3.2 studies share.
 struct Ctx<'a> {

@@ -26,7 +26,7 @@ pub(super) const MODAL_T_MAX: f64 = 200.0;
 /// same sorted inversion points to 1e-6 rad when the branch point is an LCO; when it is
 /// quasi-periodic (not converged within the sweep's 70 s), the same extreme γ values to
 /// 1e-4 rad and the same f₁ to 1 %.
-pub(super) fn on_branch(branch: &Point, lco: &Point) -> bool {
+pub fn on_branch(branch: &Point, lco: &Point) -> bool {
     let sg = signature(lco);
     match branch.class {
         Classification::Lco => {
@@ -318,55 +318,4 @@ pub(super) fn modal_ic(
         summary.into_bytes(),
     ));
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn lco(extremes: Vec<f64>, class: Classification, f1_hz: f64) -> Point {
-        Point {
-            value: 6.0,
-            class,
-            extremes: vec![extremes, vec![0.1, -0.1]],
-            f1_hz,
-            harmonics: vec![],
-            mean: 0.0,
-            lco_frequency_hz: None,
-            t_stop: 0.0,
-            periodicity: None,
-            spectrum_dt: 1e-3,
-            chattered: false,
-            still_decaying: false,
-            x_end: vec![],
-        }
-    }
-
-    /// LCO identity: order-free, mirror images distinct but recognised, QP branch points
-    /// matched by range and frequency.
-    #[test]
-    fn lcos_are_told_apart_and_mirrors_paired() {
-        let a = lco(vec![0.01, -0.008], Classification::Lco, 12.0);
-        let shifted = lco(vec![-0.008, 0.01 + 1e-8], Classification::Lco, 12.0);
-        let m = lco(vec![-0.01, 0.008], Classification::Lco, 12.0);
-        assert!(same_signature(&signature(&a), &signature(&shifted)));
-        assert!(!same_signature(&signature(&a), &signature(&m)));
-        assert!(same_signature(&mirror(&signature(&a)), &signature(&m)));
-        assert!(on_branch(&a, &m) && on_branch(&m, &a));
-        let other = lco(vec![0.012, -0.008], Classification::Lco, 12.0);
-        assert!(!on_branch(&a, &other));
-        let qp = lco(
-            vec![0.01, -0.007, 0.009, -0.008],
-            Classification::QuasiPeriodicOrChaotic,
-            12.05,
-        );
-        assert!(on_branch(&qp, &a));
-        let qp_slow = lco(
-            vec![0.01, -0.008],
-            Classification::QuasiPeriodicOrChaotic,
-            3.0,
-        );
-        assert!(!on_branch(&qp_slow, &a));
-        assert!(!on_branch(&lco(vec![], Classification::Decay, 0.0), &a));
-    }
 }

@@ -83,7 +83,7 @@ pub fn loglog_slope(points: &[(f64, f64)]) -> Option<f64> {
 /// The step at which the error curve `(dt, e)` first reaches `target` going down from the
 /// largest step, interpolated log-log between the bracketing points; extrapolated from the
 /// last two points when the curve never reaches it (second value `true`).
-pub(super) fn dt_for_error(curve: &[(f64, f64)], target: f64) -> Option<(f64, bool)> {
+pub fn dt_for_error(curve: &[(f64, f64)], target: f64) -> Option<(f64, bool)> {
     let mut c: Vec<(f64, f64)> = curve
         .iter()
         .copied()

@@ -157,32 +157,3 @@ pub(crate) fn wing_schema(g: &mut SchemaGenerator) -> Schema {
         "A wing's parameters as used (a preset's segments and ailerons written out); absent for a section or a modal model.",
     )
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The schema names every kind of the registry, each with its own result type.
-    #[test]
-    fn every_kind_has_its_result_schema() {
-        let s = results_schema();
-        let text = s.to_string();
-        for kind in ANALYSIS_KINDS {
-            assert!(text.contains(&format!("\"const\":\"{kind}\"")), "{kind}");
-        }
-        for name in [
-            "FlutterResult",
-            "SimulateResult",
-            "BifurcationResult",
-            "PoincareResult",
-            "DescribingResult",
-            "IterativeResult",
-            "MapResult",
-            "ContinuationResult",
-            "ModesResult",
-        ] {
-            assert!(s["$defs"].get(name).is_some(), "{name} not in $defs");
-        }
-        assert_eq!(s["$schema"], "https://json-schema.org/draft/2020-12/schema");
-    }
-}

@@ -1,22 +1,16 @@
 //! Issue 24, items 9 and 19: the work estimate of `lco-continuation` against measured runs of
 //! different sizes, and `simulate`'s history sampled at exactly the requested `sample_dt_s`.
 //!
-//! `cost_and_sampling` is its own test binary (crates/scenario/Cargo.toml), not a module of
-//! tests/main.rs: the cost test measures the CPU time of the whole process, which the other
-//! tests of the crate would add to if they ran beside it.
-
-use std::sync::Mutex;
+//! The cost test measures the CPU time of a process, which the other tests of the binary
+//! would add to if they ran beside it: it runs itself alone in a child process of the test
+//! binary ([`MEASURE_ALONE`]).
 
 use scenario::{self, NoProgress};
 use serde_json::{json, Value};
 
-/// Every test of this file holds this lock: the cost test measures the process' CPU time,
-/// which the other tests' runs would add to.
-static SERIAL: Mutex<()> = Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
+/// Set (by the cost test, for its child process only) where the cost test measures: a child
+/// process of the test binary that runs that test alone.
+const MEASURE_ALONE: &str = "SCENARIO_COST_TEST_ALONE";
 
 fn a1(analyses: Value) -> Value {
     json!({"version": 1, "name": "x", "airfoil": {"preset": "A1"},
@@ -50,7 +44,6 @@ fn simulate(extra: Value) -> Value {
 /// `t = k·0.005`, and `n_samples` is the CSV's row count.
 #[test]
 fn simulate_history_has_one_row_per_sample_dt() {
-    let _g = serial();
     for extra in [json!({"sample_dt_s": 0.005}), json!({})] {
         let (r, files) = run(&simulate(extra.clone()));
         let res = &r["analyses"][0]["result"];
@@ -90,7 +83,6 @@ fn simulate_history_has_one_row_per_sample_dt() {
 /// end on those times (0.5 ms steps, every third one).
 #[test]
 fn simulate_samples_between_steps_are_exact_states() {
-    let _g = serial();
     let (s1, b1) = checked(&simulate(
         json!({"t_end_s": 3.0, "sample_dt_s": 0.0015, "integration": {"dt_s": 0.001}}),
     ));
@@ -135,7 +127,6 @@ fn simulate_samples_between_steps_are_exact_states() {
 /// 1.5 ms, f₁ is the detector's frequency.
 #[test]
 fn spectrum_sampling_between_steps_gives_the_true_frequency() {
-    let _g = serial();
     let (r, _) = run(&simulate(json!({"t_end_s": 20.0,
         "lco": {"sample_dt_s": 0.0015}, "integration": {"dt_s": 0.001}})));
     let res = &r["analyses"][0]["result"];
@@ -221,9 +212,33 @@ fn two_aileron_continuation(max_points: usize) -> Value {
 /// machine's speed against the reference machine of `scenario::cost`, and on the reference
 /// machine itself it moved by a factor of 4 with the load (0.60–1.26 at load 15 on 2026-12-21,
 /// 2.5–5.0 at load 5 on 2026-12-24): it is printed, not asserted.
+///
+/// The test binary runs every test of the crate on parallel threads of one process, so the
+/// test runs itself again in a child process of the binary, alone (`--exact`, one thread), and
+/// measures there; here it passes when the child ran it and it passed.
 #[test]
 fn continuation_estimate_scales_within_a_factor_3_of_measured_runs() {
-    let _g = serial();
+    if std::env::var_os(MEASURE_ALONE).is_none() {
+        let module = module_path!().split_once("::").map_or("", |m| m.1);
+        let name =
+            format!("{module}::continuation_estimate_scales_within_a_factor_3_of_measured_runs");
+        let out = std::process::Command::new(std::env::current_exe().unwrap())
+            .args([name.as_str(), "--exact", "--nocapture", "--test-threads=1"])
+            .env(MEASURE_ALONE, "1")
+            .output()
+            .unwrap();
+        let (stdout, stderr) = (
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr),
+        );
+        eprint!("{stderr}");
+        assert!(
+            out.status.success() && stdout.contains("test result: ok. 1 passed"),
+            "{name} alone: {}\n{stdout}\n{stderr}",
+            out.status
+        );
+        return;
+    }
     faer::set_global_parallelism(faer::Par::Seq);
     let cases = [
         ("A1, 8 segments", a1_continuation(8, 20)),
@@ -269,7 +284,6 @@ fn continuation_estimate_scales_within_a_factor_3_of_measured_runs() {
 /// m/s, 55 s) is not over the 5-minute threshold.
 #[test]
 fn continuation_estimate_scales_with_branches_points_and_segments() {
-    let _g = serial();
     let est = |s: Value| {
         let (s, b) = checked(&s);
         scenario::analysis::estimate(&s, &b).remove(0)

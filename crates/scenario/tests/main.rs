@@ -1,15 +1,15 @@
 //! The integration tests of `scenario` as one test binary: each file beside this one is a
 //! module (issue 25: one binary to link per crate instead of one per file; see
 //! docs/testing.md). A new test file is added here as `mod name;`.
-//! `cost_and_sampling.rs` is the exception, its own binary (Cargo.toml): its cost test
-//! measures the CPU time of the whole process, which tests running beside it would add to.
 
 mod allowable;
+mod analysis_tags;
 mod campaign;
 mod continuation;
 mod continuation_friction_phase;
 mod continuation_starts;
 mod continuation_walk;
+mod cost_and_sampling;
 mod edge_cases;
 mod envelope;
 mod error_chains;
@@ -26,6 +26,7 @@ mod op4_writer;
 mod pitch_plunge;
 mod preload;
 mod restart;
+mod results_schema;
 mod schema_reference;
 mod thesis_scenarios;
 mod units;

@@ -57,7 +57,7 @@ pub(crate) fn tick_formatter(range: &std::ops::Range<f64>, log: bool) -> impl Fn
 }
 
 /// Consecutive drawable points of one curve.
-pub(crate) type Run = Vec<(f64, f64)>;
+pub type Run = Vec<(f64, f64)>;
 
 /// Splits `items` into maximal runs of consecutive items accepted by `keep`; items rejected by
 /// `keep` interrupt the line drawn through a series.
@@ -97,11 +97,13 @@ pub(crate) fn from_axis(v: f64, log: bool) -> f64 {
 }
 
 /// Where a clipped line leaves the range: its x (axis coordinates) and whether at the top.
-pub(crate) type Exit = (f64, bool);
+pub type Exit = (f64, bool);
 
 /// Clips one polyline (axis coordinates) to `lo ≤ y ≤ hi`: the pieces inside, and every point
-/// where it leaves through the top or bottom.
-pub(crate) fn clip_run(run: &[(f64, f64)], lo: f64, hi: f64) -> (Vec<Run>, Vec<Exit>) {
+/// where it leaves through the top or bottom (where a line plot with a fixed y range draws
+/// its curve and its "↑"/"↓" markers). A leaving or re-entering segment is cut at the bound
+/// by linear interpolation; a single point outside is an exit only.
+pub fn clip_run(run: &[(f64, f64)], lo: f64, hi: f64) -> (Vec<Run>, Vec<Exit>) {
     let inside = |p: &(f64, f64)| p.1 >= lo && p.1 <= hi;
     let mut pieces: Vec<Run> = Vec::new();
     let mut exits = Vec::new();

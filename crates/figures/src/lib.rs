@@ -28,6 +28,7 @@ pub mod mesh;
 pub mod style;
 pub mod vgf;
 
+pub use axes::{clip_run, Exit, Run};
 pub use branches::{amplitude_series, bifurcation_series, lco_branch_series};
 pub use error::PlotError;
 pub use heatmap::Heatmap;

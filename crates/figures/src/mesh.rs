@@ -41,8 +41,9 @@ pub struct BoxMesh {
     pub value_label: String,
 }
 
-/// About five round tick values covering `[lo, hi]`.
-fn ticks(lo: f64, hi: f64) -> Vec<f64> {
+/// About five round tick values covering `[lo, hi]` (steps 1, 2 or 5 × 10ⁿ; the colour bar's
+/// and the span axis' ticks of a [`BoxMesh`] figure); `[lo]` alone for an empty or NaN range.
+pub fn ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = hi - lo;
     if span.is_nan() || span <= 0.0 {
         return vec![lo];

@@ -129,3 +129,20 @@ fn clip_run_interpolates_where_a_line_leaves_and_reenters() {
         .count();
     assert_eq!(markers, 1);
 }
+
+/// The clipping itself, exactly (the figure-level test above sees it through whole pixels):
+/// the same line and single point, the cuts at the bound by linear interpolation.
+#[test]
+fn clip_run_cuts_at_the_bounds_exactly() {
+    let run = vec![(0.0, 0.0), (1.0, 2.0), (2.0, 0.0), (3.0, 0.5)];
+    let (pieces, exits) = figures::clip_run(&run, -1.0, 1.0);
+    assert_eq!(pieces.len(), 2);
+    assert_eq!(pieces[0], vec![(0.0, 0.0), (0.5, 1.0)]);
+    assert_eq!(pieces[1], vec![(1.5, 1.0), (2.0, 0.0), (3.0, 0.5)]);
+    assert_eq!(exits, vec![(0.5, true)]);
+    // A single point outside is an exit marker only.
+    assert_eq!(
+        figures::clip_run(&[(1.0, -5.0)], -1.0, 1.0),
+        (vec![], vec![(1.0, false)])
+    );
+}

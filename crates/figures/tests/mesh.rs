@@ -139,3 +139,12 @@ fn ticks_are_round() {
     assert_well_formed(&svg);
     assert_eq!(small_numbers(&svg), vec![0.0]);
 }
+
+/// The tick rule itself, exactly, including the degenerate range the figure never makes
+/// (`[lo, lo]`: the low end alone, not 0).
+#[test]
+fn tick_values_are_round_and_cover_the_range() {
+    assert_eq!(figures::mesh::ticks(0.0, 6.2), vec![0.0, 2.0, 4.0, 6.0]);
+    assert_eq!(figures::mesh::ticks(-0.7, 1.3), vec![-0.5, 0.0, 0.5, 1.0]);
+    assert_eq!(figures::mesh::ticks(1.0, 1.0), vec![1.0]);
+}

@@ -17,6 +17,7 @@ mod fe_modes;
 mod input_bounds;
 mod inputs;
 mod map;
+mod map_asymmetry;
 mod minstate;
 mod modal;
 mod modes;

@@ -161,9 +161,12 @@ pub fn case_scenario(base: &Scenario, name: &str, m: &MapSpec, values: &[f64]) -
         name: name.to_string(),
         spec: inner,
     }];
-    for (a, &v) in m.axes.iter().zip(values) {
+    for (k, (a, &v)) in m.axes.iter().zip(values).enumerate() {
         let nl_index = a.nonlinearity.unwrap_or(usize::MAX);
         match a.parameter {
+            // The asymmetry-ratio axis on the same freeplay sets the gap from both values,
+            // in whichever order the axes come.
+            MapParameter::FreeplaySize if m.split_by_asymmetry(k) => {}
             MapParameter::FreeplaySize
             | MapParameter::AsymmetryRatio
             | MapParameter::FreeplayRatio => {
@@ -191,10 +194,12 @@ pub fn case_scenario(base: &Scenario, name: &str, m: &MapSpec, values: &[f64]) -
                     MapParameter::FreeplaySize => (Some(v), None, None),
                     MapParameter::FreeplayRatio => (Some(v * reference), None, None),
                     _ => {
-                        let total = if is_lin(f.dof) {
-                            a.total_m
-                        } else {
-                            a.total_deg
+                        // δ_L + δ_R: twice the size axis' δ on the same freeplay, or the
+                        // axis' own total.
+                        let total = match m.size_partner(k) {
+                            Some(j) => values.get(j).map(|d| 2.0 * d),
+                            None if is_lin(f.dof) => a.total_m,
+                            None => a.total_deg,
                         };
                         let total = total.ok_or("asymmetry-ratio without its total gap")?;
                         (None, Some((1.0 - v) * total), Some(v * total))

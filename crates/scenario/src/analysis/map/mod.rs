@@ -42,7 +42,8 @@ pub use cases::{axis_unit, case_name, case_scenario, parameter_name};
 pub use records::{hash_text, CaseRecord, CaseRecords, RECORD_FORMAT};
 pub use result::{EnvelopeRow, MapAxisResult, MapResult, MaxAmplitude};
 pub use spec::{
-    MapAxis, MapFields, MapParameter, MapSpec, MAP_INNER_KINDS, MAX_MAP_AXES, MAX_MAP_CASES,
+    CaseDetail, MapAxis, MapFields, MapParameter, MapSpec, MAP_INNER_KINDS, MAX_MAP_AXES,
+    MAX_MAP_CASES,
 };
 
 use cases::axis_label;

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use serde_json::{json, Value};
 
 use super::cases::{axis_label, axis_unit, case_name, case_scenario};
-use super::spec::MapSpec;
+use super::spec::{CaseDetail, MapSpec};
 use crate::analysis::context::{j, Ctx, Res};
 use crate::analysis::error::AnalysisError;
 use crate::analysis::{Analysis, Scenario};
@@ -45,9 +45,30 @@ fn program() -> String {
 
 /// The identity of a case's result: the program, the case scenario as run and whether its
 /// files are kept. A stored record with another hash is stale and recomputed.
-fn case_hash(case: &Scenario, case_files: bool) -> String {
+fn case_hash(case: &Scenario, case_files: bool, detail: CaseDetail) -> String {
     let text = serde_json::to_string(case).unwrap_or_default();
-    hash_text(&format!("{}\n{case_files}\n{text}", program()))
+    // The default detail adds nothing, so that records stored before it existed stay valid.
+    let detail = match detail {
+        CaseDetail::Full => String::new(),
+        d => format!("{d:?}\n"),
+    };
+    hash_text(&format!("{}\n{case_files}\n{detail}{text}", program()))
+}
+
+/// An inner `lco-continuation`'s entry without its orbits ([`CaseDetail::Envelope`]).
+fn without_orbits(mut entry: Value) -> Value {
+    let r = &mut entry["result"];
+    if let Some(branches) = r.get_mut("branches").and_then(Value::as_array_mut) {
+        for b in branches {
+            if let Some(p) = b.get_mut("points") {
+                *p = json!([]);
+            }
+        }
+    }
+    if let Some(rep) = r.get_mut("reported") {
+        *rep = json!([]);
+    }
+    entry
 }
 
 /// Runs case `index` from scratch: its scenario built and run as a scenario of its own.
@@ -88,6 +109,10 @@ fn compute(
                 }
             }
         },
+    };
+    let result = match m.case_detail {
+        CaseDetail::Envelope if result["status"] == "ok" => without_orbits(result),
+        _ => result,
     };
     let mut entry = serde_json::Map::new();
     entry.insert("case".into(), json!(index));
@@ -197,7 +222,10 @@ pub(super) fn records(ctx: &Ctx, a: &Analysis, m: &MapSpec) -> Res<Vec<CaseRecor
         } else {
             let values = m.case_values(index);
             let cs = case_scenario(ctx.scenario, &case_name(&a.name, index, n), m, &values);
-            let hash = cs.as_ref().map(|c| case_hash(c, m.case_files)).ok();
+            let hash = cs
+                .as_ref()
+                .map(|c| case_hash(c, m.case_files, m.case_detail))
+                .ok();
             let stored = match (&store, &hash) {
                 (Some(d), Some(h)) => load_record(d, index, h),
                 _ => None,

@@ -23,9 +23,12 @@ pub const MAP_INNER_KINDS: &[&str] = &[
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum MapParameter {
-    /// Symmetric gap of freeplay `nonlinearity` [deg, or m on the plunge].
+    /// Gap δ of freeplay `nonlinearity` [deg, or m on the plunge]: the symmetric gap
+    /// `δ_L = δ_R = δ`, or, with an `asymmetry-ratio` axis on the same freeplay, the mean
+    /// `(δ_L + δ_R)/2 = δ` that axis splits (the total is `2δ`).
     FreeplaySize,
-    /// `p_R = δ_R/(δ_L + δ_R)` of freeplay `nonlinearity` at fixed `total_deg` / `total_m`.
+    /// `p_R = δ_R/(δ_L + δ_R)` of freeplay `nonlinearity` at fixed `total_deg` / `total_m`,
+    /// or at the total `2δ` of a `freeplay-size` axis on the same freeplay (then no total).
     AsymmetryRatio,
     /// Friction torque of friction `nonlinearity` [N m/m, or N/m on the plunge].
     FrictionTorque,
@@ -42,6 +45,24 @@ pub enum MapParameter {
     Airspeed,
 }
 
+/// How much of each case's inner result a `map` keeps in its `cases` list.
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum CaseDetail {
+    /// The inner analysis' whole entry, as a run of the case alone gives it.
+    #[default]
+    Full,
+    /// An inner `lco-continuation`'s entry without its orbits: every branch keeps its origin,
+    /// its ends and `n_points` but not its `points`, and `reported` is empty; the envelope, the
+    /// bifurcations, the start and the counts stay. The envelope table is read from those
+    /// alone, so it is the full map's bit for bit. Why: a case's points with their Floquet
+    /// multipliers are ~0.5 MB of JSON (A1, 60 points, 19 multipliers each), 5 GB for 10⁴
+    /// cases.
+    Envelope,
+}
+
 /// One outer axis of a `map`: the quantity and its values.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -54,11 +75,13 @@ pub struct MapAxis {
     /// Reference freeplay of `freeplay-ratio`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<usize>,
-    /// Total gap of `asymmetry-ratio` on a rotation \[deg\].
+    /// Total gap of `asymmetry-ratio` on a rotation \[deg\] (left out when a `freeplay-size`
+    /// axis on the same freeplay gives the total, `2δ`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("exclusiveMinimum" = 0))]
     pub total_deg: Option<f64>,
-    /// Total gap of `asymmetry-ratio` on the plunge \[m\].
+    /// Total gap of `asymmetry-ratio` on the plunge \[m\] (left out when a `freeplay-size`
+    /// axis on the same freeplay gives the total, `2δ`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("exclusiveMinimum" = 0))]
     pub total_m: Option<f64>,
@@ -112,9 +135,17 @@ pub struct MapSpec {
     /// Also write every case's own files (CSV, SVG) into the output directory.
     #[serde(default)]
     pub case_files: bool,
+    /// How much of each case's inner result the `cases` list keeps (default `full`;
+    /// `envelope` only with an inner `lco-continuation`).
+    #[serde(default, skip_serializing_if = "is_full")]
+    pub case_detail: CaseDetail,
     /// Only these cases (global indices, as `freeplay shard` writes them); default every case.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cases: Option<Vec<usize>>,
+}
+
+fn is_full(d: &CaseDetail) -> bool {
+    *d == CaseDetail::Full
 }
 
 /// The fields of a `map` other than `inner` (which is parsed as an analysis of its own), as
@@ -132,6 +163,11 @@ pub struct MapFields {
     /// Also write every case's own files (CSV, SVG) into the output directory.
     #[serde(default)]
     pub case_files: bool,
+    /// How much of each case's inner result the `cases` list keeps: `full` (default) or
+    /// `envelope` (an inner `lco-continuation` without its branch points and `report_at`
+    /// orbits; for maps of 10⁴ cases).
+    #[serde(default)]
+    pub case_detail: CaseDetail,
     /// Only these cases (global indices, as `freeplay shard` writes them); default every case.
     #[serde(default)]
     pub cases: Option<Vec<usize>>,
@@ -181,6 +217,27 @@ fn speed_set_by_an_axis(mut inner: Value) -> Value {
 }
 
 impl MapSpec {
+    /// The `freeplay-size` axis that gives the total gap of `asymmetry-ratio` axis `k` (one on
+    /// the same freeplay), if there is one: `δ_L + δ_R = 2δ` in every case.
+    pub fn size_partner(&self, k: usize) -> Option<usize> {
+        let a = self.axes.get(k)?;
+        if a.parameter != MapParameter::AsymmetryRatio || a.nonlinearity.is_none() {
+            return None;
+        }
+        self.axes.iter().position(|b| {
+            b.parameter == MapParameter::FreeplaySize && b.nonlinearity == a.nonlinearity
+        })
+    }
+
+    /// Whether `freeplay-size` axis `k` is split by an `asymmetry-ratio` axis on the same
+    /// freeplay (which then sets the gap from both values).
+    pub fn split_by_asymmetry(&self, k: usize) -> bool {
+        self.axes.get(k).is_some_and(|a| {
+            a.parameter == MapParameter::FreeplaySize
+                && (0..self.axes.len()).any(|j| self.size_partner(j) == Some(k))
+        })
+    }
+
     /// Number of cases of the whole grid (the product of the axes' lengths).
     pub fn n_cases(&self) -> usize {
         self.axes
@@ -338,7 +395,19 @@ pub(super) fn validate_map(c: &mut Checker, pre: &str, m: &MapSpec, nl: &[Nonlin
         let plunge = target
             .and_then(|i| if want_nl { dof_of(i) } else { Some(i) })
             .is_some_and(|d| c.lin(d));
-        if a.parameter == MapParameter::AsymmetryRatio {
+        let partner = m.size_partner(k);
+        if let Some(j) = partner {
+            // The total is the size axis' 2δ in every case: a total given too would be a
+            // second, contradicting value of the same gap.
+            for (f, v) in [("total_deg", a.total_deg), ("total_m", a.total_m)] {
+                if v.is_some() {
+                    c.fail(
+                        ap(f),
+                        format!("is set by axes[{j}] (freeplay-size on the same freeplay): the total gap delta_L + delta_R is 2 delta in every case: leave it out"),
+                    );
+                }
+            }
+        } else if a.parameter == MapParameter::AsymmetryRatio {
             let (want, other, unit) = if plunge {
                 ("total_m", "total_deg", "m")
             } else {
@@ -366,7 +435,7 @@ pub(super) fn validate_map(c: &mut Checker, pre: &str, m: &MapSpec, nl: &[Nonlin
                 }
                 None if wrong.is_none() => c.fail(
                     ap(want),
-                    "missing: asymmetry-ratio needs the total gap delta_L + delta_R",
+                    "missing: asymmetry-ratio needs the total gap delta_L + delta_R (or a freeplay-size axis on the same freeplay, whose 2 delta is the total)",
                 ),
                 None => {}
             }
@@ -390,7 +459,13 @@ pub(super) fn validate_map(c: &mut Checker, pre: &str, m: &MapSpec, nl: &[Nonlin
             MapParameter::Airspeed => Some(("the airspeed", usize::MAX)),
         };
         if let Some(w) = written {
-            if let Some(&(_, j)) = targets.iter().find(|x| x.0 == w) {
+            // A freeplay's size and its asymmetry are the one pair of axes that set the same
+            // gap together (δ_L = 2δ(1 − p_R), δ_R = 2δ p_R).
+            let pair = |j: usize| {
+                partner == Some(j)
+                    || (a.parameter == MapParameter::FreeplaySize && m.size_partner(j) == Some(k))
+            };
+            if let Some(&(_, j)) = targets.iter().find(|x| x.0 == w && !pair(x.1)) {
                 let what = if w.1 == usize::MAX {
                     w.0.to_string()
                 } else {
@@ -398,7 +473,7 @@ pub(super) fn validate_map(c: &mut Checker, pre: &str, m: &MapSpec, nl: &[Nonlin
                 };
                 c.fail(
                     ap("parameter"),
-                    format!("{name} sets {what}, which axes[{j}] already varies: allowed one axis per quantity"),
+                    format!("{name} sets {what}, which axes[{j}] already varies: allowed one axis per quantity (a freeplay's gap: one freeplay-size axis and one asymmetry-ratio axis together)"),
                 );
             }
             targets.push((w, k));
@@ -477,6 +552,17 @@ pub(super) fn validate_map(c: &mut Checker, pre: &str, m: &MapSpec, nl: &[Nonlin
             v,
             speed,
             &format!("0 <= V <= {MAX_SPEED} m/s"),
+        );
+    }
+    if m.case_detail == CaseDetail::Envelope
+        && !matches!(m.inner.as_ref(), AnalysisSpec::LcoContinuation(_))
+    {
+        c.fail(
+            p("case_detail"),
+            format!(
+                "value \"envelope\" keeps an inner lco-continuation's envelope without its orbits, and the inner kind is {}, whose envelope is read from its points: allowed \"full\"",
+                m.inner.kind()
+            ),
         );
     }
     let ip = p("inner");
@@ -560,6 +646,7 @@ pub(super) fn map_spec(prefix: &str, v: Value) -> Result<MapSpec, Problem> {
         inner: Box::new(inner),
         speed_limit_m_s: f.speed_limit_m_s,
         case_files: f.case_files,
+        case_detail: f.case_detail,
         cases: f.cases,
     })
 }

@@ -8,6 +8,7 @@
 //! format and its runner are the `scenario` crate; the thesis targets are the `reproduce` crate;
 //! the `freeplay` program is its own crate.
 
+pub mod acceleration;
 pub mod atomic;
 pub mod continuation;
 pub mod envelope;

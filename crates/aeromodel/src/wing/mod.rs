@@ -579,6 +579,65 @@ impl Wing {
         }
     }
 
+    /// The displacement of one point of the wing per unit of each generalized coordinate: at
+    /// span station `y` (from the root, m) and chord position `chord_fraction` (from the
+    /// leading edge, the segments' `elastic_axis` convention), the point moves down by
+    /// `z = Σ wᵢ zᵢ` with `z = h(y) + (x − x_ea) α(y) + (x − x_h) β_l` (`x` along the chord in
+    /// metres; the last term on aileron `l`'s span and aft of its hinge): the typical
+    /// section's kinematics (Eq. 4's inertia terms are `∫ z̈ ∂z/∂u dm` of this `z`) with the
+    /// assumed modes `h = Σ φᵢ wᵢ`, `α = Σ ψⱼ θⱼ` of the module documentation. A point on a
+    /// segment or aileron edge takes the inboard segment (the modes are continuous there; the
+    /// chord and the aileron term may not be).
+    ///
+    /// # Errors
+    /// `y` outside `[0, semi-span]`, `chord_fraction` outside `[0, 1]`.
+    pub fn point_displacement(&self, y: f64, chord_fraction: f64) -> Result<Vec<f64>, ParamError> {
+        let length = self.params.semi_span();
+        check(
+            "span_station_m",
+            y,
+            |v| (0.0..=length).contains(&v),
+            &format!("0 <= y <= semi-span {length} m"),
+        )?;
+        check(
+            "chord_fraction",
+            chord_fraction,
+            |v| (0.0..=1.0).contains(&v),
+            "0 <= x/c <= 1 (leading edge 0, trailing edge 1)",
+        )?;
+        let p = &self.params;
+        let nb = p.n_bending;
+        let shapes = Cantilever {
+            bending: (1..=nb).map(|i| BendingMode::new(i, length)).collect(),
+            n_t: p.n_torsion,
+            length,
+            n: self.n(),
+        };
+        let n = self.n();
+        let (mut nh, mut na, mut dh, mut da) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        modes::Shapes::eval(&shapes, y, &mut nh, &mut na, &mut dh, &mut da);
+        let mut y0 = 0.0;
+        let seg = p
+            .segments
+            .iter()
+            .find(|s| {
+                y0 += s.length;
+                y <= y0
+            })
+            .unwrap_or(&p.segments[p.segments.len() - 1]);
+        let x = chord_fraction * seg.chord;
+        let arm = x - seg.elastic_axis * seg.chord;
+        let mut z: Vec<f64> = (0..n).map(|i| nh[i] + arm * na[i]).collect();
+        let hinges = self.hinge_indices();
+        for (a, &j) in p.ailerons.iter().zip(&hinges) {
+            if y >= a.y_start && y <= a.y_end && chord_fraction > a.hinge {
+                z[j] = (chord_fraction - a.hinge) * seg.chord;
+            }
+        }
+        Ok(z)
+    }
+
     /// Natural frequencies of the structure [rad/s], ascending (eigenvalues of `M⁻¹ K`).
     pub fn natural_frequencies(&self) -> Vec<f64> {
         use faer::linalg::solvers::Solve;

@@ -818,7 +818,10 @@ fn lpw_wind_tunnel_shows_what_each_sweep_protocol_finds() {
 /// Every example of `examples/` has a test above that runs it.
 #[test]
 fn every_example_is_run_by_a_test() {
+    // a1-allowable-acceleration and lpw-trigger: scenario's tests allowable_acceleration and
+    // trigger.
     let tested = [
+        "a1-allowable-acceleration",
         "a1-allowable-friction",
         "a1-allowable",
         "a1-bifurcation",
@@ -844,6 +847,7 @@ fn every_example_is_run_by_a_test() {
         "goland-flutter",
         "goland-modes",
         "lpw-pitch-freeplay",
+        "lpw-trigger",
         "lpw-wind-tunnel",
     ];
     let found: Vec<String> = examples()

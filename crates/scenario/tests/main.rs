@@ -5,6 +5,7 @@
 //! measures the CPU time of the whole process, which tests running beside it would add to.
 
 mod allowable;
+mod allowable_acceleration;
 mod campaign;
 mod continuation;
 mod continuation_friction_phase;
@@ -28,6 +29,7 @@ mod preload;
 mod restart;
 mod schema_reference;
 mod thesis_scenarios;
+mod trigger;
 mod units;
 mod wing;
 mod wing_dlm;

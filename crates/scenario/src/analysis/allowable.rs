@@ -1,7 +1,8 @@
 //! The `freeplay-allowable` analysis (issue 28, item 3; beyond the thesis): the largest gap of
 //! one freeplay — its symmetric `δ`, or its total `δ_L + δ_R` at a given asymmetry — for which
-//! no Floquet-stable LCO over a speed range exceeds the user's amplitude limit on a DOF and,
-//! optionally, no LCO can be triggered by a disturbance of a given size.
+//! no Floquet-stable LCO over a speed range exceeds the user's amplitude limit on a DOF (or
+//! peak-acceleration limit at a point) and, optionally, no LCO can be triggered by a
+//! disturbance of a given size.
 //!
 //! The branches come from an airspeed `lco-continuation` (the analysis' `continuation`, run
 //! as a scenario of its own at each gap, its `from`–`to` the speed range and its `report_at`
@@ -17,8 +18,15 @@
 //! - **Otherwise**: bisection on the gap inside the user's `gap_range`, one continuation per
 //!   step; the result is the bracket `[passes, fails]`.
 //!
-//! The limit is the user's (`amplitude_limit_deg`/`_m`, with `limit_source` naming where it
-//! comes from): the program holds no regulation's number.
+//! The limit is the user's (`amplitude_limit_deg`/`_m`, or a peak acceleration at a point,
+//! `acceleration_limit_m_s2` at `acceleration_at` (`super::acceleration`,
+//! `studies::acceleration`; it scales with the gap as the amplitude does), with
+//! `limit_source` naming where it comes from): the program holds no regulation's number.
+//!
+//! A bisection answers for the whole range; per `report_at` speed it reports what its own
+//! steps say there (`speed_brackets`), not a bisection per speed. With a disturbance the
+//! trigger is checked at `report_at` and at [`DISTURBANCE_SPEEDS`] more speeds of the range,
+//! each solved exactly on the branches (the unstable LCO at the stable one's speed).
 
 use figures::{Mark, Plot, Series};
 use schemars::JsonSchema;
@@ -27,6 +35,7 @@ use serde_json::Value;
 use studies::envelope::{max_stable_amplitude, BranchOrbit};
 
 use super::context::{svg_file, Ctx, Produced, Res};
+use super::continuation::result::OrbitPoint;
 use super::continuation::{ContinuationResult, ContinuationSpec};
 use super::point::fin;
 use super::{AnalysisOutput, AnalysisSpec, Earlier, Kind};
@@ -39,6 +48,24 @@ use crate::spec::{Nonlinearity, ParameterSpec};
 
 /// Most bisection steps of a `freeplay-allowable`.
 pub const MAX_BISECTIONS: usize = 60;
+
+/// With a disturbance, the speeds of the trigger check besides `report_at`: the midpoints of
+/// this many equal intervals of the speed range, each solved exactly on every branch like a
+/// `report_at` speed (the trigger is the unstable LCO at the stable one's speed, which the
+/// branch points, each at its own speed, do not give).
+pub const DISTURBANCE_SPEEDS: usize = 100;
+
+/// The speeds of the trigger check besides the user's `report_at` (see
+/// [`DISTURBANCE_SPEEDS`]), within the continuation's budget of `report_at` values.
+fn disturbance_grid(k: &ContinuationSpec) -> Vec<f64> {
+    let (lo, hi) = (k.from.min(k.to), k.from.max(k.to));
+    let room = super::continuation::MAX_REPORT_AT.saturating_sub(k.report_at.len());
+    (0..DISTURBANCE_SPEEDS)
+        .map(|i| lo + (hi - lo) * (i as f64 + 0.5) / DISTURBANCE_SPEEDS as f64)
+        .filter(|v| !k.report_at.contains(v))
+        .take(room)
+        .collect()
+}
 
 /// `freeplay-allowable`: the largest gap of freeplay `nonlinearity` that meets the user's
 /// acceptance criterion over the speed range of `continuation`.
@@ -64,6 +91,15 @@ pub struct AllowableSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("exclusiveMinimum" = 0))]
     pub amplitude_limit_m: Option<f64>,
+    /// Largest allowed peak acceleration \[m/s²\] of the point `acceleration_at` over the
+    /// period of every stable LCO (instead of, or with, the amplitude limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0))]
+    pub acceleration_limit_m_s2: Option<f64>,
+    /// The point whose acceleration `acceleration_limit_m_s2` limits (one form per model:
+    /// docs/scenario-reference.md, "The acceleration point").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub acceleration_at: Option<Box<super::acceleration::AccelerationPoint>>,
     /// Where the limit comes from (the user's company rule, a military or civil
     /// specification and its clause): reported with the result, never interpreted.
     pub limit_source: String,
@@ -131,6 +167,57 @@ pub struct AllowableResult {
     pub speeds: Vec<AllowableAtSpeed>,
     /// Bisection: every gap tried, in order.
     pub steps: Vec<BisectionStep>,
+    /// The acceleration limit \[m/s²\], as given (absent: none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub acceleration_limit_m_s2: Option<f64>,
+    /// Its point, as given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub acceleration_at: Option<super::acceleration::AccelerationPoint>,
+    /// Homogeneity: the largest stable peak acceleration per unit gap over the range
+    /// \[m/s² per gap unit\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_acceleration_per_gap: Option<f64>,
+    /// Its speed \[m/s\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_acceleration_speed_m_s: Option<f64>,
+    /// Bisection: per `report_at` speed, what the bisection's own continuations say of the
+    /// allowable gap at that speed alone (no further runs: the steps were placed for the
+    /// whole range, so a bracket is as narrow as they happen to make it there).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub speed_brackets: Vec<SpeedBracket>,
+}
+
+/// What the bisection's continuations say of the allowable gap at one `report_at` speed.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct SpeedBracket {
+    /// The speed \[m/s\].
+    pub speed_m_s: Option<f64>,
+    /// The largest gap tried that passes there with every smaller gap tried passing there
+    /// (null: the smallest gap tried fails there).
+    pub passes_up_to: Option<f64>,
+    /// The smallest gap tried that fails there (null: every gap tried passes there, the
+    /// allowable gap at this speed is at least `passes_up_to`).
+    pub fails_from: Option<f64>,
+    /// Whether pass and fail are ordered in the gap there (every passing gap below every
+    /// failing one); false: some larger gap passes again, the bracket is the first one.
+    pub ordered: bool,
+}
+
+/// One gap's verdict at one `report_at` speed (bisection).
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct StepAtSpeed {
+    /// The speed \[m/s\].
+    pub speed_m_s: Option<f64>,
+    /// The largest stable LCO amplitude there (null: no stable LCO).
+    pub stable_amplitude: Option<f64>,
+    /// The largest peak acceleration of its stable LCOs there \[m/s²\] (absent without an
+    /// acceleration limit).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_acceleration_m_s2: Option<f64>,
+    /// The trigger kind there.
+    pub trigger: String,
+    /// Whether the gap meets the criterion at this speed.
+    pub passes: bool,
 }
 
 /// The allowable gap at one speed (homogeneity).
@@ -149,6 +236,13 @@ pub struct AllowableAtSpeed {
     /// The largest gap whose LCO the disturbance cannot trigger there (null: any, or no
     /// disturbance given).
     pub allowable_by_trigger: Option<f64>,
+    /// The largest peak acceleration of the stable LCOs there per unit gap (absent without
+    /// an acceleration limit).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub acceleration_per_gap: Option<f64>,
+    /// The largest gap meeting the acceleration limit there.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub allowable_by_acceleration: Option<f64>,
 }
 
 /// One gap of the bisection.
@@ -164,6 +258,16 @@ pub struct BisectionStep {
     pub passes: bool,
     /// What was found (the continuation's failure, a trigger).
     pub note: String,
+    /// Its largest stable peak acceleration over the range \[m/s²\] (absent without an
+    /// acceleration limit).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_acceleration_m_s2: Option<f64>,
+    /// Its speed \[m/s\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub acceleration_speed_m_s: Option<f64>,
+    /// Its verdict at each `report_at` speed.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub speeds: Vec<StepAtSpeed>,
 }
 
 /// The `freeplay-allowable` kind.
@@ -217,14 +321,41 @@ impl Kind for FreeplayAllowable {
                 ),
             );
         }
-        match given {
-            Some(v) => {
+        match (given, s.acceleration_limit_m_s2) {
+            (Some(v), _) => {
                 c.num(&p(want), v, |x| x > 0.0 && x <= 1e4, &format!("0 < limit <= 1e4 {unit}"));
             }
-            None => c.fail(
+            (None, Some(_)) => {}
+            (None, None) => c.fail(
                 p(want),
-                format!("missing: the largest allowed LCO amplitude of the limited DOF [{unit}], from your acceptance criterion"),
+                format!("missing: the largest allowed LCO amplitude of the limited DOF [{unit}], or acceleration_limit_m_s2 with acceleration_at, from your acceptance criterion"),
             ),
+        }
+        match (s.acceleration_limit_m_s2, &s.acceleration_at) {
+            (Some(v), Some(pt)) => {
+                c.num(
+                    &p("acceleration_limit_m_s2"),
+                    v,
+                    |x| x > 0.0 && x <= 1e6,
+                    "0 < limit <= 1e6 m/s^2",
+                );
+                super::acceleration::validate(c, &p("acceleration_at"), pt, n);
+            }
+            (Some(_), None) => c.fail(
+                p("acceleration_at"),
+                "missing: the point whose peak acceleration acceleration_limit_m_s2 limits (x_over_b on a typical section, span_station_m with chord_fraction on a strip-theory wing, or dof_weights)",
+            ),
+            (None, Some(_)) => c.fail(
+                p("acceleration_limit_m_s2"),
+                "missing: acceleration_at is given, so give the largest allowed peak acceleration there [m/s^2] (or leave acceleration_at out)",
+            ),
+            (None, None) => {}
+        }
+        if s.continuation.acceleration_at.is_some() {
+            c.fail(
+                p("continuation.acceleration_at"),
+                "not allowed here: give the point as the analysis' own acceleration_at (with acceleration_limit_m_s2); the analysis sets it on its continuation",
+            );
         }
         let (dw, dother) = if lin {
             ("disturbance_m", "disturbance_deg")
@@ -317,6 +448,22 @@ impl Kind for FreeplayAllowable {
     ) -> Res<Produced<AllowableResult>> {
         allowable(ctx, a, s)
     }
+
+    /// An `acceleration_at` the built model cannot place (a span station beyond the wing).
+    fn check(ctx: &Ctx, index: usize, s: &AllowableSpec) -> Vec<Problem> {
+        s.acceleration_at
+            .as_ref()
+            .and_then(|pt| {
+                super::acceleration::weights(
+                    ctx.built,
+                    &format!("analyses[{index}].acceleration_at"),
+                    pt,
+                )
+                .err()
+            })
+            .into_iter()
+            .collect()
+    }
 }
 
 /// Why the freeplay is not pure (homogeneous in its gap), or `None` when it is.
@@ -367,6 +514,13 @@ fn gap_scenario(ctx: &Ctx, a: &Analysis, s: &AllowableSpec, g: f64) -> Res<crate
     }
     let mut k = s.continuation.clone();
     k.envelope = true;
+    if s.acceleration_limit_m_s2.is_some() {
+        k.acceleration_at = s.acceleration_at.clone();
+    }
+    if s.disturbance_deg.or(s.disturbance_m).is_some() {
+        let grid = disturbance_grid(&k);
+        k.report_at.extend(grid);
+    }
     if let Some(d) = s.dof {
         if k.observe.first() != Some(&d) {
             k.observe.retain(|&x| x != d);
@@ -456,70 +610,216 @@ pub(crate) fn branch_orbits(r: &ContinuationResult) -> Vec<Vec<BranchOrbit>> {
         .collect()
 }
 
+/// Half the peak-to-peak of an orbit's first observed DOF (its unit).
+fn amplitude(p: &OrbitPoint) -> Option<f64> {
+    let d = p.dofs.first()?;
+    Some(0.5 * ((*d.max.value())? - (*d.min.value())?))
+}
+
+/// The orbit's peak acceleration at `acceleration_at` \[m/s²\].
+fn acceleration(p: &OrbitPoint) -> Option<f64> {
+    p.peak_acceleration_m_s2
+}
+
+/// Every orbit of a continuation — its branches' points, then its `report_at` solves — as
+/// `studies::envelope` orbits whose "amplitude" is `q` of the orbit.
+fn orbits_of(r: &ContinuationResult, q: fn(&OrbitPoint) -> Option<f64>) -> Vec<Vec<BranchOrbit>> {
+    let of = |pts: &mut dyn Iterator<Item = &OrbitPoint>| -> Vec<BranchOrbit> {
+        pts.filter_map(|p| {
+            Some(BranchOrbit {
+                speed: p.value?,
+                amplitude: q(p)?,
+                stable: p.stable,
+            })
+        })
+        .collect()
+    };
+    let mut b: Vec<Vec<BranchOrbit>> = r
+        .branches
+        .iter()
+        .map(|b| of(&mut b.points.iter()))
+        .collect();
+    b.push(of(&mut r.reported.iter().map(|p| &p.orbit)));
+    b
+}
+
 /// The largest stable amplitude of a continuation over the branches and its `report_at`
 /// orbits, with its speed.
 fn worst(r: &ContinuationResult, lo: f64, hi: f64) -> Option<BranchOrbit> {
-    let mut b = branch_orbits(r);
-    b.push(
-        r.reported
-            .iter()
-            .filter_map(|p| {
-                let d = p.orbit.dofs.first()?;
-                Some(BranchOrbit {
-                    speed: p.orbit.value?,
-                    amplitude: 0.5 * ((*d.max.value())? - (*d.min.value())?),
-                    stable: p.orbit.stable,
-                })
-            })
-            .collect(),
-    );
-    max_stable_amplitude(&b, lo, hi)
+    max_stable_amplitude(&orbits_of(r, amplitude), lo, hi)
 }
 
-/// Whether a continuation at gap `g` meets the criterion: `(passes, largest stable orbit,
-/// note)`.
-fn judge(
-    r: &ContinuationResult,
-    limit: f64,
+/// The largest stable peak acceleration of a continuation over the branches and its
+/// `report_at` orbits, with its speed (`amplitude` holds the acceleration).
+fn worst_acceleration(r: &ContinuationResult, lo: f64, hi: f64) -> Option<BranchOrbit> {
+    max_stable_amplitude(&orbits_of(r, acceleration), lo, hi)
+}
+
+/// The largest peak acceleration of the stable `report_at` orbits at speed `v`.
+fn acceleration_at_speed(r: &ContinuationResult, v: Option<f64>) -> Option<f64> {
+    r.reported
+        .iter()
+        .filter(|p| p.orbit.stable && p.orbit.value == v)
+        .filter_map(|p| p.orbit.peak_acceleration_m_s2)
+        .reduce(f64::max)
+}
+
+/// The user's acceptance criterion.
+#[derive(Debug, Clone, Copy)]
+struct Criterion {
+    /// Amplitude limit of the limited DOF (its unit).
+    amplitude: Option<f64>,
+    /// Peak-acceleration limit \[m/s²\].
+    acceleration: Option<f64>,
+    /// A disturbance of the limited DOF that must not trigger an LCO.
     disturbance: Option<f64>,
-    lo: f64,
-    hi: f64,
-) -> (bool, Option<BranchOrbit>, String) {
+}
+
+/// What a continuation at one gap says of the criterion.
+struct Verdict {
+    pass: bool,
+    amplitude: Option<BranchOrbit>,
+    acceleration: Option<BranchOrbit>,
+    note: String,
+    /// The amplitude limit alone passes (for `limited_by`).
+    amplitude_ok: bool,
+    /// The disturbance fails it somewhere (for `limited_by`).
+    triggered: bool,
+    speeds: Vec<StepAtSpeed>,
+}
+
+/// Whether a continuation at gap `g` meets the criterion, over the range and at each
+/// `report_at` speed.
+fn judge(r: &ContinuationResult, k: Criterion, lo: f64, hi: f64, n_user: usize) -> Verdict {
     let w = worst(r, lo, hi);
+    let wa = k.acceleration.and_then(|_| worst_acceleration(r, lo, hi));
     let mut notes = Vec::new();
-    let mut pass = w.is_none_or(|w| w.amplitude <= limit);
-    if let (Some(d), Some(e)) = (disturbance, &r.envelope) {
-        for x in &e.speeds {
-            let v = x.speed_m_s.unwrap_or(f64::NAN);
-            match (x.trigger, x.trigger_amplitude) {
-                ("any-disturbance", _) => {
-                    pass = false;
-                    notes.push(format!("any disturbance starts the LCO at {v} m/s"));
-                }
-                (_, Some(t)) if t <= d => {
-                    pass = false;
-                    notes.push(format!(
-                        "a {d} disturbance triggers the LCO at {v} m/s (trigger {t})"
-                    ));
-                }
-                _ => {}
-            }
+    let amplitude_ok = match k.amplitude {
+        Some(l) => w.is_none_or(|w| w.amplitude <= l),
+        None => true,
+    };
+    let mut pass = amplitude_ok;
+    if let (Some(l), Some(a)) = (k.acceleration, wa) {
+        if a.amplitude > l {
+            pass = false;
+            notes.push(format!(
+                "peak acceleration {} m/s^2 above the limit {l} m/s^2 at {} m/s",
+                a.amplitude, a.speed
+            ));
         }
     }
-    (pass, w, notes.join("; "))
+    let mut speeds = Vec::new();
+    // The check speeds between the report_at ones that the disturbance fails: counted.
+    let mut grid_fails: Vec<f64> = Vec::new();
+    let mut triggered = false;
+    if let Some(e) = &r.envelope {
+        for (i, x) in e.speeds.iter().enumerate() {
+            let v = x.speed_m_s.unwrap_or(f64::NAN);
+            let mut here = true;
+            if let Some(d) = k.disturbance {
+                let why = match (x.trigger, x.trigger_amplitude) {
+                    ("any-disturbance", _) => {
+                        Some(format!("any disturbance starts the LCO at {v} m/s"))
+                    }
+                    (_, Some(t)) if t <= d => Some(format!(
+                        "a {d} disturbance triggers the LCO at {v} m/s (trigger {t})"
+                    )),
+                    _ => None,
+                };
+                if let Some(why) = why {
+                    pass = false;
+                    here = false;
+                    triggered = true;
+                    if i < n_user {
+                        notes.push(why);
+                    } else {
+                        grid_fails.push(v);
+                    }
+                }
+            }
+            if i >= n_user {
+                continue;
+            }
+            let acc = k
+                .acceleration
+                .and_then(|_| acceleration_at_speed(r, x.speed_m_s));
+            if let (Some(l), Some(a)) = (k.amplitude, x.stable_amplitude) {
+                here &= a <= l;
+            }
+            if let (Some(l), Some(a)) = (k.acceleration, acc) {
+                here &= a <= l;
+            }
+            speeds.push(StepAtSpeed {
+                speed_m_s: x.speed_m_s,
+                stable_amplitude: x.stable_amplitude,
+                peak_acceleration_m_s2: acc.and_then(fin),
+                trigger: x.trigger.to_string(),
+                passes: here,
+            });
+        }
+    }
+    if let (Some(first), Some(last)) = (grid_fails.first(), grid_fails.last()) {
+        notes.push(format!(
+            "the disturbance starts (triggers) the LCO at {} of the {DISTURBANCE_SPEEDS} check speeds between, {first}–{last} m/s",
+            grid_fails.len()
+        ));
+    }
+    Verdict {
+        pass,
+        amplitude: w,
+        acceleration: wa,
+        note: notes.join("; "),
+        amplitude_ok,
+        triggered,
+        speeds,
+    }
+}
+
+/// Per `report_at` speed, the bracket the bisection's steps give there (see [`SpeedBracket`]).
+fn speed_brackets(steps: &[BisectionStep]) -> Vec<SpeedBracket> {
+    let n = steps.iter().map(|s| s.speeds.len()).max().unwrap_or(0);
+    (0..n)
+        .map(|i| {
+            let mut at: Vec<(f64, bool)> = steps
+                .iter()
+                .filter_map(|s| Some((s.gap?, s.speeds.get(i)?.passes)))
+                .collect();
+            at.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let fails_from = at.iter().find(|x| !x.1).map(|x| x.0);
+            let passes_up_to = at.iter().take_while(|x| x.1).last().map(|x| x.0);
+            let ordered = fails_from.is_none_or(|f| at.iter().all(|x| !x.1 || x.0 < f));
+            SpeedBracket {
+                speed_m_s: steps
+                    .iter()
+                    .find_map(|s| s.speeds.get(i).and_then(|x| x.speed_m_s)),
+                passes_up_to,
+                fails_from,
+                ordered,
+            }
+        })
+        .collect()
 }
 
 fn allowable(ctx: &Ctx, a: &Analysis, s: &AllowableSpec) -> Res<Produced<AllowableResult>> {
     let fdof = fp_dof(ctx, s)?;
     let dof = s.dof.unwrap_or(fdof);
     let gap_unit = ctx.unit(fdof);
-    let limit = s
-        .amplitude_limit_deg
-        .or(s.amplitude_limit_m)
-        .ok_or("no amplitude limit")?;
+    let limit = s.amplitude_limit_deg.or(s.amplitude_limit_m);
+    let alimit = s.acceleration_limit_m_s2;
+    if limit.is_none() && alimit.is_none() {
+        return Err("no amplitude or acceleration limit".into());
+    }
     let disturbance = s.disturbance_deg.or(s.disturbance_m);
+    let crit = Criterion {
+        amplitude: limit,
+        acceleration: alimit,
+        disturbance,
+    };
     let k = &s.continuation;
     let (lo, hi) = (k.from.min(k.to), k.from.max(k.to));
+    // The user's report_at speeds come first in the envelope; the disturbance's check speeds
+    // follow them.
+    let n_user = k.report_at.len();
     let mut warnings = Vec::new();
     let mut files = Vec::new();
     let base = |method, note: String| AllowableResult {
@@ -533,7 +833,7 @@ fn allowable(ctx: &Ctx, a: &Analysis, s: &AllowableSpec) -> Res<Produced<Allowab
         gap_unit,
         asymmetry_ratio: s.asymmetry_ratio,
         dof,
-        amplitude_limit: fin(limit),
+        amplitude_limit: limit.and_then(fin),
         limit_source: s.limit_source.clone(),
         disturbance: disturbance.and_then(fin),
         speed_range_m_s: [fin(lo), fin(hi)],
@@ -544,6 +844,11 @@ fn allowable(ctx: &Ctx, a: &Analysis, s: &AllowableSpec) -> Res<Produced<Allowab
         max_amplitude_speed_m_s: None,
         speeds: Vec::new(),
         steps: Vec::new(),
+        acceleration_limit_m_s2: alimit.and_then(fin),
+        acceleration_at: alimit.and(s.acceleration_at.as_deref().cloned()),
+        max_acceleration_per_gap: None,
+        max_acceleration_speed_m_s: None,
+        speed_brackets: Vec::new(),
     };
     let result = match not_homogeneous(ctx, s) {
         None => {
@@ -567,10 +872,20 @@ fn allowable(ctx: &Ctx, a: &Analysis, s: &AllowableSpec) -> Res<Produced<Allowab
             let ratio = w.map(|w| w.amplitude / g0);
             out.max_amplitude_per_gap = ratio.and_then(fin);
             out.max_amplitude_speed_m_s = w.and_then(|w| fin(w.speed));
-            let by_amp = ratio.filter(|&x| x > 0.0).map(|x| limit / x);
+            let by_amp = limit.and_then(|l| ratio.filter(|&x| x > 0.0).map(|x| l / x));
+            // The peak acceleration is homogeneous in the gap too: the whole orbit scales.
+            let wa = alimit.and_then(|_| worst_acceleration(&r, lo, hi));
+            let ratio_a = wa.map(|w| w.amplitude / g0);
+            if alimit.is_some() {
+                out.max_acceleration_per_gap = ratio_a.and_then(fin);
+                out.max_acceleration_speed_m_s = wa.and_then(|w| fin(w.speed));
+            }
+            let by_acc = alimit.and_then(|l| ratio_a.filter(|&x| x > 0.0).map(|x| l / x));
             let mut by_trig: Option<f64> = None;
+            // Check speeds between the report_at ones where the trigger is not known.
+            let mut unchecked = 0;
             if let Some(e) = &r.envelope {
-                for x in &e.speeds {
+                for (i, x) in e.speeds.iter().enumerate() {
                     let amp = x.stable_amplitude.map(|v| v / g0);
                     let trig = x.trigger_amplitude.map(|v| v / g0);
                     let at_trig = match (disturbance, x.trigger) {
@@ -581,32 +896,54 @@ fn allowable(ctx: &Ctx, a: &Analysis, s: &AllowableSpec) -> Res<Produced<Allowab
                     if let Some(t) = at_trig {
                         by_trig = Some(by_trig.map_or(t, |b: f64| b.min(t)));
                     }
-                    if disturbance.is_some() && matches!(x.trigger, "not-found" | "unknown") {
+                    let unknown = matches!(x.trigger, "not-found" | "unknown");
+                    if i >= n_user {
+                        unchecked += usize::from(disturbance.is_some() && unknown);
+                        continue;
+                    }
+                    if disturbance.is_some() && unknown {
                         warnings.push(format!(
                             "at {} m/s the trigger is {}: the disturbance criterion could not be checked there",
                             x.speed_m_s.unwrap_or(f64::NAN),
                             x.trigger
                         ));
                     }
+                    let acc = alimit
+                        .and_then(|_| acceleration_at_speed(&r, x.speed_m_s))
+                        .map(|v| v / g0);
                     out.speeds.push(AllowableAtSpeed {
                         speed_m_s: x.speed_m_s,
                         amplitude_per_gap: amp.and_then(fin),
                         trigger: x.trigger.to_string(),
                         trigger_per_gap: trig.and_then(fin),
-                        allowable_by_amplitude: amp
-                            .filter(|&v| v > 0.0)
-                            .map(|v| limit / v)
+                        allowable_by_amplitude: limit
+                            .and_then(|l| amp.filter(|&v| v > 0.0).map(|v| l / v))
                             .and_then(fin),
                         allowable_by_trigger: at_trig.and_then(fin),
+                        acceleration_per_gap: acc.and_then(fin),
+                        allowable_by_acceleration: alimit
+                            .and_then(|l| acc.filter(|&v| v > 0.0).map(|v| l / v))
+                            .and_then(fin),
                     });
                 }
             }
-            let (gap, by) = match (by_amp, by_trig) {
-                (Some(x), Some(t)) if t < x => (Some(t), "trigger"),
-                (Some(x), _) => (Some(x), "amplitude"),
-                (None, Some(t)) => (Some(t), "trigger"),
-                (None, None) => (None, "none"),
-            };
+            if unchecked > 0 {
+                warnings.push(format!(
+                    "at {unchecked} of the {DISTURBANCE_SPEEDS} check speeds between the report_at speeds the trigger is not-found or unknown: the disturbance criterion could not be checked there"
+                ));
+            }
+            // The smallest of the criteria's gaps (the first named on a tie).
+            let (gap, by) = [
+                ("amplitude", by_amp),
+                ("acceleration", by_acc),
+                ("trigger", by_trig),
+            ]
+            .into_iter()
+            .fold((None, "none"), |(g, by), (name, x)| match (g, x) {
+                (None, Some(x)) => (Some(x), name),
+                (Some(g), Some(x)) if x < g => (Some(x), name),
+                _ => (g, by),
+            });
             if gap.is_none() {
                 warnings.push(format!(
                     "no stable LCO between {lo} and {hi} m/s on the branches found: no gap is limited by them (other LCOs may exist off these branches)"
@@ -614,7 +951,7 @@ fn allowable(ctx: &Ctx, a: &Analysis, s: &AllowableSpec) -> Res<Produced<Allowab
             }
             out.allowable_gap = gap.and_then(fin);
             out.limited_by = by;
-            figures(ctx, a, s, &r, g0, limit, &out, &mut warnings, &mut files);
+            figures(ctx, a, s, &r, g0, crit, &out, &mut warnings, &mut files);
             out
         }
         Some(why) => {
@@ -633,24 +970,36 @@ fn allowable(ctx: &Ctx, a: &Analysis, s: &AllowableSpec) -> Res<Produced<Allowab
                     .ceil()
                     .clamp(1.0, MAX_BISECTIONS as f64) as usize;
             ctx.progress.start(&a.name, steps_max as u64);
-            let step = |g: f64, out: &mut AllowableResult| -> Res<bool> {
-                let (pass, w, note) = match continuation_at(ctx, a, s, g)? {
-                    Ok(r) => judge(&r, limit, disturbance, lo, hi),
-                    Err(e) => (
-                        true,
-                        None,
-                        format!("no LCO branch found (the continuation failed: {e}); counted as passing"),
-                    ),
+            // Per step: whether the amplitude limit alone passed, whether a disturbance failed.
+            let mut amp_ok: Vec<bool> = Vec::new();
+            let mut triggered = false;
+            let mut step = |g: f64, out: &mut AllowableResult| -> Res<bool> {
+                let v = match continuation_at(ctx, a, s, g)? {
+                    Ok(r) => judge(&r, crit, lo, hi, n_user),
+                    Err(e) => Verdict {
+                        pass: true,
+                        amplitude: None,
+                        acceleration: None,
+                        note: format!("no LCO branch found (the continuation failed: {e}); counted as passing"),
+                        amplitude_ok: true,
+                        triggered: false,
+                        speeds: Vec::new(),
+                    },
                 };
                 ctx.progress.inc(1);
+                amp_ok.push(v.amplitude_ok);
+                triggered |= v.triggered;
                 out.steps.push(BisectionStep {
                     gap: fin(g),
-                    max_amplitude: w.and_then(|w| fin(w.amplitude)),
-                    at_speed_m_s: w.and_then(|w| fin(w.speed)),
-                    passes: pass,
-                    note,
+                    max_amplitude: v.amplitude.and_then(|w| fin(w.amplitude)),
+                    at_speed_m_s: v.amplitude.and_then(|w| fin(w.speed)),
+                    passes: v.pass,
+                    note: v.note,
+                    max_acceleration_m_s2: v.acceleration.and_then(|w| fin(w.amplitude)),
+                    acceleration_speed_m_s: v.acceleration.and_then(|w| fin(w.speed)),
+                    speeds: v.speeds,
                 });
-                Ok(pass)
+                Ok(v.pass)
             };
             let lo_ok = step(g_pass, &mut out)?;
             let hi_ok = step(g_fail, &mut out)?;
@@ -673,17 +1022,21 @@ fn allowable(ctx: &Ctx, a: &Analysis, s: &AllowableSpec) -> Res<Produced<Allowab
                 }
                 out.allowable_gap = fin(g_pass);
                 out.bracket = Some([fin(g_pass), fin(g_fail)]);
-                out.limited_by = if out
+                let failing_end = out
                     .steps
                     .iter()
-                    .any(|x| !x.passes && x.note.contains("trigger"))
-                {
+                    .position(|x| x.gap == fin(g_fail))
+                    .unwrap_or(0);
+                out.limited_by = if triggered {
                     "trigger"
+                } else if amp_ok.get(failing_end) == Some(&true) {
+                    "acceleration"
                 } else {
                     "amplitude"
                 };
             }
-            bisection_figure(ctx, a, s, limit, &out, &mut warnings, &mut files);
+            out.speed_brackets = speed_brackets(&out.steps);
+            bisection_figure(ctx, a, s, crit, &out, &mut warnings, &mut files);
             if out
                 .steps
                 .iter()
@@ -708,15 +1061,22 @@ fn allowable(ctx: &Ctx, a: &Analysis, s: &AllowableSpec) -> Res<Produced<Allowab
     })
 }
 
-/// The table of a result: per `report_at` speed (homogeneity) or per gap tried (bisection).
+/// The table of a result: per `report_at` speed (homogeneity) or per gap tried (bisection);
+/// the acceleration's columns only with an acceleration limit.
 fn csv(r: &AllowableResult) -> String {
     use std::fmt::Write as _;
     let o = |x: Option<f64>| x.map_or(String::new(), super::context::c);
+    let acc = r.acceleration_limit_m_s2.is_some();
     let mut t = String::new();
     if r.method == "homogeneity" {
-        t.push_str("speed_m_s,amplitude_per_gap,trigger,trigger_per_gap,allowable_by_amplitude,allowable_by_trigger\n");
+        t.push_str("speed_m_s,amplitude_per_gap,trigger,trigger_per_gap,allowable_by_amplitude,allowable_by_trigger");
+        t.push_str(if acc {
+            ",acceleration_per_gap,allowable_by_acceleration\n"
+        } else {
+            "\n"
+        });
         for x in &r.speeds {
-            let _ = writeln!(
+            let _ = write!(
                 t,
                 "{},{},{},{},{},{}",
                 o(x.speed_m_s),
@@ -726,11 +1086,25 @@ fn csv(r: &AllowableResult) -> String {
                 o(x.allowable_by_amplitude),
                 o(x.allowable_by_trigger)
             );
+            if acc {
+                let _ = write!(
+                    t,
+                    ",{},{}",
+                    o(x.acceleration_per_gap),
+                    o(x.allowable_by_acceleration)
+                );
+            }
+            t.push('\n');
         }
     } else {
-        t.push_str("gap,max_amplitude,at_speed_m_s,passes\n");
+        t.push_str("gap,max_amplitude,at_speed_m_s,passes");
+        t.push_str(if acc {
+            ",max_acceleration_m_s2,acceleration_speed_m_s\n"
+        } else {
+            "\n"
+        });
         for x in &r.steps {
-            let _ = writeln!(
+            let _ = write!(
                 t,
                 "{},{},{},{}",
                 o(x.gap),
@@ -738,11 +1112,19 @@ fn csv(r: &AllowableResult) -> String {
                 o(x.at_speed_m_s),
                 x.passes
             );
+            if acc {
+                let _ = write!(
+                    t,
+                    ",{},{}",
+                    o(x.max_acceleration_m_s2),
+                    o(x.acceleration_speed_m_s)
+                );
+            }
+            t.push('\n');
         }
     }
     t
 }
-
 /// The figures of an exact (homogeneous) answer: amplitude per unit gap against speed, the
 /// stable and unstable branches with the onset and the trigger amplitudes, and the allowable
 /// gap against speed.
@@ -753,7 +1135,7 @@ fn figures(
     s: &AllowableSpec,
     r: &ContinuationResult,
     g0: f64,
-    limit: f64,
+    crit: Criterion,
     out: &AllowableResult,
     warnings: &mut Vec<String>,
     files: &mut Vec<(String, Vec<u8>)>,
@@ -766,9 +1148,9 @@ fn figures(
         "delta"
     };
     let subtitle = format!(
-        "{} · limit {limit} {} ({})",
+        "{} · {} ({})",
         ctx.case_label(),
-        ctx.unit(dof),
+        limits_label(crit, ctx.unit(dof)),
         s.limit_source
     );
     let lines: Vec<Vec<(f64, f64, bool)>> = branch_orbits(r)
@@ -828,14 +1210,31 @@ fn figures(
         warnings,
         files,
     );
-    let pts: Vec<(f64, f64)> = lines
+    // Per stable orbit of the branches: the gap at which it would just meet the limit.
+    let by = |lines: &[Vec<(f64, f64, bool)>], limit: Option<f64>| -> Vec<(f64, f64)> {
+        let Some(limit) = limit else {
+            return Vec::new();
+        };
+        let mut pts: Vec<(f64, f64)> = lines
+            .iter()
+            .flatten()
+            .filter(|p| p.2 && p.1 > 0.0)
+            .map(|p| (p.0, limit / p.1))
+            .collect();
+        pts.sort_by(|x, y| x.0.total_cmp(&y.0));
+        pts
+    };
+    let pts = by(&lines, crit.amplitude);
+    let acc_lines: Vec<Vec<(f64, f64, bool)>> = orbits_of(r, acceleration)
         .iter()
-        .flatten()
-        .filter(|p| p.2 && p.1 > 0.0)
-        .map(|p| (p.0, limit / p.1))
+        .take(r.branches.len())
+        .map(|b| {
+            b.iter()
+                .map(|o| (o.speed, o.amplitude / g0, o.stable))
+                .collect()
+        })
         .collect();
-    let mut pts = pts;
-    pts.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let acc_pts = by(&acc_lines, crit.acceleration);
     let mut plot = Plot::new(
         format!("{title}: allowable gap vs airspeed"),
         "airspeed [m/s]",
@@ -845,6 +1244,13 @@ fn figures(
     if !pts.is_empty() {
         plot =
             plot.with(Series::new("by the amplitude limit (stable LCOs)", pts).mark(Mark::Markers));
+    }
+    if !acc_pts.is_empty() {
+        plot = plot.with(
+            Series::new("by the acceleration limit (stable LCOs)", acc_pts)
+                .mark(Mark::Markers)
+                .hollow(true),
+        );
     }
     let trig: Vec<(f64, f64)> = out
         .speeds
@@ -875,30 +1281,89 @@ fn figures(
     );
 }
 
-/// The figure of a bisection: the largest stable LCO amplitude over the speed range at every
-/// gap tried (passing and failing apart), the limit, and the bracket.
+/// The limits of a criterion, as a figure's subtitle says them.
+fn limits_label(k: Criterion, unit: &str) -> String {
+    match (k.amplitude, k.acceleration) {
+        (Some(l), None) => format!("limit {l} {unit}"),
+        (None, Some(a)) => format!("peak acceleration limit {a} m/s^2"),
+        (Some(l), Some(a)) => format!("limits {l} {unit}, peak acceleration {a} m/s^2"),
+        (None, None) => "no limit".into(),
+    }
+}
+
+/// The figures of a bisection: per criterion, its largest stable value over the speed range
+/// at every gap tried (passing and failing apart), the limit and the bracket; and the
+/// allowable gap against speed as the steps bracket it at each `report_at` speed.
 fn bisection_figure(
     ctx: &Ctx,
     a: &Analysis,
     s: &AllowableSpec,
-    limit: f64,
+    crit: Criterion,
     out: &AllowableResult,
     warnings: &mut Vec<String>,
     files: &mut Vec<(String, Vec<u8>)>,
 ) {
+    let unit = ctx.unit(out.dof);
+    if let Some(limit) = crit.amplitude {
+        let plot = bisection_plot(
+            ctx,
+            a,
+            s,
+            out,
+            (limit, unit),
+            format!(
+                "largest stable LCO amplitude of {} [{unit}]",
+                ctx.name(out.dof)
+            ),
+            |x| x.max_amplitude,
+        );
+        svg_file(
+            &format!("{}.bisection.svg", a.name),
+            plot.svg(),
+            warnings,
+            files,
+        );
+    }
+    if let Some(limit) = crit.acceleration {
+        let plot = bisection_plot(
+            ctx,
+            a,
+            s,
+            out,
+            (limit, "m/s^2"),
+            "largest stable peak acceleration at the point [m/s^2]".into(),
+            |x| x.max_acceleration_m_s2,
+        );
+        svg_file(
+            &format!("{}.bisection-acceleration.svg", a.name),
+            plot.svg(),
+            warnings,
+            files,
+        );
+    }
+    speed_bracket_figure(ctx, a, s, crit, out, warnings, files);
+}
+
+/// One criterion's bisection plot: `value` of every step against its gap.
+#[allow(clippy::too_many_arguments)]
+fn bisection_plot(
+    ctx: &Ctx,
+    a: &Analysis,
+    s: &AllowableSpec,
+    out: &AllowableResult,
+    (limit, unit): (f64, &str),
+    ylabel: String,
+    value: fn(&BisectionStep) -> Option<f64>,
+) -> Plot {
     let gq = if s.asymmetry_ratio.is_some() {
         "(delta_L + delta_R)"
     } else {
         "delta"
     };
-    let unit = ctx.unit(out.dof);
     let mut plot = Plot::new(
         format!("{}: allowable gap by bisection", ctx.title(a)),
         format!("{gq} [{}]", out.gap_unit),
-        format!(
-            "largest stable LCO amplitude of {} [{unit}]",
-            ctx.name(out.dof)
-        ),
+        ylabel,
     )
     .subtitle(format!(
         "{} · {}–{} m/s · limit {limit} {unit} ({})",
@@ -912,7 +1377,7 @@ fn bisection_figure(
             .steps
             .iter()
             .filter(|x| x.passes == pass)
-            .filter_map(|x| Some((x.gap?, x.max_amplitude.unwrap_or(0.0))))
+            .filter_map(|x| Some((x.gap?, value(x).unwrap_or(0.0))))
             .collect();
         if !pts.is_empty() {
             plot = plot.with(Series::new(label, pts).mark(Mark::Markers));
@@ -947,8 +1412,99 @@ fn bisection_figure(
             .mark(Mark::Line),
         );
     }
+    plot
+}
+
+/// The allowable gap against speed of a bisection, as its own steps bracket it at each
+/// `report_at` speed: the largest gap passing there (filled) and the smallest failing there
+/// (hollow), joined; where every gap tried passes, only the first (the allowable gap there
+/// is at least that). The bisection's bracket over the whole range is the horizontal band.
+fn speed_bracket_figure(
+    ctx: &Ctx,
+    a: &Analysis,
+    s: &AllowableSpec,
+    crit: Criterion,
+    out: &AllowableResult,
+    warnings: &mut Vec<String>,
+    files: &mut Vec<(String, Vec<u8>)>,
+) {
+    if out.speed_brackets.is_empty() {
+        return;
+    }
+    let gq = if s.asymmetry_ratio.is_some() {
+        "(delta_L + delta_R)"
+    } else {
+        "delta"
+    };
+    let mut plot = Plot::new(
+        format!(
+            "{}: allowable gap vs airspeed, from the bisection's own steps",
+            ctx.title(a)
+        ),
+        "airspeed [m/s]",
+        format!("allowable {gq} [{}]", out.gap_unit),
+    )
+    .subtitle(format!(
+        "{} · {} ({})",
+        ctx.case_label(),
+        limits_label(crit, ctx.unit(out.dof)),
+        s.limit_source
+    ));
+    let pass: Vec<(f64, f64)> = out
+        .speed_brackets
+        .iter()
+        .filter_map(|b| Some((b.speed_m_s?, b.passes_up_to?)))
+        .collect();
+    let fail: Vec<(f64, f64)> = out
+        .speed_brackets
+        .iter()
+        .filter_map(|b| Some((b.speed_m_s?, b.fails_from?)))
+        .collect();
+    let mut bars = Vec::new();
+    for b in &out.speed_brackets {
+        if let (Some(v), Some(lo), Some(hi)) = (b.speed_m_s, b.passes_up_to, b.fails_from) {
+            bars.extend([(v, lo), (v, hi), (f64::NAN, f64::NAN)]);
+        }
+    }
+    if !bars.is_empty() {
+        plot = plot.with(Series::new("bracket at the speed", bars).mark(Mark::Line));
+    }
+    if !pass.is_empty() {
+        plot = plot.with(Series::new("largest gap tried passing there", pass).mark(Mark::Markers));
+    }
+    if !fail.is_empty() {
+        plot = plot.with(
+            Series::new("smallest gap tried failing there", fail)
+                .mark(Mark::Markers)
+                .hollow(true),
+        );
+    }
+    if let Some([lo, hi]) = out.bracket {
+        let (v0, v1) = (
+            out.speed_range_m_s[0].unwrap_or(0.0),
+            out.speed_range_m_s[1].unwrap_or(1.0),
+        );
+        if let Some(lo) = lo {
+            plot = plot.with(
+                Series::new(
+                    format!("allowable over the range: {lo:.6} {}", out.gap_unit),
+                    vec![(v0, lo), (v1, lo)],
+                )
+                .mark(Mark::Line),
+            );
+        }
+        if let Some(hi) = hi {
+            plot = plot.with(
+                Series::new(
+                    format!("fails over the range: {hi:.6} {}", out.gap_unit),
+                    vec![(v0, hi), (v1, hi)],
+                )
+                .mark(Mark::Line),
+            );
+        }
+    }
     svg_file(
-        &format!("{}.bisection.svg", a.name),
+        &format!("{}.allowable-vs-speed.svg", a.name),
         plot.svg(),
         warnings,
         files,

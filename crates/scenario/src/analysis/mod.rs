@@ -23,6 +23,7 @@ use crate::problem::Problem;
 use crate::progress::NoProgress;
 use crate::spec::{FrictionModelSpec, Nonlinearity};
 
+pub mod acceleration;
 pub mod allowable;
 pub mod bifurcation;
 pub(crate) mod context;

@@ -117,6 +117,22 @@ impl Kind for LcoContinuation {
     ) -> Res<Produced<ContinuationResult>> {
         run::continuation(ctx, a, k, earlier)
     }
+
+    /// An `acceleration_at` the built model cannot place (a span station beyond the wing).
+    fn check(ctx: &Ctx, index: usize, k: &ContinuationSpec) -> Vec<Problem> {
+        k.acceleration_at
+            .as_ref()
+            .and_then(|pt| {
+                super::acceleration::weights(
+                    ctx.built,
+                    &format!("analyses[{index}].acceleration_at"),
+                    pt,
+                )
+                .err()
+            })
+            .into_iter()
+            .collect()
+    }
 }
 
 /// The family (the case at the start's airspeed, the library parameter), the map from the
@@ -129,6 +145,9 @@ struct Setup {
     observe: Vec<usize>,
     /// Per physical DOF: an angle?
     rotation: Vec<bool>,
+    /// The acceleration point's displacement per unit of each physical DOF
+    /// (`acceleration_at`), when asked for.
+    accel: Option<Vec<f64>>,
 }
 
 fn setup(ctx: &Ctx, k: &ContinuationSpec) -> Res<Setup> {
@@ -144,7 +163,15 @@ fn setup(ctx: &Ctx, k: &ContinuationSpec) -> Res<Setup> {
         case: ctx.case(k.start_speed(), observe.clone()),
         parameter,
     };
+    let accel = match &k.acceleration_at {
+        Some(pt) => Some(
+            super::acceleration::weights(ctx.built, "acceleration_at", pt)
+                .map_err(|p| format!("{}: {}", p.path, p.message))?,
+        ),
+        None => None,
+    };
     Ok(Setup {
+        accel,
         rotation: ctx.built.rotation.clone(),
         family,
         to_lib,

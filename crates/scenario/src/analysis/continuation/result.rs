@@ -229,6 +229,10 @@ pub struct OrbitPoint {
     pub residual: Option<f64>,
     /// Per observed DOF, its extremes.
     pub dofs: Vec<OrbitDof>,
+    /// The largest acceleration of the `acceleration_at` point over the period [m/s²]
+    /// (absent unless asked for).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_acceleration_m_s2: Option<f64>,
 }
 
 impl OrbitPoint {
@@ -274,6 +278,7 @@ impl OrbitPoint {
                     }
                 })
                 .collect(),
+            peak_acceleration_m_s2: None,
         }
     }
 }

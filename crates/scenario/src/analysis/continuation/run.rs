@@ -31,19 +31,24 @@ struct Solved {
     symmetric: bool,
     /// `(min, max)` of each observed DOF in its scenario unit.
     extremes: Vec<(f64, f64)>,
+    /// The peak acceleration at `acceleration_at` [m/s²], when asked for.
+    peak_acceleration: Option<f64>,
 }
 
 impl Solved {
     /// The orbit as it is listed in the result.
     fn result(&self, s: &Setup) -> OrbitPoint {
-        OrbitPoint::new(
-            self.value,
-            &self.orbit,
-            self.symmetric,
-            &s.observe,
-            &self.extremes,
-            &s.rotation,
-        )
+        OrbitPoint {
+            peak_acceleration_m_s2: self.peak_acceleration.and_then(fin),
+            ..OrbitPoint::new(
+                self.value,
+                &self.orbit,
+                self.symmetric,
+                &s.observe,
+                &self.extremes,
+                &s.rotation,
+            )
+        }
     }
 }
 
@@ -58,11 +63,26 @@ fn solved(s: &Setup, value: f64, lib: f64, orbit: Orbit, symmetric: bool) -> Res
             (crate::dof::to_user(r, lo), crate::dof::to_user(r, hi))
         })
         .collect();
+    let peak_acceleration = match &s.accel {
+        Some(w) => Some(
+            studies::acceleration::orbit_peak_acceleration(
+                &s.family,
+                lib,
+                &orbit,
+                w,
+                studies::acceleration::DEFAULT_SAMPLES,
+            )
+            .map_err(err)?
+            .peak,
+        ),
+        None => None,
+    };
     Ok(Solved {
         value,
         orbit,
         symmetric,
         extremes,
+        peak_acceleration,
     })
 }
 
@@ -180,7 +200,13 @@ pub(super) fn continuation(
             format!(",{n}_max_{u},{n}_min_{u}", n = ctx.name(l))
         })
         .collect();
-    let header = format!("branch,value,period_s,frequency_hz,stable,max_abs_multiplier,trivial_multiplier_error,symmetric,switchings_per_period{dof_cols}\n");
+    // The peak acceleration's column only when asked for (the other tables are unchanged).
+    let acc_col = if s.accel.is_some() {
+        ",peak_acceleration_m_s2"
+    } else {
+        ""
+    };
+    let header = format!("branch,value,period_s,frequency_hz,stable,max_abs_multiplier,trivial_multiplier_error,symmetric,switchings_per_period{dof_cols}{acc_col}\n");
     let row = |csv: &mut String, b: usize, p: &Solved| {
         let o = &p.orbit;
         let _ = write!(
@@ -197,6 +223,9 @@ pub(super) fn continuation(
         );
         for &(lo, hi) in &p.extremes {
             let _ = write!(csv, ",{},{}", c(hi), c(lo));
+        }
+        if let Some(a) = p.peak_acceleration {
+            let _ = write!(csv, ",{}", c(a));
         }
         csv.push('\n');
     };

@@ -70,6 +70,11 @@ pub struct ContinuationSpec {
     /// (`studies::envelope`; a `map` sets it in every case).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub envelope: bool,
+    /// Also report each orbit's peak acceleration at this point of the structure
+    /// (`peak_acceleration_m_s2`, over one period from the exact orbit:
+    /// `studies::acceleration`); a `freeplay-allowable` with an acceleration limit sets it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub acceleration_at: Option<Box<crate::analysis::acceleration::AccelerationPoint>>,
 }
 
 fn default_max_points() -> usize {
@@ -390,4 +395,7 @@ pub(crate) fn validate_continuation(
     c.count(&p("max_points"), k.max_points, 2, MAX_CONTINUATION_POINTS);
     c.count(&p("max_branches"), k.max_branches, 1, 64);
     observe(c, &p("observe"), &k.observe, n);
+    if let Some(a) = &k.acceleration_at {
+        crate::analysis::acceleration::validate(c, &p("acceleration_at"), a, n);
+    }
 }

@@ -93,3 +93,99 @@ fn the_unstable_lco_bounds_the_basin_of_the_stable_one() {
         "the step threshold is well below the trigger amplitude"
     );
 }
+
+/// The disturbance criterion over the whole range (issue 28, item 3): a `freeplay-allowable`
+/// with a disturbance on the same section checks the trigger at `report_at` and at 100 more
+/// speeds of the range; its allowable gap is the disturbance over the largest trigger
+/// amplitude per unit gap at any of them — here at the lowest check speed with a stable LCO
+/// (just above the Neimark–Sacker point), not a `report_at` one: the trigger grows towards
+/// the fold.
+#[test]
+fn the_disturbance_is_checked_over_the_whole_range() {
+    let mut v = example();
+    // From below the fold (20.63 m/s), so that the branch turns onto the unstable LCO.
+    let (lo, hi, d, delta) = (20.0, 26.5, 0.4, 0.5);
+    let k = serde_json::json!({
+        "parameter": "airspeed", "from": lo, "to": hi,
+        "start": { "speed_m_s": 24.0, "initial_conditions": [ { "dof": "alpha", "displacement_deg": 3.0 } ], "t_settle_s": 120.0 },
+        "report_at": [23.0, 25.0], "max_points": 300
+    });
+    v["analyses"] = serde_json::json!([{
+        "kind": "freeplay-allowable", "nonlinearity": 0, "amplitude_limit_deg": 2.0,
+        "limit_source": "test", "disturbance_deg": d, "continuation": k
+    }]);
+    let run = |v: &Value| -> Value {
+        let (sc, built) = scenario::check(&v.to_string()).unwrap();
+        serde_json::from_str(&output::results_json(&scenario::run::run(
+            &sc,
+            &built,
+            &NoProgress,
+        )))
+        .unwrap()
+    };
+    let r = run(&v);
+    let x = &r["analyses"][0]["result"];
+    assert_eq!(r["analyses"][0]["status"], "ok", "{r}");
+    assert_eq!(x["method"], "homogeneity");
+    assert_eq!(x["limited_by"], "trigger");
+    assert_eq!(
+        x["speeds"].as_array().unwrap().len(),
+        2,
+        "only report_at is listed"
+    );
+    // The same continuation alone, its report_at the analysis' check speeds.
+    let mut alone = v.clone();
+    let mut c = k.clone();
+    c["kind"] = serde_json::json!("lco-continuation");
+    c["envelope"] = serde_json::json!(true);
+    let mut speeds = vec![23.0, 25.0];
+    speeds.extend((0..100).map(|i| lo + (hi - lo) * (i as f64 + 0.5) / 100.0));
+    c["report_at"] = serde_json::json!(speeds);
+    alone["analyses"] = serde_json::json!([c]);
+    let e = run(&alone);
+    let all = e["analyses"][0]["result"]["envelope"]["speeds"]
+        .as_array()
+        .unwrap()
+        .clone();
+    // Below the Neimark–Sacker point (21.49 m/s) there is no stable LCO to trigger.
+    for s in &all {
+        let u = s["speed_m_s"].as_f64().unwrap();
+        let want = if u < 21.48 {
+            "no-stable-lco"
+        } else {
+            "amplitude"
+        };
+        if !(21.48..=21.5).contains(&u) {
+            assert_eq!(s["trigger"], want, "{s}");
+        }
+    }
+    let at: Vec<(f64, f64)> = all
+        .iter()
+        .filter(|s| s["trigger"] == "amplitude")
+        .map(|s| {
+            (
+                s["speed_m_s"].as_f64().unwrap(),
+                d / (s["trigger_amplitude"].as_f64().unwrap() / delta),
+            )
+        })
+        .collect();
+    let (v_min, g_min) = at
+        .iter()
+        .copied()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    assert_eq!(x["allowable_gap"].as_f64(), Some(g_min));
+    assert!(
+        v_min < 23.0,
+        "the check speed that limits is below the report_at ones: {v_min}"
+    );
+    let at_report = at
+        .iter()
+        .filter(|a| a.0 == 23.0 || a.0 == 25.0)
+        .map(|a| a.1)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        g_min < at_report,
+        "{g_min} vs {at_report} at report_at only"
+    );
+}

@@ -3,6 +3,7 @@
 //! docs/testing.md). A new test file is added here as `mod name;`.
 
 mod allowable;
+mod allowable_acceleration;
 mod analysis_tags;
 mod campaign;
 mod continuation;
@@ -30,6 +31,7 @@ mod restart;
 mod results_schema;
 mod schema_reference;
 mod thesis_scenarios;
+mod trigger;
 mod units;
 mod wing;
 mod wing_dlm;

@@ -46,7 +46,7 @@ fn peak_acceleration_equals_finite_differences_of_the_sampled_orbit() {
     let scenario::analysis::AnalysisSpec::LcoContinuation(k) = &sc.analyses[0].spec else {
         panic!("an lco-continuation");
     };
-    let (family, ex) = scenario::analysis::continuation::exploration(&sc, &built, k).unwrap();
+    let (family, _, ex) = scenario::analysis::continuation::exploration(&sc, &built, k).unwrap();
     let w = trailing_edge_weights(&built);
     let branch = &ex.branches[0];
     // Three orbits along the branch (low, middle, high speed).

@@ -61,7 +61,7 @@ fn the_unstable_lco_bounds_the_basin_of_the_stable_one() {
     let AnalysisSpec::LcoContinuation(k) = &sc.analyses[0].spec else {
         panic!("an lco-continuation");
     };
-    let (family, ex) = scenario::analysis::continuation::exploration(&sc, &built, k).unwrap();
+    let (family, _, ex) = scenario::analysis::continuation::exploration(&sc, &built, k).unwrap();
     let unstable = ex
         .branches
         .iter()

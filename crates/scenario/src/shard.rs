@@ -52,7 +52,7 @@ pub enum ShardError {
         allowed: String,
     },
     /// The shard directory exists and is not empty, and the request is not `only_missing`
-    /// (which re-creates the missing shards of an earlier [`write`] there): bad input.
+    /// (which re-creates the missing shards of an earlier [`write()`] there): bad input.
     #[error("{} exists and is not empty: choose a new directory, or ask for only the missing shards (only_missing) of an earlier shard run there", .dir.display())]
     NotEmpty {
         /// The directory.

@@ -133,6 +133,19 @@ pub(crate) fn validate(c: &mut Checker, path: &str, p: &AccelerationPoint, n_dof
     }
 }
 
+/// The problem of analysis `index`'s `acceleration_at` that only the built model can see (a
+/// span station beyond the wing): the `check` of every kind that takes the point.
+pub(crate) fn placement_problems(
+    built: &Built,
+    index: usize,
+    point: Option<&AccelerationPoint>,
+) -> Vec<Problem> {
+    point
+        .and_then(|pt| weights(built, &format!("analyses[{index}].acceleration_at"), pt).err())
+        .into_iter()
+        .collect()
+}
+
 /// The point's displacement per unit of each physical DOF (internal units: m per m, m per
 /// rad), or the problem at `path`.
 pub(crate) fn weights(

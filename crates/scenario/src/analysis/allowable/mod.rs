@@ -315,18 +315,7 @@ impl Kind for FreeplayAllowable {
 
     /// An `acceleration_at` the built model cannot place (a span station beyond the wing).
     fn check(ctx: &Ctx, index: usize, s: &AllowableSpec) -> Vec<Problem> {
-        s.acceleration_at
-            .as_ref()
-            .and_then(|pt| {
-                super::acceleration::weights(
-                    ctx.built,
-                    &format!("analyses[{index}].acceleration_at"),
-                    pt,
-                )
-                .err()
-            })
-            .into_iter()
-            .collect()
+        super::acceleration::placement_problems(ctx.built, index, s.acceleration_at.as_deref())
     }
 }
 

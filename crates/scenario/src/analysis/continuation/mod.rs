@@ -120,18 +120,7 @@ impl Kind for LcoContinuation {
 
     /// An `acceleration_at` the built model cannot place (a span station beyond the wing).
     fn check(ctx: &Ctx, index: usize, k: &ContinuationSpec) -> Vec<Problem> {
-        k.acceleration_at
-            .as_ref()
-            .and_then(|pt| {
-                super::acceleration::weights(
-                    ctx.built,
-                    &format!("analyses[{index}].acceleration_at"),
-                    pt,
-                )
-                .err()
-            })
-            .into_iter()
-            .collect()
+        super::acceleration::placement_problems(ctx.built, index, k.acceleration_at.as_deref())
     }
 }
 

@@ -1,23 +1,33 @@
 #!/usr/bin/env bash
 # The test command of README.md (and of .ci/run): every cargo test in release (the numerical
-# tests need optimised linear algebra, shared/CRATE-NOTES.md), then the real single-node Slurm
-# run of a sharded parameter map (tests/slurm/run.sh: installs slurm-wlm and munge when they
-# are missing, stops every daemon it started), then the Python package's pytest suite in a fresh
+# tests need optimised linear algebra, shared/CRATE-NOTES.md), the real single-node Slurm run of
+# a sharded parameter map (tests/slurm/run.sh: installs slurm-wlm and munge when they are
+# missing, stops every daemon it started), and the Python package's pytest suite in a fresh
 # virtual environment (tests/python/run.sh).
 #
-# The two install steps (tests/slurm/install.sh, tests/python/setup.sh) run in the background
-# while cargo compiles: they wait on the network, the build on the CPU (issue 25: about a
-# minute of the command's time). Their output goes to target/test-setup.log, shown if they fail.
+# Arranged so that both cores stay busy (issue 25, docs/testing.md "The test command's time"):
+#   1. the two install steps (tests/slurm/install.sh, tests/python/setup.sh) run in the
+#      background while cargo compiles: they wait on the network, the build on the CPU;
+#   2. after the build, the test executables run two at a time (tests/cargo_tests.py: cargo
+#      runs them one after another, and most leave a core idle for part of their run), while
+#      beside them the doc tests, the Python wheel's build and the Slurm run go on in turn;
+#   3. then pytest.
+# Each stage's wall time goes to stderr (the command's time is measured, not guessed). A failed
+# stage fails the command, with its log printed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$PWD/target}
 mkdir -p "$CARGO_TARGET_DIR"
-# Each stage's wall time goes to stderr (issue 25: the command's time is measured, not guessed).
+command -v python3 >/dev/null || { echo "tests/run.sh: python3 is needed (the test runner, the Python tests)" >&2; exit 1; }
 stage() {
     local start=$SECONDS
     "$@"
     echo "tests/run.sh: '$*' took $((SECONDS - start)) s (total $SECONDS s)" >&2
 }
+pids=()
+# Background work must not outlive a failed command unseen.
+trap 'for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done' EXIT
+
 setup_log=$CARGO_TARGET_DIR/test-setup.log
 (
     start=$SECONDS
@@ -26,15 +36,37 @@ setup_log=$CARGO_TARGET_DIR/test-setup.log
     echo "tests/run.sh: the installs took $((SECONDS - start)) s (in the background)"
 ) >"$setup_log" 2>&1 &
 setup=$!
-# A failed cargo test must not leave the installs running unseen.
-trap 'kill "$setup" 2>/dev/null || true' EXIT
-stage cargo test --release --workspace
+pids+=("$setup")
+
+# shellcheck source=tests/cargo-test-targets.sh
+source tests/cargo-test-targets.sh
+build_json=$CARGO_TARGET_DIR/test-build.json
+stage cargo test "${cargo_test_targets[@]}" --no-run --message-format=json-render-diagnostics >"$build_json"
 if ! wait "$setup"; then
     cat "$setup_log" >&2
     echo "tests/run.sh: the test environment's installs failed (log above: $setup_log)" >&2
     exit 1
 fi
-trap - EXIT
 tail -1 "$setup_log" >&2
-stage bash tests/slurm/run.sh
-stage env FREEPLAY_PYTHON_ENV_READY=1 bash tests/python/run.sh
+
+# Beside the test executables: the doc tests, the wheel, the Slurm run.
+side_log=$CARGO_TARGET_DIR/test-side.log
+(
+    set -e
+    stage cargo test --release --workspace --doc
+    stage bash tests/python/wheel.sh
+    stage bash tests/slurm/run.sh
+) >"$side_log" 2>&1 &
+side=$!
+pids+=("$side")
+
+stage python3 tests/cargo_tests.py --jobs 2 --timings "$CARGO_TARGET_DIR/test-timings.json" <"$build_json"
+side_ok=0
+wait "$side" || side_ok=$?
+cat "$side_log" >&2
+if [ "$side_ok" -ne 0 ]; then
+    echo "tests/run.sh: the doc tests, the wheel or the Slurm run failed (log above: $side_log)" >&2
+    exit 1
+fi
+trap - EXIT
+stage env FREEPLAY_PYTHON_ENV_READY=1 FREEPLAY_PYTHON_WHEEL_READY=1 bash tests/python/run.sh

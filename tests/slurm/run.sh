@@ -28,7 +28,9 @@ bash tests/slurm/install.sh
 # The program as `cargo test --release --workspace` (tests/run.sh) builds it: nothing to compile
 # after that command. `cargo build --workspace` would unify features without the
 # dev-dependencies and compile every workspace crate once more (docs/testing.md).
-cargo test --release --workspace --no-run -q
+# shellcheck source=tests/cargo-test-targets.sh
+source tests/cargo-test-targets.sh
+cargo test "${cargo_test_targets[@]}" --no-run -q
 freeplay="${CARGO_TARGET_DIR:-$repo/target}/release/freeplay"
 test -x "$freeplay"
 scenario="$repo/examples/a1-envelope.json"

@@ -1,14 +1,15 @@
-"""`run_scenario` against the `freeplay` program: every example of examples/ gives the same
-results file byte for byte, bad scenarios the same problems, and the A1 flutter speed of the
-package is the program's."""
+"""`run_scenario` against the `freeplay` program: every example of examples/ writes the files the
+program writes (their saved SHA-256) byte for byte, bad scenarios the same problems, and the A1
+flutter speed of the package is the program's."""
 
+import hashlib
 import json
 
 import pytest
 
 import freeplay_lco as fl
 from freeplay_lco import _core
-from conftest import EXAMPLES
+from conftest import EXAMPLES, ROOT
 
 EXAMPLE_FILES = sorted(EXAMPLES.glob("*.json"))
 
@@ -17,16 +18,35 @@ def test_every_example_is_here():
     assert len(EXAMPLE_FILES) >= 10
 
 
+def saved_outputs():
+    """tests/golden/outputs.sha256: the SHA-256 of every file `freeplay run` writes for each
+    example, saved by `cargo xtask golden --save` and checked against the program by
+    `cargo xtask golden` and by the program's own example tests (crates/freeplay)."""
+    saved = {}
+    for line in (ROOT / "tests" / "golden" / "outputs.sha256").read_text().splitlines():
+        digest, key = line.split(None, 1)
+        scenario, name = key.split(":", 1)
+        saved.setdefault(scenario, {})[name] = digest
+    return saved
+
+
+SAVED = saved_outputs()
+
+
 @pytest.mark.parametrize("path", EXAMPLE_FILES, ids=[p.stem for p in EXAMPLE_FILES])
-def test_run_scenario_equals_freeplay_run_json(path, freeplay, tmp_path):
-    cli = freeplay("run", path, "--out", tmp_path / "cli", "--json", "--quiet").stdout
-    text = _core.run_scenario(path.read_text(), str(tmp_path / "py"), base=str(path.parent))
-    assert text.strip() == cli.strip()
-    # The output directory is the program's, file for file.
-    for f in (tmp_path / "cli").rglob("*"):
-        if f.is_file():
-            other = tmp_path / "py" / f.relative_to(tmp_path / "cli")
-            assert other.read_bytes() == f.read_bytes(), f.name
+def test_run_scenario_writes_the_programs_files_byte_for_byte(path, tmp_path):
+    # Against the program's saved outputs, not a second run of the program: the examples are
+    # this suite's longest runs (issue 25), and the program's tests compare its own runs with
+    # the same list.
+    out = tmp_path / "py"
+    text = _core.run_scenario(path.read_text(), str(out), base=str(path.parent))
+    assert text == (out / "results.json").read_text()
+    written = {
+        str(f.relative_to(out)): hashlib.sha256(f.read_bytes()).hexdigest()
+        for f in out.rglob("*")
+        if f.is_file() and f.name != ".freeplay-output.json"
+    }
+    assert written == SAVED[f"examples/{path.name}"]
 
 
 def test_run_scenario_takes_a_path_or_a_dict(freeplay, tmp_path):

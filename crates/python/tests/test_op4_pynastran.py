@@ -1,4 +1,4 @@
-"""The Rust OUTPUT4 reader (crates/op4, through its `op4dump` example, which prints every
+"""The Rust OUTPUT4 reader (crates/op4, through its `op4dump` program, which prints every
 value's IEEE bits) against pyNastran 1.4.1 (MIT/BSD-3, from the package registry), a
 third-party op4 implementation.
 
@@ -37,13 +37,13 @@ def op4dump_bin() -> Path:
     if env:
         return Path(env)
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
-    return target / "release" / "examples" / "op4dump"
+    return target / "release" / "op4dump"
 
 
 def ours(path):
     exe = op4dump_bin()
     if not exe.exists():
-        pytest.fail(f"op4dump is not built at {exe} (cargo build --release --workspace --all-targets)")
+        pytest.fail(f"op4dump is not built at {exe} (cargo build --release -p op4)")
     p = subprocess.run([str(exe), str(path)], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     return json.loads(p.stdout)

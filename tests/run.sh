@@ -10,8 +10,8 @@
 #      background while cargo compiles: they wait on the network, the build on the CPU;
 #   2. after the build, the test executables run two at a time (tests/cargo_tests.py: cargo
 #      runs them one after another, and most leave a core idle for part of their run), while
-#      beside them the doc tests, the Python wheel's build and the Slurm run go on in turn;
-#   3. then pytest.
+#      beside them the doc tests, the Python wheel's build, pytest (one process, mostly one
+#      thread) and the Slurm run go on in turn.
 # Each stage's wall time goes to stderr (the command's time is measured, not guessed). A failed
 # stage fails the command, with its log printed.
 set -euo pipefail
@@ -49,12 +49,13 @@ if ! wait "$setup"; then
 fi
 tail -1 "$setup_log" >&2
 
-# Beside the test executables: the doc tests, the wheel, the Slurm run.
+# Beside the test executables: the doc tests, the wheel, pytest, the Slurm run.
 side_log=$CARGO_TARGET_DIR/test-side.log
 (
     set -e
     stage cargo test --release --workspace --doc
     stage bash tests/python/wheel.sh
+    stage env FREEPLAY_PYTHON_ENV_READY=1 FREEPLAY_PYTHON_WHEEL_READY=1 bash tests/python/run.sh
     stage bash tests/slurm/run.sh
 ) >"$side_log" 2>&1 &
 side=$!
@@ -65,8 +66,8 @@ side_ok=0
 wait "$side" || side_ok=$?
 cat "$side_log" >&2
 if [ "$side_ok" -ne 0 ]; then
-    echo "tests/run.sh: the doc tests, the wheel or the Slurm run failed (log above: $side_log)" >&2
+    echo "tests/run.sh: the doc tests, the wheel, pytest or the Slurm run failed (log above: $side_log)" >&2
     exit 1
 fi
 trap - EXIT
-stage env FREEPLAY_PYTHON_ENV_READY=1 FREEPLAY_PYTHON_WHEEL_READY=1 bash tests/python/run.sh
+echo "tests/run.sh: all passed in $SECONDS s" >&2

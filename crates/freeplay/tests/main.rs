@@ -7,6 +7,7 @@ mod cli_examples;
 mod cli_examples_wing;
 mod cli_export_modal;
 mod cli_fuzz;
+mod cli_golden;
 mod cli_import_nastran;
 mod cli_messages;
 mod cli_output;

@@ -5,7 +5,7 @@
 # missing, stops every daemon it started), and the Python package's pytest suite in a fresh
 # virtual environment (tests/python/run.sh).
 #
-# Arranged so that both cores stay busy (issue 25, docs/testing.md "The test command's time"):
+# Arranged so that both cores stay busy (issue 25, docs/testing.md "Two cores kept busy"):
 #   1. the two install steps (tests/slurm/install.sh, tests/python/setup.sh) run in the
 #      background while cargo compiles: they wait on the network, the build on the CPU;
 #   2. after the build, the test executables run two at a time (tests/cargo_tests.py: cargo

@@ -127,3 +127,232 @@ fn non_square_and_non_finite_arguments_are_errors() {
         Err(HenonError::ExpmNotFinite { .. })
     ));
 }
+
+/// The implementation before the halvings shared their powers and the work buffers (Higham
+/// 2005, Algorithm 2.3, one call per level), kept as the bit-for-bit reference of
+/// [`expm`] and [`expm_halvings`].
+mod reference {
+    use faer::linalg::solvers::Solve;
+    use faer::{Mat, MatRef};
+    use henon::norm1;
+
+    const THETA: [(usize, f64); 5] = [
+        (3, 1.495585217958292e-2),
+        (5, 2.53939833006323e-1),
+        (7, 9.504178996162932e-1),
+        (9, 2.097847961257068e0),
+        (13, 5.371920351148152e0),
+    ];
+
+    fn b(m: usize) -> Vec<f64> {
+        match m {
+            3 => vec![120.0, 60.0, 12.0, 1.0],
+            5 => vec![30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0],
+            7 => vec![
+                17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0,
+            ],
+            9 => vec![
+                17643225600.0,
+                8821612800.0,
+                2075673600.0,
+                302702400.0,
+                30270240.0,
+                2162160.0,
+                110880.0,
+                3960.0,
+                90.0,
+                1.0,
+            ],
+            _ => vec![
+                64764752532480000.0,
+                32382376266240000.0,
+                7771770303897600.0,
+                1187353796428800.0,
+                129060195264000.0,
+                10559470521600.0,
+                670442572800.0,
+                33522128640.0,
+                1323241920.0,
+                40840800.0,
+                960960.0,
+                16380.0,
+                182.0,
+                1.0,
+            ],
+        }
+    }
+
+    /// `Σ c_i M_i` term by term (`None` = identity): one multiply and one add per entry.
+    fn combine(n: usize, terms: &[(f64, Option<&Mat<f64>>)]) -> Mat<f64> {
+        let mut out = Mat::<f64>::zeros(n, n);
+        for &(c, m) in terms {
+            match m {
+                Some(m) => {
+                    for j in 0..n {
+                        for i in 0..n {
+                            out[(i, j)] += c * m[(i, j)];
+                        }
+                    }
+                }
+                None => {
+                    for i in 0..n {
+                        out[(i, i)] += c;
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn solve_pade(u: &Mat<f64>, v: &Mat<f64>) -> Mat<f64> {
+        let p = v + u;
+        let q = v - u;
+        q.partial_piv_lu().solve(&p)
+    }
+
+    pub fn expm(a: MatRef<'_, f64>) -> Mat<f64> {
+        let n = a.nrows();
+        let norm = norm1(a);
+        let a = a.to_owned();
+        let a2 = &a * &a;
+        for &(m, theta) in &THETA[..4] {
+            if norm <= theta {
+                let b = b(m);
+                let mut powers = vec![a2.clone()];
+                for _ in 1..m / 2 {
+                    let next = powers.last().map(|p| p * &a2).unwrap();
+                    powers.push(next);
+                }
+                let mut u_terms: Vec<(f64, Option<&Mat<f64>>)> = vec![(b[1], None)];
+                let mut v_terms: Vec<(f64, Option<&Mat<f64>>)> = vec![(b[0], None)];
+                for (k, p) in powers.iter().enumerate() {
+                    u_terms.push((b[2 * k + 3], Some(p)));
+                    v_terms.push((b[2 * k + 2], Some(p)));
+                }
+                let u = &a * combine(n, &u_terms);
+                let v = combine(n, &v_terms);
+                return solve_pade(&u, &v);
+            }
+        }
+        let theta13 = THETA[4].1;
+        let s = if norm > theta13 {
+            (norm / theta13).log2().ceil().max(0.0) as i32
+        } else {
+            0
+        };
+        let scale = 2f64.powi(-s);
+        let a1 = Mat::from_fn(n, n, |i, j| a[(i, j)] * scale);
+        let a2 = Mat::from_fn(n, n, |i, j| a2[(i, j)] * scale * scale);
+        let a4 = &a2 * &a2;
+        let a6 = &a2 * &a4;
+        let b = b(13);
+        let inner_u = combine(
+            n,
+            &[(b[13], Some(&a6)), (b[11], Some(&a4)), (b[9], Some(&a2))],
+        );
+        let tail_u = combine(
+            n,
+            &[
+                (b[7], Some(&a6)),
+                (b[5], Some(&a4)),
+                (b[3], Some(&a2)),
+                (b[1], None),
+            ],
+        );
+        let u = &a1 * (&a6 * &inner_u + &tail_u);
+        let inner_v = combine(
+            n,
+            &[(b[12], Some(&a6)), (b[10], Some(&a4)), (b[8], Some(&a2))],
+        );
+        let tail_v = combine(
+            n,
+            &[
+                (b[6], Some(&a6)),
+                (b[4], Some(&a4)),
+                (b[2], Some(&a2)),
+                (b[0], None),
+            ],
+        );
+        let v = &a6 * &inner_v + &tail_v;
+        let mut r = solve_pade(&u, &v);
+        for _ in 0..s {
+            r = &r * &r;
+        }
+        r
+    }
+}
+
+/// A deterministic pseudo-random matrix (xorshift), entries in `[-1, 1)` times `scale`, with
+/// a stronger diagonal `diag` (a damped system) and every `zero_every`-th entry zero (the
+/// sparsity of an augmented matrix).
+fn sample(n: usize, seed: u64, scale: f64, diag: f64, zero_every: usize) -> Mat<f64> {
+    let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    Mat::from_fn(n, n, |i, j| {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        let u = (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+        if zero_every > 0 && (i * n + j) % zero_every == 0 && i != j {
+            0.0
+        } else {
+            u * scale + if i == j { diag } else { 0.0 }
+        }
+    })
+}
+
+fn assert_same_bits(got: &Mat<f64>, want: &Mat<f64>, what: &str) {
+    assert_eq!(
+        (got.nrows(), got.ncols()),
+        (want.nrows(), want.ncols()),
+        "{what}"
+    );
+    for j in 0..want.ncols() {
+        for i in 0..want.nrows() {
+            assert_eq!(
+                got[(i, j)].to_bits(),
+                want[(i, j)].to_bits(),
+                "{what}: entry ({i}, {j}): {} against {}",
+                got[(i, j)],
+                want[(i, j)]
+            );
+        }
+    }
+}
+
+#[test]
+fn expm_and_halvings_equal_the_reference_bit_for_bit() {
+    // Sizes of the models here (a few states, A1's 28 augmented, a wing's ~40), norms over
+    // every Padé degree and 0–8 squarings, levels past the squarings down to degree 3.
+    let mut cases = 0;
+    for (k, &n) in [1usize, 2, 5, 9, 27, 28, 37].iter().enumerate() {
+        for (l, &norm) in [1e-3, 0.2, 0.8, 1.9, 3.0, 5.0, 9.0, 40.0, 300.0, 600.0]
+            .iter()
+            .enumerate()
+        {
+            for rep in 0..2 {
+                let seed = (k * 31 + l + 1000 * rep) as u64;
+                let raw = sample(n, seed, 1.0, -0.5, 5);
+                let f = norm / norm1(raw.as_ref()).max(f64::MIN_POSITIVE);
+                let a = Mat::from_fn(n, n, |i, j| raw[(i, j)] * f);
+                assert_same_bits(
+                    &expm(a.as_ref()).unwrap(),
+                    &reference::expm(a.as_ref()),
+                    "expm",
+                );
+                let levels = ((norm1(a.as_ref()) / 0.25).log2().ceil().max(0.0) as usize).min(14);
+                for lv in [0, levels / 2, levels] {
+                    let all = expm_halvings(a.as_ref(), lv).unwrap();
+                    assert_eq!(all.len(), lv + 1);
+                    for (m, e) in all.iter().enumerate() {
+                        let scale = 2f64.powi(-(m as i32));
+                        let am = Mat::from_fn(n, n, |i, j| a[(i, j)] * scale);
+                        let what = format!("n = {n}, ‖A‖₁ = {norm}, levels {lv}, level {m}");
+                        assert_same_bits(e, &reference::expm(am.as_ref()), &what);
+                        cases += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(cases > 300, "{cases}");
+}

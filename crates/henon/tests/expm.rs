@@ -292,7 +292,7 @@ fn sample(n: usize, seed: u64, scale: f64, diag: f64, zero_every: usize) -> Mat<
         x ^= x >> 7;
         x ^= x << 17;
         let u = (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
-        if zero_every > 0 && (i * n + j) % zero_every == 0 && i != j {
+        if zero_every > 0 && (i * n + j).is_multiple_of(zero_every) && i != j {
             0.0
         } else {
             u * scale + if i == j { diag } else { 0.0 }

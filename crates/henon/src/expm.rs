@@ -6,10 +6,21 @@
 //! method for the matrix exponential revisited", SIAM J. Matrix Anal. Appl. 26 (2005):
 //! Padé degree `m ∈ {3, 5, 7, 9, 13}` chosen from the 1-norm, `[13/13]` after scaling by `2^-s`,
 //! then `s` squarings. The only dense kernels are faer's matmul and partial-pivoting LU.
+//!
+//! The intermediate matrices live in a per-thread work space ([`Work`], one per matrix size),
+//! and the products, the LU factorisation and the solve write into it through faer's in-place
+//! kernels (`matmul`, `lu_in_place`, `solve_in_place_with_conj`) with the arguments faer's
+//! operators and `PartialPivLu` pass them (the global parallelism, the same layouts): the same
+//! arithmetic, without the ~20 allocations of `n × n` matrices per call, which were about a
+//! sixth of a continuation's time (glibc's `memalign` and its consolidations included).
 
-use faer::linalg::solvers::Solve;
+use std::cell::RefCell;
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::linalg::matmul::matmul;
 use faer::traits::pulp::{Arch, Simd, WithSimd};
-use faer::{Mat, MatRef};
+use faer::{get_global_parallelism, Accum, Conj, Mat, MatRef};
 
 use crate::error::HenonError;
 use crate::system::check_matrix_finite;
@@ -70,21 +81,20 @@ pub fn norm1(a: MatRef<'_, f64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// `Σ_i coef_i M_i` for matrices of equal size (`None` = identity), term by term in order.
-/// By columns rather than `Mat::from_fn` with a closure per entry: the exact propagator's
-/// setup calls this dozens of times, and the closure form was 5 % of an A1 run.
-fn combine(n: usize, terms: &[(f64, Option<&Mat<f64>>)]) -> Mat<f64> {
-    let mut out = Mat::<f64>::zeros(n, n);
+/// `out = Σ_i coef_i M_i` for matrices of equal size (`None` = identity), term by term in
+/// order. By columns rather than `Mat::from_fn` with a closure per entry: the exact
+/// propagator's setup calls this dozens of times, and the closure form was 5 % of an A1 run.
+fn combine_into(out: &mut Mat<f64>, terms: &[(f64, Option<&Mat<f64>>)]) {
+    out.fill(0.0);
     // Under the runtime SIMD dispatch: plain (baseline SSE2) loops run right after faer's
     // AVX-512 kernels were measured 5–10× slower than the same loop compiled for the wider
     // instruction set (an A1 orbit spent 17 % of its time here). The arithmetic per entry is
     // the same (one multiply, one add, in term order), so the result is bit for bit the same.
     Arch::new().dispatch(Combine {
-        n,
+        n: out.nrows(),
         terms,
-        out: &mut out,
+        out,
     });
-    out
 }
 
 struct Combine<'a> {
@@ -119,11 +129,198 @@ impl WithSimd for Combine<'_> {
     }
 }
 
+/// `out = a b`: the call `&a * &b` makes, into `out` (faer's `Replace` does not read it).
+fn mul_into(out: &mut Mat<f64>, a: &Mat<f64>, b: &Mat<f64>) {
+    matmul(
+        out.as_mut(),
+        Accum::Replace,
+        a.as_ref(),
+        b.as_ref(),
+        1.0,
+        get_global_parallelism(),
+    );
+}
+
+/// `out = f a` entry by entry.
+fn scaled_into(out: &mut Mat<f64>, a: MatRef<'_, f64>, f: f64) {
+    for j in 0..a.ncols() {
+        for (i, o) in out.col_as_slice_mut(j).iter_mut().enumerate() {
+            *o = a[(i, j)] * f;
+        }
+    }
+}
+
+fn any_non_finite(a: &Mat<f64>) -> bool {
+    a.col_iter().any(|c| c.iter().any(|v| !v.is_finite()))
+}
+
+/// The even powers of the Padé argument `B` (`A/2^s` of the chain), each computed by the same
+/// products, in the same order, as a separate [`expm`] of `B` computes its own: `a2 = B²`,
+/// `a4 = a2 a2`, and `a6_13 = a2 a4` for degree 13 but `a6 = a4 a2`, `a8 = a6 a2` for the
+/// lower degrees (the order of a product's factors changes its rounding). Kept for the levels
+/// past `s` of [`expm_halvings`], whose powers are these times powers of two.
+struct Powers {
+    s: usize,
+    /// `B` itself.
+    a1: Mat<f64>,
+    a2: Mat<f64>,
+    a4: Mat<f64>,
+    a6_13: Mat<f64>,
+    a6: Mat<f64>,
+    a8: Mat<f64>,
+    /// Which of `a4`, `a6_13`, `a6`, `a8` hold this argument's powers.
+    have: [bool; 4],
+}
+
+impl Powers {
+    /// Computes the powers degree `m` needs (13 or a lower one).
+    fn ensure(&mut self, m: usize) {
+        if m >= 5 && !self.have[0] {
+            mul_into(&mut self.a4, &self.a2, &self.a2);
+            self.have[0] = true;
+        }
+        if m == 13 {
+            if !self.have[1] {
+                mul_into(&mut self.a6_13, &self.a2, &self.a4);
+                self.have[1] = true;
+            }
+            return;
+        }
+        if m >= 7 && !self.have[2] {
+            mul_into(&mut self.a6, &self.a4, &self.a2);
+            self.have[2] = true;
+        }
+        if m >= 9 && !self.have[3] {
+            mul_into(&mut self.a8, &self.a6, &self.a2);
+            self.have[3] = true;
+        }
+    }
+}
+
+/// The scratch matrices of one Padé evaluation and its solve.
+struct Scratch {
+    c1: Mat<f64>,
+    c2: Mat<f64>,
+    t: Mat<f64>,
+    u: Mat<f64>,
+    v: Mat<f64>,
+    lu: Mat<f64>,
+    lower: Mat<f64>,
+    upper: Mat<f64>,
+    /// A level's argument `A/2^m` and its scaled powers.
+    am: Mat<f64>,
+    l2: Mat<f64>,
+    l4: Mat<f64>,
+    l6: Mat<f64>,
+    l8: Mat<f64>,
+    /// The squarings of [`expm`] (only the last is returned).
+    r: Mat<f64>,
+    r2: Mat<f64>,
+    fwd: Vec<usize>,
+    bwd: Vec<usize>,
+    mem: MemBuffer,
+}
+
+/// Every intermediate matrix of one size.
+struct Work {
+    n: usize,
+    p: Powers,
+    x: Scratch,
+}
+
+impl Work {
+    fn new(n: usize) -> Self {
+        let z = || Mat::<f64>::zeros(n, n);
+        let par = get_global_parallelism();
+        let req = StackReq::any_of(&[
+            factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()),
+            solve::solve_in_place_scratch::<usize, f64>(n, n, par),
+        ]);
+        Self {
+            n,
+            p: Powers {
+                s: 0,
+                a1: z(),
+                a2: z(),
+                a4: z(),
+                a6_13: z(),
+                a6: z(),
+                a8: z(),
+                have: [false; 4],
+            },
+            x: Scratch {
+                c1: z(),
+                c2: z(),
+                t: z(),
+                u: z(),
+                v: z(),
+                lu: z(),
+                lower: z(),
+                upper: z(),
+                am: z(),
+                l2: z(),
+                l4: z(),
+                l6: z(),
+                l8: z(),
+                r: z(),
+                r2: z(),
+                fwd: vec![0; n],
+                bwd: vec![0; n],
+                mem: MemBuffer::new(req),
+            },
+        }
+    }
+}
+
+/// Work spaces kept per thread: the sizes of the matrices one thread exponentiates (the
+/// exact propagator's `N + 1`, a Jacobian's `N`).
+const MAX_WORKS: usize = 4;
+
+thread_local! {
+    static WORKS: RefCell<Vec<Work>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` on this thread's work space of size `n` (a fresh one if it is in use).
+fn with_work<R>(n: usize, f: impl FnOnce(&mut Work) -> R) -> R {
+    WORKS.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut works) => {
+            let i = match works.iter().position(|w| w.n == n) {
+                Some(i) => i,
+                None => {
+                    if works.len() == MAX_WORKS {
+                        works.remove(0);
+                    }
+                    works.push(Work::new(n));
+                    works.len() - 1
+                }
+            };
+            f(&mut works[i])
+        }
+        Err(_) => f(&mut Work::new(n)),
+    })
+}
+
 /// `e^A` of a square, finite matrix `A` (Higham 2005, Algorithm 2.3).
 pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>, HenonError> {
-    let (mut chain, _) = expm_chain(a)?;
-    chain.truncate(1);
-    Ok(chain.pop().unwrap_or_else(|| Mat::zeros(0, 0)))
+    check_argument(a)?;
+    let n = a.nrows();
+    if n == 0 {
+        return Ok(Mat::zeros(0, 0));
+    }
+    with_work(n, |w| w.expm(a))
+}
+
+/// A square, finite argument.
+fn check_argument(a: MatRef<'_, f64>) -> Result<(), HenonError> {
+    let n = a.nrows();
+    if a.ncols() != n {
+        return Err(HenonError::DimensionMismatch {
+            field: "expm argument (columns)",
+            expected: n,
+            found: a.ncols(),
+        });
+    }
+    check_matrix_finite("expm argument", a)
 }
 
 /// Smallest nonzero `|A_ij| 2^-m` for which a level `m` takes its even powers from the
@@ -149,201 +346,116 @@ const MIN_SCALED_ENTRY: f64 = 2.646977960169689e-23; // 2^-75
 /// ‖M Δt‖₁ ≈ 40, levels 0–5, three shared): 15 matrix products and 3 solves per region
 /// instead of 26 and 4.
 pub fn expm_halvings(a: MatRef<'_, f64>, levels: usize) -> Result<Vec<Mat<f64>>, HenonError> {
-    let (mut chain, mut powers) = expm_chain(a)?;
+    check_argument(a)?;
     let n = a.nrows();
-    // `chain[s]` is the unsquared Padé value.
-    let s = chain.len().saturating_sub(1);
-    let amin = (0..n)
-        .flat_map(|j| (0..n).map(move |i| (i, j)))
-        .map(|(i, j)| a[(i, j)].abs())
-        .filter(|v| *v > 0.0)
-        .fold(f64::INFINITY, f64::min);
-    let scaled_ok = |m: usize| amin * 2f64.powi(-(m as i32)) >= MIN_SCALED_ENTRY;
-    if s <= levels {
-        let keep = n > 0 && scaled_ok(s) && {
-            // A separate call at level s: the same degree and no squaring.
-            let ns = norm1(a) * 2f64.powi(-(s as i32));
-            s == 0 || (ns > THETA[3].1 && ns <= THETA[4].1)
-        };
-        if !keep {
-            chain.truncate(s);
-        }
-    } else {
-        chain.truncate(levels + 1);
-    }
-    for m in chain.len()..=levels {
-        let scale = 2f64.powi(-(m as i32));
-        let am = Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] * scale);
-        let e = match powers.as_mut() {
-            Some(p) if m >= p.s && scaled_ok(m) => level_expm(am.as_ref(), p, m - p.s)?,
-            _ => expm(am.as_ref())?,
-        };
-        chain.push(e);
-    }
-    Ok(chain)
-}
-
-/// The even powers of the chain's Padé argument `B = A/2^s`, each computed by the same
-/// products, in the same order, as a separate [`expm`] of `B` computes its own: `a2 = B²`,
-/// `a4 = a2 a2`, and `a6 = a2 a4` for degree 13 but `a6 = a4 a2`, `a8 = a6 a2` for the lower
-/// degrees (the order of a product's factors changes its rounding).
-struct Powers {
-    s: usize,
-    a2: Mat<f64>,
-    a4: Option<Mat<f64>>,
-    a6_13: Option<Mat<f64>>,
-    a6: Option<Mat<f64>>,
-    a8: Option<Mat<f64>>,
-}
-
-impl Powers {
-    /// Computes the powers degree `m` needs (13 or a lower one).
-    fn ensure(&mut self, m: usize) {
-        if m >= 5 && self.a4.is_none() {
-            self.a4 = Some(&self.a2 * &self.a2);
-        }
-        let a4 = self.a4.as_ref();
-        if m == 13 {
-            if self.a6_13.is_none() {
-                self.a6_13 = a4.map(|a4| &self.a2 * a4);
-            }
-            return;
-        }
-        if m >= 7 && self.a6.is_none() {
-            self.a6 = a4.map(|a4| a4 * &self.a2);
-        }
-        if m >= 9 && self.a8.is_none() {
-            self.a8 = self.a6.as_ref().map(|a6| a6 * &self.a2);
-        }
-    }
-}
-
-/// `p` times `f` entry by entry (`f` a power of two: exact).
-fn scaled(p: &Mat<f64>, f: f64) -> Mat<f64> {
-    Mat::from_fn(p.nrows(), p.ncols(), |i, j| p[(i, j)] * f)
-}
-
-/// [`expm`]`(am)` for `am = A/2^m`, `k = m − s` levels past the chain's Padé argument, its
-/// powers scaled from `p`: bit for bit a separate call (the same degree from the same norm,
-/// the same combinations and solve), without the separate call's products for the powers.
-fn level_expm(am: MatRef<'_, f64>, p: &mut Powers, k: usize) -> Result<Mat<f64>, HenonError> {
-    // The separate call's own copy (its layout, whatever the view's strides).
-    let am = am.to_owned();
-    let norm = norm1(am.as_ref());
-    let f2 = 2f64.powi(-2 * k as i32);
-    for &(m, theta) in &THETA[..4] {
-        if norm <= theta {
-            p.ensure(m);
-            let b = pade_coefficients(m);
-            let src = [Some(&p.a2), p.a4.as_ref(), p.a6.as_ref(), p.a8.as_ref()];
-            let powers: Vec<Mat<f64>> = (0..m / 2)
-                .map(|i| scaled(src[i].expect("ensured"), f2.powi(i as i32 + 1)))
-                .collect();
-            return pade_low(am.as_ref(), &powers, b, norm);
-        }
-    }
-    if norm > THETA[4].1 {
-        // A separate call would scale and square: it is the reference.
-        return expm(am.as_ref());
-    }
-    p.ensure(13);
-    let a2 = scaled(&p.a2, f2);
-    let a4 = scaled(p.a4.as_ref().expect("ensured"), f2 * f2);
-    let a6 = scaled(p.a6_13.as_ref().expect("ensured"), f2 * f2 * f2);
-    pade13(&am, &a2, &a4, &a6, norm)
-}
-
-/// `r_m(A)` of degree `m ≤ 9` from `A` and its even powers `A², A⁴, …` (`m/2` of them).
-fn pade_low(
-    a: MatRef<'_, f64>,
-    powers: &[Mat<f64>],
-    b: &[f64],
-    norm: f64,
-) -> Result<Mat<f64>, HenonError> {
-    let n = a.nrows();
-    // Odd powers go to U, even powers to V: r_m = (V − U)^{-1}(V + U).
-    let mut u_terms: Vec<(f64, Option<&Mat<f64>>)> = vec![(b[1], None)];
-    let mut v_terms: Vec<(f64, Option<&Mat<f64>>)> = vec![(b[0], None)];
-    for (k, p) in powers.iter().enumerate() {
-        u_terms.push((b[2 * k + 3], Some(p)));
-        v_terms.push((b[2 * k + 2], Some(p)));
-    }
-    let u = a * combine(n, &u_terms);
-    let v = combine(n, &v_terms);
-    solve_pade(&u, &v, norm)
-}
-
-/// `r_13(A)` from `A` (already scaled) and `A², A⁴, A⁶`.
-fn pade13(
-    a1: &Mat<f64>,
-    a2: &Mat<f64>,
-    a4: &Mat<f64>,
-    a6: &Mat<f64>,
-    norm: f64,
-) -> Result<Mat<f64>, HenonError> {
-    let n = a1.nrows();
-    let b = pade_coefficients(13);
-    let inner_u = combine(n, &[(b[13], Some(a6)), (b[11], Some(a4)), (b[9], Some(a2))]);
-    let tail_u = combine(
-        n,
-        &[
-            (b[7], Some(a6)),
-            (b[5], Some(a4)),
-            (b[3], Some(a2)),
-            (b[1], None),
-        ],
-    );
-    let u = a1 * (a6 * &inner_u + &tail_u);
-    let inner_v = combine(n, &[(b[12], Some(a6)), (b[10], Some(a4)), (b[8], Some(a2))]);
-    let tail_v = combine(
-        n,
-        &[
-            (b[6], Some(a6)),
-            (b[4], Some(a4)),
-            (b[2], Some(a2)),
-            (b[0], None),
-        ],
-    );
-    let v = a6 * &inner_v + &tail_v;
-    solve_pade(&u, &v, norm)
-}
-
-/// `[e^A, e^{A/2}, …, e^{A/2^s}]` of Algorithm 2.3 (`s` = number of squarings; one element
-/// when `A` needs no scaling), and the even powers of the Padé argument `A/2^s` (none for
-/// the empty matrix).
-fn expm_chain(a: MatRef<'_, f64>) -> Result<(Vec<Mat<f64>>, Option<Powers>), HenonError> {
-    let n = a.nrows();
-    if a.ncols() != n {
-        return Err(HenonError::DimensionMismatch {
-            field: "expm argument (columns)",
-            expected: n,
-            found: a.ncols(),
-        });
-    }
-    check_matrix_finite("expm argument", a)?;
     if n == 0 {
-        return Ok((vec![Mat::zeros(0, 0)], None));
+        return Ok((0..=levels).map(|_| Mat::zeros(0, 0)).collect());
     }
+    with_work(n, |w| {
+        let norm = padé_argument(w, a);
+        let mut first = Mat::zeros(n, n);
+        padé(&mut w.p, &mut w.x, norm, &mut first)?;
+        // `[e^A, e^{A/2}, …, e^{A/2^s}]`: the Padé value and its squarings.
+        let s = w.p.s;
+        let mut chain = vec![first];
+        for _ in 0..s {
+            let last = chain.last().expect("non-empty");
+            let mut r = Mat::zeros(n, n);
+            mul_into(&mut r, last, last);
+            if any_non_finite(&r) {
+                return Err(HenonError::ExpmNotFinite { norm });
+            }
+            chain.push(r);
+        }
+        chain.reverse();
+        let amin = (0..n)
+            .flat_map(|j| (0..n).map(move |i| (i, j)))
+            .map(|(i, j)| a[(i, j)].abs())
+            .filter(|v| *v > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        let scaled_ok = |m: usize| amin * 2f64.powi(-(m as i32)) >= MIN_SCALED_ENTRY;
+        if s <= levels {
+            let keep = scaled_ok(s) && {
+                // A separate call at level s: the same degree and no squaring.
+                let ns = norm * 2f64.powi(-(s as i32));
+                s == 0 || (ns > THETA[3].1 && ns <= THETA[4].1)
+            };
+            if !keep {
+                chain.truncate(s);
+            }
+        } else {
+            chain.truncate(levels + 1);
+        }
+        for m in chain.len()..=levels {
+            let scale = 2f64.powi(-(m as i32));
+            let mut out = Mat::zeros(n, n);
+            if m >= s && scaled_ok(m) {
+                level(&mut w.p, &mut w.x, a, m, &mut out)?;
+            } else {
+                let am = Mat::from_fn(n, n, |i, j| a[(i, j)] * scale);
+                // Rare (a subnormal-scaled entry): a separate call in its own work space.
+                out = Work::separate(am.as_ref())?;
+            }
+            chain.push(out);
+        }
+        Ok(chain)
+    })
+}
+
+impl Work {
+    /// [`expm`] of a checked, nonempty `a` of this work space's size: the Padé value in `r`,
+    /// squared in place (`r`, `r2` in turn).
+    fn expm(&mut self, a: MatRef<'_, f64>) -> Result<Mat<f64>, HenonError> {
+        let norm = padé_argument(self, a);
+        let x = &mut self.x;
+        let mut r = std::mem::replace(&mut x.r, Mat::zeros(0, 0));
+        let squarings = padé(&mut self.p, x, norm, &mut r);
+        x.r = r;
+        if squarings? {
+            for _ in 0..self.p.s {
+                mul_into(&mut x.r2, &x.r, &x.r);
+                if any_non_finite(&x.r2) {
+                    return Err(HenonError::ExpmNotFinite { norm });
+                }
+                std::mem::swap(&mut x.r, &mut x.r2);
+            }
+        }
+        Ok(x.r.clone())
+    }
+
+    /// [`expm`] in a fresh work space (this thread's is in use).
+    fn separate(a: MatRef<'_, f64>) -> Result<Mat<f64>, HenonError> {
+        Work::new(a.nrows()).expm(a)
+    }
+}
+
+/// Loads `A` (the call's own copy, whatever the view's strides) and `A²` into the work space
+/// and returns `‖A‖₁`.
+fn padé_argument(w: &mut Work, a: MatRef<'_, f64>) -> f64 {
     let norm = norm1(a);
-    let a = a.to_owned();
-    let a2 = &a * &a;
+    w.p.a1.copy_from(a);
+    // `a2 = &a * &a` of the owned copy.
+    mul_into(&mut w.p.a2, &w.p.a1, &w.p.a1);
+    w.p.have = [false; 4];
+    w.p.s = 0;
+    norm
+}
+
+/// The Padé value of Algorithm 2.3 for `A` (loaded by [`padé_argument`]): the degree from
+/// `norm`, or degree 13 of `A/2^s`, with `p` left holding `B = A/2^s` and its powers and `s`.
+/// Returns whether squarings follow (`s > 0`).
+fn padé(
+    p: &mut Powers,
+    x: &mut Scratch,
+    norm: f64,
+    out: &mut Mat<f64>,
+) -> Result<bool, HenonError> {
     for &(m, theta) in &THETA[..4] {
         if norm <= theta {
-            let mut p = Powers {
-                s: 0,
-                a2,
-                a4: None,
-                a6_13: None,
-                a6: None,
-                a8: None,
-            };
             p.ensure(m);
-            let src = [Some(&p.a2), p.a4.as_ref(), p.a6.as_ref(), p.a8.as_ref()];
-            let powers: Vec<Mat<f64>> = (0..m / 2)
-                .map(|i| src[i].expect("ensured").clone())
-                .collect();
-            let r = pade_low(a.as_ref(), &powers, pade_coefficients(m), norm)?;
-            return Ok((vec![r], Some(p)));
+            let powers = [&p.a2, &p.a4, &p.a6, &p.a8];
+            pade_low(&p.a1, &powers[..m / 2], m, norm, x, out)?;
+            return Ok(false);
         }
     }
     // [13/13] after scaling so that ‖A/2^s‖₁ ≤ θ_13.
@@ -354,39 +466,213 @@ fn expm_chain(a: MatRef<'_, f64>) -> Result<(Vec<Mat<f64>>, Option<Powers>), Hen
         0
     };
     let scale = 2f64.powi(-s);
-    let a1 = Mat::from_fn(n, n, |i, j| a[(i, j)] * scale);
-    let a2 = Mat::from_fn(n, n, |i, j| a2[(i, j)] * scale * scale);
-    let a4 = &a2 * &a2;
-    let a6 = &a2 * &a4;
-    let mut chain = vec![pade13(&a1, &a2, &a4, &a6, norm)?];
-    for _ in 0..s {
-        let r = chain
-            .last()
-            .map(|r| r * r)
-            .unwrap_or_else(|| Mat::zeros(n, n));
-        if r.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
-            return Err(HenonError::ExpmNotFinite { norm });
+    // In place: `a1 · scale`, `(a2 · scale) · scale`, entry by entry.
+    for j in 0..p.a1.ncols() {
+        for v in p.a1.col_as_slice_mut(j) {
+            *v *= scale;
         }
-        chain.push(r);
+        for v in p.a2.col_as_slice_mut(j) {
+            *v = *v * scale * scale;
+        }
     }
-    chain.reverse();
-    let p = Powers {
-        s: s as usize,
-        a2,
-        a4: Some(a4),
-        a6_13: Some(a6),
-        a6: None,
-        a8: None,
-    };
-    Ok((chain, Some(p)))
+    p.s = s as usize;
+    p.ensure(13);
+    pade13(&p.a1, &p.a2, &p.a4, &p.a6_13, norm, x, out)?;
+    Ok(s > 0)
 }
 
-fn solve_pade(u: &Mat<f64>, v: &Mat<f64>, norm: f64) -> Result<Mat<f64>, HenonError> {
-    let p = v + u;
-    let q = v - u;
-    let r = q.partial_piv_lu().solve(&p);
-    if r.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
+/// [`expm`]`(A/2^m)` for `m ≥ s` levels past the chain's Padé argument into `out`, its powers
+/// scaled from `p`: bit for bit a separate call (the same degree from the same norm, the same
+/// combinations and solve), without the separate call's products for the powers.
+fn level(
+    p: &mut Powers,
+    x: &mut Scratch,
+    a: MatRef<'_, f64>,
+    m: usize,
+    out: &mut Mat<f64>,
+) -> Result<(), HenonError> {
+    let k = m - p.s;
+    // The separate call's argument and its own copy.
+    let mut am = std::mem::replace(&mut x.am, Mat::zeros(0, 0));
+    scaled_into(&mut am, a, 2f64.powi(-(m as i32)));
+    let norm = norm1(am.as_ref());
+    let f2 = 2f64.powi(-2 * k as i32);
+    let result = (|| {
+        for &(d, theta) in &THETA[..4] {
+            if norm <= theta {
+                p.ensure(d);
+                let src = [&p.a2, &p.a4, &p.a6, &p.a8];
+                let mut ls = [
+                    std::mem::replace(&mut x.l2, Mat::zeros(0, 0)),
+                    std::mem::replace(&mut x.l4, Mat::zeros(0, 0)),
+                    std::mem::replace(&mut x.l6, Mat::zeros(0, 0)),
+                    std::mem::replace(&mut x.l8, Mat::zeros(0, 0)),
+                ];
+                for (i, l) in ls.iter_mut().enumerate().take(d / 2) {
+                    scaled_into(l, src[i].as_ref(), f2.powi(i as i32 + 1));
+                }
+                let r = {
+                    let refs = [&ls[0], &ls[1], &ls[2], &ls[3]];
+                    pade_low(&am, &refs[..d / 2], d, norm, x, out)
+                };
+                [x.l2, x.l4, x.l6, x.l8] = ls;
+                return r;
+            }
+        }
+        if norm > THETA[4].1 {
+            // A separate call would scale and square: it is the reference.
+            *out = Work::separate(am.as_ref())?;
+            return Ok(());
+        }
+        p.ensure(13);
+        let mut l2 = std::mem::replace(&mut x.l2, Mat::zeros(0, 0));
+        let mut l4 = std::mem::replace(&mut x.l4, Mat::zeros(0, 0));
+        let mut l6 = std::mem::replace(&mut x.l6, Mat::zeros(0, 0));
+        scaled_into(&mut l2, p.a2.as_ref(), f2);
+        scaled_into(&mut l4, p.a4.as_ref(), f2 * f2);
+        scaled_into(&mut l6, p.a6_13.as_ref(), f2 * f2 * f2);
+        let r = pade13(&am, &l2, &l4, &l6, norm, x, out);
+        (x.l2, x.l4, x.l6) = (l2, l4, l6);
+        r
+    })();
+    x.am = am;
+    result
+}
+
+/// `r_m(A)` of degree `m ≤ 9` from `A` and its even powers `A², A⁴, …` (`m/2` of them), into
+/// `out`.
+fn pade_low(
+    a: &Mat<f64>,
+    powers: &[&Mat<f64>],
+    m: usize,
+    norm: f64,
+    x: &mut Scratch,
+    out: &mut Mat<f64>,
+) -> Result<(), HenonError> {
+    let b = pade_coefficients(m);
+    // Odd powers go to U, even powers to V: r_m = (V − U)^{-1}(V + U).
+    let mut u_terms: [(f64, Option<&Mat<f64>>); 5] = [(0.0, None); 5];
+    let mut v_terms: [(f64, Option<&Mat<f64>>); 5] = [(0.0, None); 5];
+    u_terms[0] = (b[1], None);
+    v_terms[0] = (b[0], None);
+    for (k, p) in powers.iter().enumerate() {
+        u_terms[k + 1] = (b[2 * k + 3], Some(*p));
+        v_terms[k + 1] = (b[2 * k + 2], Some(*p));
+    }
+    let len = powers.len() + 1;
+    combine_into(&mut x.c1, &u_terms[..len]);
+    mul_into(&mut x.u, a, &x.c1);
+    combine_into(&mut x.v, &v_terms[..len]);
+    solve_pade(x, norm, out)
+}
+
+/// `r_13(A)` from `A` (already scaled) and `A², A⁴, A⁶`, into `out`.
+fn pade13(
+    a1: &Mat<f64>,
+    a2: &Mat<f64>,
+    a4: &Mat<f64>,
+    a6: &Mat<f64>,
+    norm: f64,
+    x: &mut Scratch,
+    out: &mut Mat<f64>,
+) -> Result<(), HenonError> {
+    let b = pade_coefficients(13);
+    // u = a1 (a6 inner_u + tail_u)
+    combine_into(
+        &mut x.c1,
+        &[(b[13], Some(a6)), (b[11], Some(a4)), (b[9], Some(a2))],
+    );
+    mul_into(&mut x.t, a6, &x.c1);
+    combine_into(
+        &mut x.c2,
+        &[
+            (b[7], Some(a6)),
+            (b[5], Some(a4)),
+            (b[3], Some(a2)),
+            (b[1], None),
+        ],
+    );
+    add_assign(&mut x.t, &x.c2);
+    mul_into(&mut x.u, a1, &x.t);
+    // v = a6 inner_v + tail_v
+    combine_into(
+        &mut x.c1,
+        &[(b[12], Some(a6)), (b[10], Some(a4)), (b[8], Some(a2))],
+    );
+    mul_into(&mut x.v, a6, &x.c1);
+    combine_into(
+        &mut x.c2,
+        &[
+            (b[6], Some(a6)),
+            (b[4], Some(a4)),
+            (b[2], Some(a2)),
+            (b[0], None),
+        ],
+    );
+    add_assign(&mut x.v, &x.c2);
+    solve_pade(x, norm, out)
+}
+
+/// `a += b` entry by entry (`&a * &b + &c` adds the product and `c` in this order).
+fn add_assign(a: &mut Mat<f64>, b: &Mat<f64>) {
+    for j in 0..a.ncols() {
+        for (x, y) in a.col_as_slice_mut(j).iter_mut().zip(b.col_as_slice(j)) {
+            *x += y;
+        }
+    }
+}
+
+/// `out = (V − U)^{-1}(V + U)` from `x.u`, `x.v`: what `(v − u).partial_piv_lu().solve(v + u)`
+/// computes (the same factorisation into `L` and `U` copies, the same solve), in place.
+fn solve_pade(x: &mut Scratch, norm: f64, out: &mut Mat<f64>) -> Result<(), HenonError> {
+    let n = x.u.nrows();
+    for j in 0..n {
+        let (u, v) = (x.u.col_as_slice(j), x.v.col_as_slice(j));
+        for (o, (vi, ui)) in out.col_as_slice_mut(j).iter_mut().zip(v.iter().zip(u)) {
+            *o = vi + ui;
+        }
+        for (o, (vi, ui)) in x.lu.col_as_slice_mut(j).iter_mut().zip(v.iter().zip(u)) {
+            *o = vi - ui;
+        }
+    }
+    let par = get_global_parallelism();
+    let stack = MemStack::new(&mut x.mem);
+    let (_, perm) = factor::lu_in_place(
+        x.lu.as_mut(),
+        &mut x.fwd,
+        &mut x.bwd,
+        par,
+        stack,
+        Default::default(),
+    );
+    // `PartialPivLu`'s split: `L` unit lower, `U` upper with the diagonal.
+    for j in 0..n {
+        let lu = x.lu.col_as_slice(j);
+        for (i, (l, u)) in x
+            .lower
+            .col_as_slice_mut(j)
+            .iter_mut()
+            .zip(x.upper.col_as_slice_mut(j).iter_mut())
+            .enumerate()
+        {
+            (*l, *u) = match i.cmp(&j) {
+                std::cmp::Ordering::Less => (0.0, lu[i]),
+                std::cmp::Ordering::Equal => (1.0, lu[i]),
+                std::cmp::Ordering::Greater => (lu[i], 0.0),
+            };
+        }
+    }
+    solve::solve_in_place_with_conj(
+        x.lower.as_ref(),
+        x.upper.as_ref(),
+        perm,
+        Conj::No,
+        out.as_mut(),
+        par,
+        stack,
+    );
+    if any_non_finite(out) {
         return Err(HenonError::ExpmNotFinite { norm });
     }
-    Ok(r)
+    Ok(())
 }

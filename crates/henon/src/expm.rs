@@ -144,10 +144,35 @@ fn mul_into(out: &mut Mat<f64>, a: &Mat<f64>, b: &Mat<f64>) {
 /// `out = f a` entry by entry.
 fn scaled_into(out: &mut Mat<f64>, a: MatRef<'_, f64>, f: f64) {
     for j in 0..a.ncols() {
-        for (i, o) in out.col_as_slice_mut(j).iter_mut().enumerate() {
-            *o = a[(i, j)] * f;
+        let dst = out.col_as_slice_mut(j);
+        match a.col(j).try_as_col_major() {
+            Some(c) => {
+                for (o, v) in dst.iter_mut().zip(c.as_slice()) {
+                    *o = v * f;
+                }
+            }
+            None => {
+                for (i, o) in dst.iter_mut().enumerate() {
+                    *o = a[(i, j)] * f;
+                }
+            }
         }
     }
+}
+
+/// The smallest nonzero `|a_ij|` (infinity for a zero matrix).
+fn min_nonzero(a: MatRef<'_, f64>) -> f64 {
+    let mut amin = f64::INFINITY;
+    for j in 0..a.ncols() {
+        let col = a.col(j);
+        for i in 0..a.nrows() {
+            let v = col[i].abs();
+            if v > 0.0 && v < amin {
+                amin = v;
+            }
+        }
+    }
+    amin
 }
 
 fn any_non_finite(a: &Mat<f64>) -> bool {
@@ -368,11 +393,7 @@ pub fn expm_halvings(a: MatRef<'_, f64>, levels: usize) -> Result<Vec<Mat<f64>>,
             chain.push(r);
         }
         chain.reverse();
-        let amin = (0..n)
-            .flat_map(|j| (0..n).map(move |i| (i, j)))
-            .map(|(i, j)| a[(i, j)].abs())
-            .filter(|v| *v > 0.0)
-            .fold(f64::INFINITY, f64::min);
+        let amin = min_nonzero(a);
         let scaled_ok = |m: usize| amin * 2f64.powi(-(m as i32)) >= MIN_SCALED_ENTRY;
         if s <= levels {
             let keep = scaled_ok(s) && {
@@ -648,19 +669,12 @@ fn solve_pade(x: &mut Scratch, norm: f64, out: &mut Mat<f64>) -> Result<(), Heno
     // `PartialPivLu`'s split: `L` unit lower, `U` upper with the diagonal.
     for j in 0..n {
         let lu = x.lu.col_as_slice(j);
-        for (i, (l, u)) in x
-            .lower
-            .col_as_slice_mut(j)
-            .iter_mut()
-            .zip(x.upper.col_as_slice_mut(j).iter_mut())
-            .enumerate()
-        {
-            (*l, *u) = match i.cmp(&j) {
-                std::cmp::Ordering::Less => (0.0, lu[i]),
-                std::cmp::Ordering::Equal => (1.0, lu[i]),
-                std::cmp::Ordering::Greater => (lu[i], 0.0),
-            };
-        }
+        let (lower, upper) = (x.lower.col_as_slice_mut(j), x.upper.col_as_slice_mut(j));
+        lower[..j].fill(0.0);
+        lower[j] = 1.0;
+        lower[j + 1..n].copy_from_slice(&lu[j + 1..n]);
+        upper[..=j].copy_from_slice(&lu[..=j]);
+        upper[j + 1..n].fill(0.0);
     }
     solve::solve_in_place_with_conj(
         x.lower.as_ref(),

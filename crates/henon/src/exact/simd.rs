@@ -68,8 +68,13 @@ impl Dense {
         let ld = m.nrows().div_ceil(ROW_PAD) * ROW_PAD;
         let mut data = Aligned::zeros(ld * m.ncols());
         for (j, col) in data.chunks_exact_mut(ld).enumerate() {
-            for (i, v) in col.iter_mut().take(m.nrows()).enumerate() {
-                *v = m[(i, j)];
+            match m.col(j).try_as_col_major() {
+                Some(c) => col[..m.nrows()].copy_from_slice(c.as_slice()),
+                None => {
+                    for (i, v) in col.iter_mut().take(m.nrows()).enumerate() {
+                        *v = m[(i, j)];
+                    }
+                }
             }
         }
         Self { ld, data }

@@ -175,8 +175,14 @@ fn min_nonzero(a: MatRef<'_, f64>) -> f64 {
     amin
 }
 
+/// Whether an entry is infinite or NaN (without a branch per entry: the check runs on every
+/// Padé value and squaring).
 fn any_non_finite(a: &Mat<f64>) -> bool {
-    a.col_iter().any(|c| c.iter().any(|v| !v.is_finite()))
+    (0..a.ncols()).any(|j| {
+        a.col_as_slice(j)
+            .iter()
+            .fold(false, |bad, v| bad | !v.is_finite())
+    })
 }
 
 /// The even powers of the Padé argument `B` (`A/2^s` of the chain), each computed by the same

@@ -55,8 +55,19 @@ impl<S: PiecewiseAffine + ?Sized> Integrator for ExactAffine<'_, S> {
                 .clamp(MIN_LEVELS, MAX_LEVELS)
         };
         let plain = self.max_norm(None);
+        // Auto balancing saves at most the plain depth itself (the balanced one is at least
+        // `MIN_LEVELS`): below the saving it asks for, it cannot pay, so its scale is not
+        // computed (the same decision, without the Parlett–Reinsch sweep over every region on
+        // every build of a periodic-orbit flow).
+        let hopeless = self.balancing == Balancing::Auto
+            && depth(plain) < MIN_LEVELS + AUTO_BALANCE_MIN_SAVING;
         let (balance, norm) = match self.balancing {
             Balancing::Off => (false, plain),
+            Balancing::Auto if hopeless => {
+                self.scale.fill(1.0);
+                self.weights = plain_weights(self.n, self.weights.len());
+                (false, plain)
+            }
             Balancing::On | Balancing::Auto => {
                 let d = self.compute_balancing();
                 let balanced = self.max_norm(Some(&d));

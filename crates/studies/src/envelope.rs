@@ -37,6 +37,10 @@ pub struct Located {
     pub branch: usize,
     /// The width of its final bracket [m/s].
     pub uncertainty: f64,
+    /// The step of the branch it lies in: between its orbits `step` and `step + 1`
+    /// (`orbits::Bifurcation::step`); `None`: not known, matched by speed
+    /// alone.
+    pub step: Option<usize>,
 }
 
 /// Where the lowest stable LCO begins, and what ends stability there.
@@ -80,17 +84,41 @@ pub fn onset(branches: &[Vec<BranchOrbit>], located: &[Located], range_lo: f64) 
             if !(lower(prev) && lower(next)) {
                 continue;
             }
-            let between = |q: &BranchOrbit| {
+            // The located bifurcations of the step from `p` to its neighbour `q` (index `j`):
+            // those numbered with that step, or, for one without a step, any whose speed lies
+            // between the two. Why the step: after a fold the branch passes the same speeds
+            // again, and a bifurcation of another passage may lie between the two speeds (A1
+            // at δ = 1.22°, C = 0.0036 N m/m, p_R = 0.12: a period doubling at 7.290 m/s on the
+            // passage down, between points at 7.03 and 7.41 m/s of the passage up).
+            let in_step = |j: usize, q: &BranchOrbit| {
                 let (lo, hi) = (q.speed.min(p.speed), q.speed.max(p.speed));
+                let step = i.min(j);
                 located
                     .iter()
-                    .filter(|l| l.branch == b && l.kind != "branch-end")
-                    .filter(|l| l.speed >= lo && l.speed <= hi)
-                    .min_by(|x, y| x.speed.total_cmp(&y.speed))
+                    .filter(move |l| l.branch == b && l.kind != "branch-end")
+                    .filter(move |l| match l.step {
+                        Some(s) => s == step,
+                        None => l.speed >= lo && l.speed <= hi,
+                    })
             };
-            let unstable_side = [prev, next].into_iter().flatten().find(|q| !q.stable);
+            let between = |j: usize, q: &BranchOrbit| {
+                in_step(j, q).min_by(|x, y| x.speed.total_cmp(&y.speed))
+            };
+            // From the unstable neighbour `q` to `p` the orbit may cross several bifurcations
+            // in one step (A1 at δ = 0.44°, C = 0.0027 N m/m, p_R = 0.82: a Neimark–Sacker
+            // point at 9.404 and a period doubling at 9.547 m/s between points at 9.27 and
+            // 10.02 m/s); it becomes stable at the last of them, the one nearest to `p`.
+            let last_crossing = |j: usize, q: &BranchOrbit| {
+                in_step(j, q).min_by(|x, y| {
+                    (x.speed - p.speed)
+                        .abs()
+                        .total_cmp(&(y.speed - p.speed).abs())
+                })
+            };
+            let neighbours = [i.checked_sub(1).zip(prev), next.map(|q| (i + 1, q))];
+            let unstable_side = neighbours.into_iter().flatten().find(|(_, q)| !q.stable);
             let candidate = match unstable_side {
-                Some(q) => match between(q) {
+                Some((j, q)) => match last_crossing(j, q) {
                     Some(l) => Onset {
                         speed: l.speed,
                         kind: l.kind.clone(),
@@ -119,10 +147,10 @@ pub fn onset(branches: &[Vec<BranchOrbit>], located: &[Located], range_lo: f64) 
                     }
                 }
                 None => {
-                    let turn = [prev, next]
+                    let turn = neighbours
                         .into_iter()
                         .flatten()
-                        .filter_map(between)
+                        .filter_map(|(j, q)| between(j, q))
                         .min_by(|x, y| x.speed.total_cmp(&y.speed));
                     match turn {
                         Some(l) => Onset {

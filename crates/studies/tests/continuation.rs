@@ -300,3 +300,80 @@ fn describing_function_starts_converge_to_orbits_of_the_same_stability() {
     }
     assert!(n >= 2, "{n} DF roots");
 }
+
+/// Every located bifurcation names the step of its branch it lies in, on the walk towards
+/// lower speeds (reversed into the branch) as on the one towards higher speeds.
+#[test]
+fn a1_bifurcations_lie_in_the_step_they_name() {
+    // A case of the onset map's sample with folds, period doublings and a grazing below the
+    // start and a Neimark–Sacker point above it: mean gap 1.22°, p_R = 0.12, C = 0.0036 N m/m.
+    let mut case = a1(0.5, 30.0);
+    let total = deg(2.0 * (0.25 + 1.75 * 5.0 / 9.0));
+    let p_r = 0.05 + 0.9 * 8.0 / 99.0;
+    case.nonlinearities.freeplays = vec![Freeplay {
+        dof: 2,
+        delta_left: (1.0 - p_r) * total,
+        delta_right: p_r * total,
+    }];
+    case.nonlinearities.frictions = vec![Friction {
+        dof: 2,
+        torque: 0.004 * 8.0 / 9.0,
+    }];
+    let fam = AeroFamily {
+        case: case.clone(),
+        parameter: Parameter::Airspeed,
+    };
+    let start = start_from_time_run(&fam, 30.0, &beta0(&case, 2.0), 60.0, 1e-3).unwrap();
+    let settings = ContinuationSettings::new(5.0, 50.0, 200)
+        .unwrap()
+        .with_branch_switching(false);
+    let ex = explore(&fam, &start, &settings).unwrap();
+    let pts = &ex.branches[0].points;
+    let located: Vec<_> = ex
+        .bifurcations
+        .iter()
+        .filter(|b| b.kind != orbits::BifurcationKind::BranchEnd)
+        .collect();
+    let seen: Vec<_> = located.iter().map(|b| (b.kind, b.value)).collect();
+    assert!(
+        located.iter().any(|b| b.value < 30.0) && located.iter().any(|b| b.value > 30.0),
+        "{seen:?}"
+    );
+    let mut checked = 0;
+    for b in located {
+        let s = b
+            .step
+            .unwrap_or_else(|| panic!("{:?} at {} has no step", b.kind, b.value));
+        let turns = pts[s].tangent_dp * pts[s + 1].tangent_dp < 0.0;
+        if b.kind == orbits::BifurcationKind::Fold {
+            // The parameter turns back inside the step: its tangent's `p` entry changes sign.
+            assert!(turns, "fold at {} in step {s}", b.value);
+        }
+        if turns {
+            // A fold, or a grazing where the branch turns (non-smoothly): beyond both points.
+            continue;
+        }
+        let (lo, hi) = (
+            pts[s].value.min(pts[s + 1].value),
+            pts[s].value.max(pts[s + 1].value),
+        );
+        let slack = b.uncertainty + 1e-12;
+        assert!(
+            b.value >= lo - slack && b.value <= hi + slack,
+            "{:?} at {} in step {s}: {lo}..{hi}",
+            b.kind,
+            b.value
+        );
+        checked += 1;
+    }
+    assert!(
+        checked >= 3,
+        "{checked} bifurcations inside their step: {seen:?}"
+    );
+    // Branch ends have none.
+    assert!(ex
+        .bifurcations
+        .iter()
+        .filter(|b| b.kind == orbits::BifurcationKind::BranchEnd)
+        .all(|b| b.step.is_none()));
+}

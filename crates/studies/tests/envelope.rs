@@ -19,6 +19,7 @@ fn located(kind: &str, speed: f64, branch: usize) -> Located {
         speed,
         branch,
         uncertainty: 1e-10,
+        step: None,
     }
 }
 
@@ -44,6 +45,52 @@ fn the_onset_is_the_bifurcation_that_begins_the_lowest_stable_segment() {
     let on = onset(&[vec![o(6.0, 1.0, true), o(7.0, 1.1, true)]], &[], 5.0).unwrap();
     assert_eq!(on.kind, "branch-end");
     assert!(onset(&[vec![o(6.0, 1.0, false)]], &[], 5.0).is_none());
+}
+
+#[test]
+fn with_two_bifurcations_in_one_step_the_onset_is_the_one_next_to_the_stable_point() {
+    // Unstable at 9.27, stable from 10.02: a Neimark–Sacker point (9.404) and a period
+    // doubling (9.547) both lie between them. The orbit is unstable until the last crossing,
+    // the period doubling; a fold below the unstable point is not between them.
+    let b0 = vec![o(9.27, 1.0, false), o(10.02, 1.2, true), o(12.0, 1.4, true)];
+    let loc = vec![
+        located("fold", 9.0, 0),
+        located("neimark-sacker", 9.404, 0),
+        located("period-doubling", 9.547, 0),
+    ];
+    let on = onset(&[b0], &loc, 5.0).unwrap();
+    assert_eq!((on.speed, on.kind.as_str()), (9.547, "period-doubling"));
+    // The same walked downwards (stable first): the same answer.
+    let b1 = vec![o(12.0, 1.4, true), o(10.02, 1.2, true), o(9.27, 1.0, false)];
+    let on = onset(&[b1], &loc, 5.0).unwrap();
+    assert_eq!((on.speed, on.kind.as_str()), (9.547, "period-doubling"));
+}
+
+#[test]
+fn a_bifurcation_of_another_passage_of_the_branch_is_not_the_onset() {
+    // Up to 8 m/s, a fold, down to 6.5 m/s, a fold, and up again: stable from 7.41 m/s on the
+    // third passage. Its step 7.03 -> 7.41 (step 5) holds the period doubling at 7.053; the
+    // one at 7.290 lies between the same speeds but on the passage down (step 2).
+    let b0 = vec![
+        o(7.0, 1.0, false),
+        o(7.5, 1.1, false),
+        o(8.0, 1.2, false),
+        o(7.0, 1.3, false),
+        o(6.5, 1.4, false),
+        o(7.03, 1.5, false),
+        o(7.41, 1.6, true),
+        o(8.0, 1.7, true),
+    ];
+    let mut pd_down = located("period-doubling", 7.290, 0);
+    pd_down.step = Some(2);
+    let mut pd_up = located("period-doubling", 7.053, 0);
+    pd_up.step = Some(5);
+    let on = onset(std::slice::from_ref(&b0), &[pd_down.clone(), pd_up], 5.0).unwrap();
+    assert_eq!((on.speed, on.kind.as_str()), (7.053, "period-doubling"));
+    // Located by speed alone (no steps), the nearer one of the other passage would be taken.
+    pd_down.step = None;
+    let on = onset(&[b0], &[pd_down, located("period-doubling", 7.053, 0)], 5.0).unwrap();
+    assert_eq!(on.speed, 7.290);
 }
 
 #[test]

@@ -275,6 +275,7 @@ impl<F: Family> Ctx<'_, F> {
                 uncertainty: (hi.y.p - lo.y.p).abs(),
                 detail,
                 started: None,
+                step: None,
             },
             at: lo.clone(),
         }

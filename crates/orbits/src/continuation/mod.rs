@@ -414,11 +414,26 @@ pub fn explore_with<F: Family>(
         }
     }
     // One branch in parameter order from `from`: the backward walk reversed, then forward.
+    // A step `i` of the backward walk (its points `i`, `i + 1`) is the branch's step
+    // `k − i − 1`, `k + 1` the backward walk's length; a step `j` of the forward walk is
+    // `k + j`.
+    let k = bwd.points.len() - 1;
     let mut points: Vec<BranchPoint> = bwd.points.into_iter().skip(1).rev().collect();
     let closed = fwd.end == EndReason::ClosedLoop;
     points.extend(fwd.points);
-    let mut found: Vec<Found> = bwd.found.into_iter().rev().collect();
-    found.extend(fwd.found);
+    let mut found: Vec<Found> = bwd
+        .found
+        .into_iter()
+        .rev()
+        .map(|mut f| {
+            f.bif.step = f.bif.step.map(|i| k - i - 1);
+            f
+        })
+        .collect();
+    found.extend(fwd.found.into_iter().map(|mut f| {
+        f.bif.step = f.bif.step.map(|j| k + j);
+        f
+    }));
     let mut branches = vec![Branch {
         id: 0,
         origin: BranchOrigin::Start,
@@ -590,6 +605,7 @@ fn record(
                 EndReason::Cancelled => "cancelled".into(),
             },
             started: None,
+            step: None,
         });
     }
 }

@@ -137,6 +137,11 @@ pub struct Bifurcation {
     pub detail: String,
     /// Id of the branch started here, if any.
     pub started: Option<usize>,
+    /// The step of its branch it was located in: between `points[step]` and
+    /// `points[step + 1]` (`None` for a branch end). Why: after folds a branch passes the same
+    /// parameter value several times, and the value alone does not say which passage a
+    /// bifurcation is on.
+    pub step: Option<usize>,
 }
 
 /// Every branch and bifurcation found from one start.

@@ -85,9 +85,10 @@ impl<F: Family> Ctx<'_, F> {
                 }
                 match self.fixed(&prev, bound) {
                     Ok(last) => {
-                        if let Some((at, end)) =
-                            self.check_step(&prev, &last, None, branch, &mut out.found)
-                        {
+                        let before = out.found.len();
+                        let found = self.check_step(&prev, &last, None, branch, &mut out.found);
+                        out.number_steps(before);
+                        if let Some((at, end)) = found {
                             if let Some(at) = at.filter(|a| a.y != prev.y) {
                                 self.push(&mut out, &at);
                             }
@@ -143,9 +144,9 @@ impl<F: Family> Ctx<'_, F> {
                         continue;
                     }
                     let before = out.found.len();
-                    if let Some((at, end)) =
-                        self.check_step(&prev, &next, Some(ds), branch, &mut out.found)
-                    {
+                    let found = self.check_step(&prev, &next, Some(ds), branch, &mut out.found);
+                    out.number_steps(before);
+                    if let Some((at, end)) = found {
                         if let Some(at) = at {
                             self.push(&mut out, &at);
                         }
@@ -237,6 +238,17 @@ pub(super) struct Walk {
     pub(super) end: EndReason,
     /// Where a walk that used its budget stopped, to go on from.
     pub(super) state: Option<WalkState>,
+}
+
+impl Walk {
+    /// Gives the bifurcations found from `before` on the step that ends the walk so far
+    /// (from its last point).
+    fn number_steps(&mut self, before: usize) {
+        let step = self.points.len() - 1;
+        for f in &mut self.found[before..] {
+            f.bif.step = Some(step);
+        }
+    }
 }
 
 /// What a walk needs to go on.

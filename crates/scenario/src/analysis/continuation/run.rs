@@ -389,6 +389,7 @@ pub(super) fn continuation(
             &branch_points,
             &reported,
             &bifurcation_results,
+            &ex.bifurcations,
         )?)
     } else {
         None
@@ -459,6 +460,7 @@ fn envelope_of(
     branch_points: &[Vec<Solved>],
     reported: &[(usize, Solved)],
     bifurcations: &[BifurcationPoint],
+    located_in: &[orbits::Bifurcation],
 ) -> Res<ContinuationEnvelope> {
     use studies::envelope::{equilibrium_stable, half_gap, onset, stable_amplitude, trigger};
     let l0 = s.observe[0];
@@ -474,12 +476,14 @@ fn envelope_of(
         .collect();
     let located: Vec<Located> = bifurcations
         .iter()
-        .filter_map(|b| {
+        .zip(located_in)
+        .filter_map(|(b, l)| {
             Some(Located {
                 kind: b.kind.to_string(),
                 speed: b.value?,
                 branch: b.branch,
                 uncertainty: b.uncertainty.unwrap_or(0.0),
+                step: l.step,
             })
         })
         .collect();

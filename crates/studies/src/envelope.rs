@@ -41,6 +41,9 @@ pub struct Located {
     /// (`orbits::Bifurcation::step`); `None`: not known, matched by speed
     /// alone.
     pub step: Option<usize>,
+    /// Where in that step, as the fraction of its arclength from orbit `step`
+    /// (`orbits::Bifurcation::step_fraction`); `None`: ordered by speed.
+    pub step_fraction: Option<f64>,
 }
 
 /// Where the lowest stable LCO begins, and what ends stability there.
@@ -107,12 +110,27 @@ pub fn onset(branches: &[Vec<BranchOrbit>], located: &[Located], range_lo: f64) 
             // From the unstable neighbour `q` to `p` the orbit may cross several bifurcations
             // in one step (A1 at δ = 0.44°, C = 0.0027 N m/m, p_R = 0.82: a Neimark–Sacker
             // point at 9.404 and a period doubling at 9.547 m/s between points at 9.27 and
-            // 10.02 m/s); it becomes stable at the last of them, the one nearest to `p`.
+            // 10.02 m/s); it becomes stable at the last of them on the way to `p`: by their
+            // places in the step where known (a fold in the step turns the speed back, so
+            // the nearest in speed need not be the last: A1 at δ = 0.25°, C = 0.004 N m/m,
+            // p_R = 0.09 near 15.5 m/s), else the one nearest to `p` in speed.
             let last_crossing = |j: usize, q: &BranchOrbit| {
-                in_step(j, q).min_by(|x, y| {
-                    (x.speed - p.speed)
-                        .abs()
-                        .total_cmp(&(y.speed - p.speed).abs())
+                let towards_p = |l: &Located| match l.step_fraction {
+                    // Step `j` ends at `p` when `q` comes first, and starts there otherwise.
+                    Some(f) if j < i => f,
+                    Some(f) => 1.0 - f,
+                    None => -(l.speed - p.speed).abs(),
+                };
+                let ordered = in_step(j, q).all(|l| l.step_fraction.is_some())
+                    || in_step(j, q).all(|l| l.step_fraction.is_none());
+                in_step(j, q).max_by(|x, y| {
+                    if ordered {
+                        towards_p(x).total_cmp(&towards_p(y))
+                    } else {
+                        (y.speed - p.speed)
+                            .abs()
+                            .total_cmp(&(x.speed - p.speed).abs())
+                    }
                 })
             };
             let neighbours = [i.checked_sub(1).zip(prev), next.map(|q| (i + 1, q))];

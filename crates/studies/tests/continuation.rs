@@ -340,6 +340,7 @@ fn a1_bifurcations_lie_in_the_step_they_name() {
         "{seen:?}"
     );
     let mut checked = 0;
+    let mut gaps = Vec::new();
     for b in located {
         let s = b
             .step
@@ -364,12 +365,22 @@ fn a1_bifurcations_lie_in_the_step_they_name() {
             b.kind,
             b.value
         );
+        // Its place in the step, against where it lies between the two speeds (the
+        // parameter is not linear in the arclength over a step, but close to it).
+        let f = b
+            .step_fraction
+            .expect("a located bifurcation has its place in the step");
+        let (p0, p1) = (pts[s].value, pts[s + 1].value);
+        assert!((0.0..=1.0).contains(&f), "{f}");
+        gaps.push(((b.value - p0) / (p1 - p0) - f).abs());
         checked += 1;
     }
     assert!(
         checked >= 3,
         "{checked} bifurcations inside their step: {seen:?}"
     );
+    let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
+    assert!(mean < 0.1, "{gaps:?}");
     // Branch ends have none.
     assert!(ex
         .bifurcations

@@ -20,6 +20,7 @@ fn located(kind: &str, speed: f64, branch: usize) -> Located {
         branch,
         uncertainty: 1e-10,
         step: None,
+        step_fraction: None,
     }
 }
 
@@ -64,6 +65,47 @@ fn with_two_bifurcations_in_one_step_the_onset_is_the_one_next_to_the_stable_poi
     let b1 = vec![o(12.0, 1.4, true), o(10.02, 1.2, true), o(9.27, 1.0, false)];
     let on = onset(&[b1], &loc, 5.0).unwrap();
     assert_eq!((on.speed, on.kind.as_str()), (9.547, "period-doubling"));
+}
+
+#[test]
+fn several_crossings_in_one_step_are_ordered_by_their_place_in_it() {
+    // Unstable at 16.42, stable at 16.67, and in the step between them a grazing at 15.96
+    // (the branch dips and turns back) and then, along the path, a period doubling at 16.60:
+    // the period doubling is the last crossing.
+    let b0 = vec![
+        o(16.42, 1.0, false),
+        o(16.67, 1.2, true),
+        o(18.0, 1.4, true),
+    ];
+    let at = |kind: &str, speed: f64, step: usize, f: f64| Located {
+        step: Some(step),
+        step_fraction: Some(f),
+        ..located(kind, speed, 0)
+    };
+    let loc = vec![
+        at("period-doubling", 16.60, 0, 0.9),
+        at("grazing", 15.96, 0, 0.5),
+    ];
+    let on = onset(&[b0], &loc, 5.0).unwrap();
+    assert_eq!((on.speed, on.kind.as_str()), (16.60, "period-doubling"));
+    // A fold near the stable point in speed but first along the path: not the onset.
+    let b1 = vec![
+        o(16.42, 1.0, false),
+        o(16.67, 1.2, true),
+        o(18.0, 1.4, true),
+    ];
+    let loc = vec![at("fold", 16.65, 0, 0.2), at("grazing", 16.5, 0, 0.8)];
+    let on = onset(&[b1], &loc, 5.0).unwrap();
+    assert_eq!((on.speed, on.kind.as_str()), (16.5, "grazing"));
+    // Walked the other way: stable point first, the step's fractions from it.
+    let b2 = vec![
+        o(18.0, 1.4, true),
+        o(16.67, 1.2, true),
+        o(16.42, 1.0, false),
+    ];
+    let loc = vec![at("fold", 16.65, 1, 0.8), at("grazing", 16.5, 1, 0.2)];
+    let on = onset(&[b2], &loc, 5.0).unwrap();
+    assert_eq!((on.speed, on.kind.as_str()), (16.5, "grazing"));
 }
 
 #[test]

@@ -276,6 +276,7 @@ impl<F: Family> Ctx<'_, F> {
                 detail,
                 started: None,
                 step: None,
+                step_fraction: None,
             },
             at: lo.clone(),
         }

@@ -415,8 +415,8 @@ pub fn explore_with<F: Family>(
     }
     // One branch in parameter order from `from`: the backward walk reversed, then forward.
     // A step `i` of the backward walk (its points `i`, `i + 1`) is the branch's step
-    // `k − i − 1`, `k + 1` the backward walk's length; a step `j` of the forward walk is
-    // `k + j`.
+    // `k − i − 1`, `k + 1` the backward walk's length, walked the other way (fraction
+    // `1 − s`); a step `j` of the forward walk is `k + j`.
     let k = bwd.points.len() - 1;
     let mut points: Vec<BranchPoint> = bwd.points.into_iter().skip(1).rev().collect();
     let closed = fwd.end == EndReason::ClosedLoop;
@@ -427,6 +427,7 @@ pub fn explore_with<F: Family>(
         .rev()
         .map(|mut f| {
             f.bif.step = f.bif.step.map(|i| k - i - 1);
+            f.bif.step_fraction = f.bif.step_fraction.map(|s| 1.0 - s);
             f
         })
         .collect();
@@ -606,6 +607,7 @@ fn record(
             },
             started: None,
             step: None,
+            step_fraction: None,
         });
     }
 }

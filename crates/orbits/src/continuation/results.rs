@@ -142,6 +142,10 @@ pub struct Bifurcation {
     /// parameter value several times, and the value alone does not say which passage a
     /// bifurcation is on.
     pub step: Option<usize>,
+    /// Where in that step: the fraction of its arclength from `points[step]` (the
+    /// arclength condition's own measure, `⟨t, y − y₀⟩_w`), for the order of several
+    /// bifurcations in one step.
+    pub step_fraction: Option<f64>,
 }
 
 /// Every branch and bifurcation found from one start.

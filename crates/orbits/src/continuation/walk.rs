@@ -28,6 +28,32 @@ impl<F: Family> Ctx<'_, F> {
         self.walk_on(out, state, budget)
     }
 
+    /// Numbers the bifurcations found from `before` on with the step from the walk's last
+    /// point `prev` to `next`, and each with its fraction of that step's arclength
+    /// (`⟨t, y − y_prev⟩_w / ⟨t, y_next − y_prev⟩_w`, the measure of the arclength condition;
+    /// `y` the located orbit).
+    fn number_steps(&self, out: &mut Walk, before: usize, prev: &Solved, next: &Solved) {
+        let step = out.points.len() - 1;
+        let w = self.weights(&prev.y, &self.scale_of(prev));
+        let tw = weighted(&prev.tangent, &w);
+        let base = prev.y.flat();
+        let along = |y: &Y| {
+            let d: Vec<f64> = y.flat().iter().zip(&base).map(|(a, b)| a - b).collect();
+            dot(&tw, &d)
+        };
+        let total = along(&next.y);
+        for f in &mut out.found[before..] {
+            let y = Y {
+                states: f.bif.orbit.states.clone(),
+                period: f.bif.orbit.period,
+                p: f.bif.value,
+            };
+            let s = along(&y) / total;
+            f.bif.step = Some(step);
+            f.bif.step_fraction = s.is_finite().then(|| s.clamp(0.0, 1.0));
+        }
+    }
+
     /// Adds a point to a walk and tells the monitor.
     fn push(&self, out: &mut Walk, s: &Solved) {
         out.points.push(self.point(s));
@@ -87,7 +113,7 @@ impl<F: Family> Ctx<'_, F> {
                     Ok(last) => {
                         let before = out.found.len();
                         let found = self.check_step(&prev, &last, None, branch, &mut out.found);
-                        out.number_steps(before);
+                        self.number_steps(&mut out, before, &prev, &last);
                         if let Some((at, end)) = found {
                             if let Some(at) = at.filter(|a| a.y != prev.y) {
                                 self.push(&mut out, &at);
@@ -145,7 +171,7 @@ impl<F: Family> Ctx<'_, F> {
                     }
                     let before = out.found.len();
                     let found = self.check_step(&prev, &next, Some(ds), branch, &mut out.found);
-                    out.number_steps(before);
+                    self.number_steps(&mut out, before, &prev, &next);
                     if let Some((at, end)) = found {
                         if let Some(at) = at {
                             self.push(&mut out, &at);
@@ -238,17 +264,6 @@ pub(super) struct Walk {
     pub(super) end: EndReason,
     /// Where a walk that used its budget stopped, to go on from.
     pub(super) state: Option<WalkState>,
-}
-
-impl Walk {
-    /// Gives the bifurcations found from `before` on the step that ends the walk so far
-    /// (from its last point).
-    fn number_steps(&mut self, before: usize) {
-        let step = self.points.len() - 1;
-        for f in &mut self.found[before..] {
-            f.bif.step = Some(step);
-        }
-    }
 }
 
 /// What a walk needs to go on.

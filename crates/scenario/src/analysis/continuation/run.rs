@@ -484,6 +484,7 @@ fn envelope_of(
                 branch: b.branch,
                 uncertainty: b.uncertainty.unwrap_or(0.0),
                 step: l.step,
+                step_fraction: l.step_fraction,
             })
         })
         .collect();

@@ -388,3 +388,59 @@ fn a1_bifurcations_lie_in_the_step_they_name() {
         .filter(|b| b.kind == orbits::BifurcationKind::BranchEnd)
         .all(|b| b.step.is_none()));
 }
+
+/// A step that holds a fold and a period doubling (2 -> 0 unstable multipliers) is split until
+/// the two separate: the period doubling that begins the stable segment is located with the
+/// default steps as with 10× smaller ones (the sample case of the onset map δ = 0.25°,
+/// C = 0.004 N m/m, p_R = 0.09, where it was not).
+#[test]
+fn a_period_doubling_beside_a_fold_in_one_step_is_located() {
+    let mut case = a1(0.25, 30.0);
+    let p_r = 0.05 + 0.9 * 4.0 / 99.0;
+    let total = deg(0.5);
+    case.nonlinearities.freeplays = vec![Freeplay {
+        dof: 2,
+        delta_left: (1.0 - p_r) * total,
+        delta_right: p_r * total,
+    }];
+    case.nonlinearities.frictions = vec![Friction {
+        dof: 2,
+        torque: 0.004,
+    }];
+    let fam = AeroFamily {
+        case: case.clone(),
+        parameter: Parameter::Airspeed,
+    };
+    let start = start_from_time_run(&fam, 30.0, &beta0(&case, 2.0), 60.0, 1e-3).unwrap();
+    let near = |ex: &orbits::Exploration| -> Vec<f64> {
+        ex.bifurcations
+            .iter()
+            .filter(|b| {
+                b.kind == orbits::BifurcationKind::PeriodDoubling && (15.0..16.0).contains(&b.value)
+            })
+            .map(|b| b.value)
+            .collect()
+    };
+    let coarse = ContinuationSettings::new(5.0, 50.0, 200)
+        .unwrap()
+        .with_branch_switching(false);
+    let fine = ContinuationSettings::new(5.0, 50.0, 2000)
+        .unwrap()
+        .with_branch_switching(false)
+        .with_steps(1e-6, 0.005, 0.005)
+        .unwrap();
+    let (c, f) = (
+        near(&explore(&fam, &start, &coarse).unwrap()),
+        near(&explore(&fam, &start, &fine).unwrap()),
+    );
+    assert!(
+        !f.is_empty(),
+        "the fine run has no period doubling near 15.6 m/s"
+    );
+    for v in &f {
+        assert!(
+            c.iter().any(|u| (u - v).abs() < 1e-8 * v),
+            "{v} of the fine run not in {c:?}"
+        );
+    }
+}

@@ -445,7 +445,7 @@ fn near_one(o: &Orbit) -> f64 {
 }
 
 /// Equal up to a cyclic shift (the phase point may move across a switching).
-fn same_cycle(a: &[(usize, usize, usize)], b: &[(usize, usize, usize)]) -> bool {
+pub(super) fn same_cycle(a: &[(usize, usize, usize)], b: &[(usize, usize, usize)]) -> bool {
     if a.len() != b.len() {
         return false;
     }

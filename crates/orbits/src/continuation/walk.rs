@@ -3,7 +3,7 @@
 //! budget a walk shares with the other direction of the start branch. Separate from the
 //! corrector and the bifurcation checks, which it calls once per step.
 
-use super::bifurcation::Found;
+use super::bifurcation::{same_cycle, Found};
 use super::corrector::{dist_w, weighted};
 use super::{BranchPoint, Ctx, EndReason, Family, Solved, Y};
 use crate::flow::dot;
@@ -52,6 +52,23 @@ impl<F: Family> Ctx<'_, F> {
             f.bif.step = Some(step);
             f.bif.step_fraction = s.is_finite().then(|| s.clamp(0.0, 1.0));
         }
+    }
+
+    /// Whether the step from `prev` to `next` has a fold (the tangent's `p` entry changes
+    /// sign) and a change of the number of unstable multipliers by two or more: more than the
+    /// fold's one. (No change is not taken as a sign: at the folds of the LPW section the
+    /// critical multiplier stays at 1 + 1e-6 on both sides, next to the trivial one, and
+    /// splitting such a step reported a spurious branch point beside the fold.)
+    ///
+    /// Only a smooth fold: where the switching sequence changes too, the branch may turn back
+    /// at a grazing, its multipliers jump there, and shorter steps cannot pass the kink (A1's
+    /// onset map, δ = 0.25°, C = 0.004 N m/m: a period-doubled branch ended at 8.90 m/s,
+    /// where it had gone on to 10.58 m/s).
+    fn hides_a_crossing(&self, prev: &Solved, next: &Solved) -> bool {
+        let sgn = |s: &Solved| s.tangent[s.tangent.len() - 1] > 0.0;
+        sgn(prev) != sgn(next)
+            && same_cycle(&prev.signature, &next.signature)
+            && prev.orbit.n_unstable().abs_diff(next.orbit.n_unstable()) >= 2
     }
 
     /// Adds a point to a walk and tells the monitor.
@@ -169,6 +186,16 @@ impl<F: Family> Ctx<'_, F> {
                         }
                         continue;
                     }
+                    // A fold takes one multiplier through +1. A step with a fold in which the
+                    // number of unstable multipliers changes by two or more holds a second
+                    // crossing, which the fold's location would hide (A1 at δ = 0.25°,
+                    // C = 0.004 N m/m, p_R = 0.09: a fold at 15.458 and a period doubling at
+                    // 15.603 m/s in one step, 2 -> 0 unstable): shorter steps until they
+                    // separate, down to `SPLIT_MIN`.
+                    if ds > SPLIT_MIN && self.hides_a_crossing(&prev, &next) {
+                        ds *= 0.5;
+                        continue;
+                    }
                     let before = out.found.len();
                     let found = self.check_step(&prev, &next, Some(ds), branch, &mut out.found);
                     self.number_steps(&mut out, before, &prev, &next);
@@ -265,6 +292,11 @@ pub(super) struct Walk {
     /// Where a walk that used its budget stopped, to go on from.
     pub(super) state: Option<WalkState>,
 }
+
+/// The smallest step (scaled arclength) that is halved to separate a fold from another
+/// multiplier crossing in the same step (`Ctx::hides_a_crossing`): about nine halvings from
+/// the largest step. Below it the step is taken as it is and the fold alone is located.
+const SPLIT_MIN: f64 = 1e-4;
 
 /// What a walk needs to go on.
 pub(super) struct WalkState {

@@ -112,8 +112,8 @@ pub fn onset(branches: &[Vec<BranchOrbit>], located: &[Located], range_lo: f64) 
             // point at 9.404 and a period doubling at 9.547 m/s between points at 9.27 and
             // 10.02 m/s); it becomes stable at the last of them on the way to `p`: by their
             // places in the step where known (a fold in the step turns the speed back, so
-            // the nearest in speed need not be the last: A1 at δ = 0.25°, C = 0.004 N m/m,
-            // p_R = 0.09 near 15.5 m/s), else the one nearest to `p` in speed.
+            // the nearest in speed need not be the last), else the one nearest to `p` in
+            // speed.
             let last_crossing = |j: usize, q: &BranchOrbit| {
                 let towards_p = |l: &Located| match l.step_fraction {
                     // Step `j` ends at `p` when `q` comes first, and starts there otherwise.

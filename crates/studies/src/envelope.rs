@@ -115,16 +115,18 @@ pub fn onset(branches: &[Vec<BranchOrbit>], located: &[Located], range_lo: f64) 
             // the nearest in speed need not be the last), else the one nearest to `p` in
             // speed.
             let last_crossing = |j: usize, q: &BranchOrbit| {
-                let towards_p = |l: &Located| match l.step_fraction {
-                    // Step `j` ends at `p` when `q` comes first, and starts there otherwise.
-                    Some(f) if j < i => f,
-                    Some(f) => 1.0 - f,
-                    None => -(l.speed - p.speed).abs(),
+                // Step `j` ends at `p` when `q` comes first, and starts there otherwise.
+                let towards_p = |l: &Located| {
+                    let f = l.step_fraction.unwrap_or(0.0);
+                    if j < i {
+                        f
+                    } else {
+                        1.0 - f
+                    }
                 };
-                let ordered = in_step(j, q).all(|l| l.step_fraction.is_some())
-                    || in_step(j, q).all(|l| l.step_fraction.is_none());
+                let by_place = in_step(j, q).all(|l| l.step_fraction.is_some());
                 in_step(j, q).max_by(|x, y| {
-                    if ordered {
+                    if by_place {
                         towards_p(x).total_cmp(&towards_p(y))
                     } else {
                         (y.speed - p.speed)

@@ -301,29 +301,37 @@ fn describing_function_starts_converge_to_orbits_of_the_same_stability() {
     assert!(n >= 2, "{n} DF roots");
 }
 
+/// A1 with one β freeplay of total gap `total_deg` split `p_r = δ_R/(δ_L + δ_R)` and a
+/// Coulomb friction torque on β (a case of the onset map), with its start: the time-domain LCO
+/// at 30 m/s from 2° on β.
+fn onset_map_case(total_deg: f64, p_r: f64, torque: f64) -> (AeroFamily, orbits::Start) {
+    let mut case = a1(0.5, 30.0);
+    let total = deg(total_deg);
+    case.nonlinearities.freeplays = vec![Freeplay {
+        dof: 2,
+        delta_left: (1.0 - p_r) * total,
+        delta_right: p_r * total,
+    }];
+    case.nonlinearities.frictions = vec![Friction { dof: 2, torque }];
+    let fam = AeroFamily {
+        case: case.clone(),
+        parameter: Parameter::Airspeed,
+    };
+    let start = start_from_time_run(&fam, 30.0, &beta0(&case, 2.0), 60.0, 1e-3).unwrap();
+    (fam, start)
+}
+
 /// Every located bifurcation names the step of its branch it lies in, on the walk towards
 /// lower speeds (reversed into the branch) as on the one towards higher speeds.
 #[test]
 fn a1_bifurcations_lie_in_the_step_they_name() {
     // A case of the onset map's sample with folds, period doublings and a grazing below the
     // start and a Neimark–Sacker point above it: mean gap 1.22°, p_R = 0.12, C = 0.0036 N m/m.
-    let mut case = a1(0.5, 30.0);
-    let total = deg(2.0 * (0.25 + 1.75 * 5.0 / 9.0));
-    let p_r = 0.05 + 0.9 * 8.0 / 99.0;
-    case.nonlinearities.freeplays = vec![Freeplay {
-        dof: 2,
-        delta_left: (1.0 - p_r) * total,
-        delta_right: p_r * total,
-    }];
-    case.nonlinearities.frictions = vec![Friction {
-        dof: 2,
-        torque: 0.004 * 8.0 / 9.0,
-    }];
-    let fam = AeroFamily {
-        case: case.clone(),
-        parameter: Parameter::Airspeed,
-    };
-    let start = start_from_time_run(&fam, 30.0, &beta0(&case, 2.0), 60.0, 1e-3).unwrap();
+    let (fam, start) = onset_map_case(
+        2.0 * (0.25 + 1.75 * 5.0 / 9.0),
+        0.05 + 0.9 * 8.0 / 99.0,
+        0.004 * 8.0 / 9.0,
+    );
     let settings = ContinuationSettings::new(5.0, 50.0, 200)
         .unwrap()
         .with_branch_switching(false);
@@ -395,23 +403,7 @@ fn a1_bifurcations_lie_in_the_step_they_name() {
 /// C = 0.004 N m/m, p_R = 0.09, where it was not).
 #[test]
 fn a_period_doubling_beside_a_fold_in_one_step_is_located() {
-    let mut case = a1(0.25, 30.0);
-    let p_r = 0.05 + 0.9 * 4.0 / 99.0;
-    let total = deg(0.5);
-    case.nonlinearities.freeplays = vec![Freeplay {
-        dof: 2,
-        delta_left: (1.0 - p_r) * total,
-        delta_right: p_r * total,
-    }];
-    case.nonlinearities.frictions = vec![Friction {
-        dof: 2,
-        torque: 0.004,
-    }];
-    let fam = AeroFamily {
-        case: case.clone(),
-        parameter: Parameter::Airspeed,
-    };
-    let start = start_from_time_run(&fam, 30.0, &beta0(&case, 2.0), 60.0, 1e-3).unwrap();
+    let (fam, start) = onset_map_case(0.5, 0.05 + 0.9 * 4.0 / 99.0, 0.004);
     let near = |ex: &orbits::Exploration| -> Vec<f64> {
         ex.bifurcations
             .iter()

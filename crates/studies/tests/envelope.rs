@@ -86,16 +86,11 @@ fn several_crossings_in_one_step_are_ordered_by_their_place_in_it() {
         at("period-doubling", 16.60, 0, 0.9),
         at("grazing", 15.96, 0, 0.5),
     ];
-    let on = onset(&[b0], &loc, 5.0).unwrap();
+    let on = onset(std::slice::from_ref(&b0), &loc, 5.0).unwrap();
     assert_eq!((on.speed, on.kind.as_str()), (16.60, "period-doubling"));
     // A fold near the stable point in speed but first along the path: not the onset.
-    let b1 = vec![
-        o(16.42, 1.0, false),
-        o(16.67, 1.2, true),
-        o(18.0, 1.4, true),
-    ];
     let loc = vec![at("fold", 16.65, 0, 0.2), at("grazing", 16.5, 0, 0.8)];
-    let on = onset(&[b1], &loc, 5.0).unwrap();
+    let on = onset(&[b0], &loc, 5.0).unwrap();
     assert_eq!((on.speed, on.kind.as_str()), (16.5, "grazing"));
     // Walked the other way: stable point first, the step's fractions from it.
     let b2 = vec![

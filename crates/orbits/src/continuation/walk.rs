@@ -33,6 +33,9 @@ impl<F: Family> Ctx<'_, F> {
     /// (`⟨t, y − y_prev⟩_w / ⟨t, y_next − y_prev⟩_w`, the measure of the arclength condition;
     /// `y` the located orbit).
     fn number_steps(&self, out: &mut Walk, before: usize, prev: &Solved, next: &Solved) {
+        if out.found.len() == before {
+            return;
+        }
         let step = out.points.len() - 1;
         let w = self.weights(&prev.y, &self.scale_of(prev));
         let tw = weighted(&prev.tangent, &w);

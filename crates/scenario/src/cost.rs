@@ -12,8 +12,9 @@
 //!   integrator (§3.1, App. B), over every run — one step costs `~n²` (a matrix–vector product
 //!   with the region's propagator or the right-hand side);
 //! - **`lco-continuation`**: its start's time run in steps, then its orbits — every point of
-//!   every branch it may walk ([`orbit_seconds`]: `~n³` per orbit and per shooting segment,
-//!   `~(m n)³` for the Newton matrix of `m` segments), converted to time-step equivalents.
+//!   every branch it may walk ([`orbit_seconds`]: `~n²` per orbit for its flows, `~m² n³` for
+//!   the Jacobians and the Newton matrix of `m` shooting segments, both measured), converted to
+//!   time-step equivalents.
 //!
 //! `work = count × n³` (resp. `× n²`), and [`Estimate::seconds`] turns it into a wall time with
 //! constants measured on the reference machine (2 cores, shared, release build; see
@@ -49,37 +50,37 @@ pub const RK_STEP_FACTOR: f64 = 3.0;
 /// decompositions, estimated at about 6.7 h on this (shared) machine.
 pub const WARN_SECONDS: f64 = 300.0;
 
-/// CPU seconds of one `lco-continuation` orbit per `n³` of the state size, whatever the
-/// shooting segments: the system of its parameter value (the propagator's cached exponentials),
-/// the flows of its Newton iterations (a period in 64 exact steps, every crossing located),
-/// the Floquet multipliers and the bifurcation tests, the extremes for the tables.
+/// CPU seconds of one `lco-continuation` orbit per `n²` of the state size, whatever the
+/// shooting segments: the flows of its Newton iterations (a period in 64 exact steps, each a
+/// matrix–vector product with a cached propagator, every crossing located), the Floquet
+/// multipliers and the bifurcation tests, the extremes for the tables.
 ///
-/// This and [`ORBIT_SECONDS_SEGMENT_N3`] and [`ORBIT_SECONDS_NEWTON`] are a relative
-/// least-squares fit of the CPU time (user + system) of `freeplay run` (release) on the
-/// reference machine (2 shared cores, load 15–17 at the time) over nine continuations of
-/// 24–49 orbits: A1 (n = 27) with 1, 4, 8, 16, 32 and 64 segments, the Goland-aileron wing
-/// (n = 117) with 1 and 4, a two-aileron Goland wing (n = 72) with 1; the fit is within a
-/// factor 1.5 of every one of them (docs/scenario-reference.md, "Work estimate").
-pub const ORBIT_SECONDS_N3: f64 = 7.8e-8;
+/// This and [`ORBIT_SECONDS_SEGMENT2_N3`] are a relative least-squares fit of the CPU time
+/// (user + system, one thread) per orbit of `freeplay run` (release) on the reference machine
+/// (2 shared cores), each orbit's time the difference between a continuation of 20–40 points
+/// and the same one of 2 points (which leaves out the model, the start's time run and the first
+/// orbits): A1 (n = 27) with 1, 4, 8, 16, 32 and 64 segments, the Goland-aileron wing
+/// (n = 117) with 1 and 4, a two-aileron Goland wing (n = 72) with 1. The fit is within 0.83–1.39
+/// of each of the nine (docs/scenario-reference.md, "Work estimate"). An `n³` law per orbit,
+/// fitted before, put the 117-state wing 3× above its measured time: with one segment the cost
+/// grows as `n^2.05` from A1 to the wing.
+pub const ORBIT_SECONDS_N2: f64 = 3.1e-6;
 
-/// CPU seconds of one orbit per shooting segment and `n³`: every segment of every Newton
-/// iteration carries its own Jacobian (matrix exponentials of its pieces, saltation matrices).
-pub const ORBIT_SECONDS_SEGMENT_N3: f64 = 2.1e-8;
-
-/// CPU seconds of one orbit per `(m·n)³`: the dense LU of the `(m n + 2)`-square Newton matrix
-/// of `m` segments in every iteration (negligible with one segment, most of the time with 64).
-pub const ORBIT_SECONDS_NEWTON: f64 = 1.0e-10;
+/// CPU seconds of one orbit per `m² n³` of `m` shooting segments: the `m` segment Jacobians
+/// (matrix exponentials of their pieces, saltation matrices) and the dense `(m n + 2)`-square
+/// Newton matrix of every iteration, assembled and factored. Over 1–64 segments of A1 the
+/// measured cost grows as `m²` (3.8× from 32 to 64 segments), not as the LU's `(m n)³`:
+/// negligible with one segment, nearly all of it with 64.
+pub const ORBIT_SECONDS_SEGMENT2_N3: f64 = 3.5e-9;
 
 /// Shooting segments of a describing-function start ([`crate::spec`]: always 8).
 pub const DF_START_SEGMENTS: usize = 8;
 
 /// The estimated CPU seconds of one `lco-continuation` orbit of an `n`-state model with `m`
-/// shooting segments ([`ORBIT_SECONDS_N3`], [`ORBIT_SECONDS_SEGMENT_N3`],
-/// [`ORBIT_SECONDS_NEWTON`]).
+/// shooting segments ([`ORBIT_SECONDS_N2`], [`ORBIT_SECONDS_SEGMENT2_N3`]).
 pub fn orbit_seconds(n: usize, m: usize) -> f64 {
     let (n, m) = (n as f64, m as f64);
-    n.powi(3) * (ORBIT_SECONDS_N3 + ORBIT_SECONDS_SEGMENT_N3 * m)
-        + ORBIT_SECONDS_NEWTON * (m * n).powi(3)
+    ORBIT_SECONDS_N2 * n * n + ORBIT_SECONDS_SEGMENT2_N3 * m * m * n.powi(3)
 }
 
 /// The dominant operation of an analysis.

@@ -152,7 +152,10 @@ fn cpu_seconds() -> Option<f64> {
 
 /// An `lco-continuation` in airspeed from a time run at 110 m/s (30 m/s for A1) whose walk
 /// down reaches the bound in a few points and whose walk up ends at `max_points`: the
-/// estimate's upper end is what it does.
+/// estimate's upper end is what it does. The estimate counts the time run's whole
+/// `t_settle_s`; the runs settle after 18.0 s (A1) and 19.8 s (the two-aileron wing), so
+/// `t_settle_s` is 22 s rather than the default 60 s, which would count 3× the steps the run
+/// takes (for the wing, as many seconds as its orbits).
 fn continuation(
     airfoil: Value,
     nl: Value,
@@ -171,7 +174,7 @@ fn continuation(
                          "from": from, "to": to, "max_points": max_points,
                          "branch_switching": false, "segments": segments,
                          "observe": [dof],
-                         "start": {"speed_m_s": v,
+                         "start": {"speed_m_s": v, "t_settle_s": 22.0,
                                    "initial_conditions": [{"dof": dof, "displacement_deg": 1.0}]}}]})
 }
 
@@ -204,8 +207,10 @@ fn two_aileron_continuation(max_points: usize) -> Value {
 }
 
 /// The estimate of `lco-continuation` against the CPU time of real runs of different sizes: A1
-/// (27 states) with 8 and 32 shooting segments, and a two-aileron wing (72 states). The old
-/// estimate (400 steps of n² per orbit, whatever the segments) was 7× low with 32 segments.
+/// (27 states) with 8 and 32 shooting segments, and a two-aileron wing (72 states). An early
+/// estimate (400 steps of n² per orbit, whatever the segments) was 7× low with 32 segments; a
+/// later one (`n³` per orbit and segment) 2.6× high for the wing against A1 with 32 segments,
+/// with a spread of 2.8–3.4 here.
 ///
 /// What must hold on any machine is the estimate's *scaling* with the work: the ratios
 /// estimate/measured of the three runs agree within a factor of 3. Their common level is the

@@ -617,6 +617,10 @@ fn presets(json: bool) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+/// The program's allocator (the dependency's note in Cargo.toml says why).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     faer::set_global_parallelism(faer::Par::Seq);
     let cli = Cli::parse();

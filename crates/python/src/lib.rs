@@ -24,6 +24,10 @@ mod nastran;
 
 use crate::core::Failure;
 
+/// The module's allocator for its Rust allocations (crates/freeplay/Cargo.toml says why).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 pyo3::create_exception!(
     freeplay_lco,
     ScenarioError,

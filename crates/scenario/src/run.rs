@@ -135,6 +135,7 @@ pub fn run_with(
         progress,
         options,
         validate: Some(crate::validate::validate),
+        map_case: false,
     };
     let (analyses, files) = run_all(&ctx);
     RunOutput {

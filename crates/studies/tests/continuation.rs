@@ -436,3 +436,52 @@ fn a_period_doubling_beside_a_fold_in_one_step_is_located() {
         );
     }
 }
+
+/// Counts the points the walks add (not a walk's first point, `orbits::Monitor::point`).
+struct PointCount(std::sync::atomic::AtomicUsize);
+
+impl orbits::Monitor for PointCount {
+    fn point(&self, _value: f64) {
+        self.0.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+}
+
+/// A switched branch is walked only when it is kept. A case of the onset map's sample (mean
+/// gap 0.64°, p_R = 0.70, C = 0.0027 N m/m) has two period doublings on its primary branch;
+/// with room for one more branch only the first is switched to. Every point the walks add is
+/// then a point of a kept branch, in one thread and in parallel (one branch left: a batch of
+/// one walk), and the two explorations are the same to the bit. Before, every switch of a wave
+/// was walked, and the walks past the last branch and those of branches already known were
+/// thrown away (39 % of the switched walks' points on seven cases of the sample).
+#[test]
+fn a1_switched_walks_are_computed_only_for_the_branches_kept() {
+    let (fam, start) = onset_map_case(
+        2.0 * (0.25 + 1.75 * 2.0 / 9.0),
+        0.05 + 0.9 * 71.0 / 99.0,
+        0.004 * 6.0 / 9.0,
+    );
+    let settings = ContinuationSettings::new(5.0, 50.0, 100)
+        .unwrap()
+        .with_max_branches(2)
+        .unwrap();
+    let runs: Vec<(orbits::Exploration, usize)> = [false, true]
+        .into_iter()
+        .map(|parallel| {
+            let count = PointCount(0.into());
+            let s = settings.clone().with_parallel(parallel);
+            let ex = orbits::explore_with(&fam, &start, &s, &count).unwrap();
+            (ex, count.0.into_inner())
+        })
+        .collect();
+    let ex = &runs[0].0;
+    let doublings = ex
+        .bifurcations
+        .iter()
+        .filter(|b| b.branch == 0 && b.kind == orbits::BifurcationKind::PeriodDoubling)
+        .count();
+    assert!(doublings >= 2, "{:?}", ex.bifurcations);
+    assert_eq!(ex.branches.len(), 2);
+    let kept: usize = ex.branches.iter().map(|b| b.points.len() - 1).sum();
+    assert_eq!((runs[0].1, runs[1].1), (kept, kept));
+    assert_eq!(format!("{:?}", runs[0].0), format!("{:?}", runs[1].0));
+}

@@ -452,105 +452,137 @@ pub fn explore_with<F: Family>(
     // Branch switching, wave by wave (deterministic ids whatever the thread count).
     while !queue.is_empty() && settings.switch_branches {
         let wave: Vec<(usize, Found)> = std::mem::take(&mut queue);
-        let run = |(bif_index, f): &(usize, Found)| -> Option<(usize, Walk, BranchOrigin, BifurcationKind)> {
-            let kind = f.bif.kind;
+        // Every switch of the wave first (one Newton solve each); one that fails starts nothing.
+        let switch = |(bif_index, f): &(usize, Found)| -> Option<Switched> {
             if ctx.monitor.cancelled() {
                 return None;
             }
-            let first = ctx.switch(&f.at, kind).ok()?;
-            let origin = match kind {
-                BifurcationKind::PeriodDoubling => BranchOrigin::PeriodDoubling {
-                    parent: f.bif.branch,
-                    value: f.bif.value,
-                },
-                _ => BranchOrigin::SymmetryBreaking {
-                    parent: f.bif.branch,
-                    value: f.bif.value,
-                },
-            };
-            Some((
-                *bif_index,
-                ctx.walk(first, usize::MAX, settings.max_points),
-                origin,
-                kind,
-            ))
+            let first = ctx.switch(&f.at, f.bif.kind).ok()?;
+            let point = ctx.point(&first);
+            Some(Switched {
+                bif_index: *bif_index,
+                kind: f.bif.kind,
+                first,
+                point,
+            })
         };
-        let results: Vec<Option<(usize, Walk, BranchOrigin, BifurcationKind)>> =
-            if settings.parallel {
-                use rayon::prelude::*;
-                wave.par_iter().map(run).collect()
-            } else {
-                wave.iter().map(run).collect()
-            };
-        if ctx.monitor.cancelled()
-            || results
-                .iter()
-                .flatten()
-                .any(|(_, w, _, _)| w.end == EndReason::Cancelled)
-        {
+        let starts: Vec<Switched> = if settings.parallel {
+            use rayon::prelude::*;
+            wave.par_iter().filter_map(switch).collect()
+        } else {
+            wave.iter().filter_map(switch).collect()
+        };
+        if ctx.monitor.cancelled() {
             return Err(OrbitError::Cancelled);
         }
-        for (bif_index, walk, origin, kind) in results.into_iter().flatten() {
-            if branches.len() >= settings.max_branches {
-                break;
+        // The walks of the wave in its order, a batch at a time: as many as there are
+        // branches left to fill (one at a time without parallelism), of starts not already
+        // known. A start known when its batch begins is known when its turn comes (the known
+        // branches and bifurcations only grow), so its walk, and every walk past the last
+        // branch, would only be thrown away (39 % of the switched walks' points on seven
+        // cases of A1's onset sample). The branches kept, and so the results, are the same
+        // whatever the batches.
+        let mut next = 0;
+        while next < starts.len() && branches.len() < settings.max_branches {
+            let slots = if settings.parallel {
+                settings.max_branches - branches.len()
+            } else {
+                1
+            };
+            let mut batch = Vec::new();
+            let mut end = next;
+            while end < starts.len() && batch.len() < slots {
+                if !already_known(&starts[end], &branches, &bifurcations, &ctx, settings) {
+                    batch.push(end);
+                }
+                end += 1;
             }
-            // A branch already known is not added twice: the loop joining two pitchforks is
-            // reached from both, and a branch switched to earlier already met this
-            // bifurcation (a located point of it at the same value).
-            let value = bifurcations[bif_index].value;
-            let parent = bifurcations[bif_index].branch;
-            let tol = 1e-6 * settings.range();
-            let sym = ctx.sym.as_ref();
-            let met = bifurcations
-                .iter()
-                .any(|b| b.branch != parent && (b.value - value).abs() <= tol);
-            let first = &walk.points[0];
-            if met
-                || branches
-                    .iter()
-                    .skip(1)
-                    .any(|b| b.points.iter().any(|q| same_orbit(first, q, sym)))
-            {
-                bifurcations[bif_index]
-                    .detail
-                    .push_str("; its branch is already known");
-                continue;
+            let run = |&j: &usize| {
+                (
+                    j,
+                    ctx.walk(starts[j].first.clone(), usize::MAX, settings.max_points),
+                )
+            };
+            let mut walks: Vec<(usize, Walk)> = if settings.parallel {
+                use rayon::prelude::*;
+                batch.par_iter().map(run).collect()
+            } else {
+                batch.iter().map(run).collect()
+            };
+            if ctx.monitor.cancelled() || walks.iter().any(|(_, w)| w.end == EndReason::Cancelled) {
+                return Err(OrbitError::Cancelled);
             }
-            let id = branches.len();
-            bifurcations[bif_index].started = Some(id);
-            branches.push(Branch {
-                id,
-                origin,
-                points: walk.points,
-                ends: vec![walk.end],
-            });
-            let found: Vec<Found> = walk
-                .found
-                .into_iter()
-                .map(|mut f| {
-                    f.bif.branch = id;
-                    f
-                })
-                .collect();
-            record(&mut branches, id, found, &mut bifurcations, &mut queue);
-            if kind == BifurcationKind::SymmetryBreaking && branches.len() < settings.max_branches {
-                if let Some(R) = &ctx.sym {
-                    let mirror = mirror_branch(&branches[id], R, branches.len());
-                    let mid = mirror.id;
-                    let copies: Vec<Bifurcation> = bifurcations
-                        .iter()
-                        .filter(|b| b.branch == id)
-                        .map(|b| Bifurcation {
-                            branch: mid,
-                            orbit: mirror_orbit(&b.orbit, R),
-                            started: None,
-                            ..b.clone()
-                        })
-                        .collect();
-                    branches.push(mirror);
-                    bifurcations.extend(copies);
+            walks.reverse();
+            for j in next..end {
+                if branches.len() >= settings.max_branches {
+                    break;
+                }
+                let Switched {
+                    bif_index, kind, ..
+                } = starts[j];
+                // A branch already known is not added twice: the loop joining two
+                // pitchforks is reached from both, and a branch switched to earlier already
+                // met this bifurcation (a located point of it at the same value).
+                if already_known(&starts[j], &branches, &bifurcations, &ctx, settings) {
+                    bifurcations[bif_index]
+                        .detail
+                        .push_str("; its branch is already known");
+                    continue;
+                }
+                let walk = match walks.last() {
+                    Some((i, _)) if *i == j => walks.pop().map(|(_, w)| w),
+                    _ => None,
+                }
+                .expect("a start not known at its batch's beginning has its walk");
+                let origin = match kind {
+                    BifurcationKind::PeriodDoubling => BranchOrigin::PeriodDoubling {
+                        parent: bifurcations[bif_index].branch,
+                        value: bifurcations[bif_index].value,
+                    },
+                    _ => BranchOrigin::SymmetryBreaking {
+                        parent: bifurcations[bif_index].branch,
+                        value: bifurcations[bif_index].value,
+                    },
+                };
+                let id = branches.len();
+                bifurcations[bif_index].started = Some(id);
+                branches.push(Branch {
+                    id,
+                    origin,
+                    points: walk.points,
+                    ends: vec![walk.end],
+                });
+                let found: Vec<Found> = walk
+                    .found
+                    .into_iter()
+                    .map(|mut f| {
+                        f.bif.branch = id;
+                        f
+                    })
+                    .collect();
+                record(&mut branches, id, found, &mut bifurcations, &mut queue);
+                if kind == BifurcationKind::SymmetryBreaking
+                    && branches.len() < settings.max_branches
+                {
+                    if let Some(R) = &ctx.sym {
+                        let mirror = mirror_branch(&branches[id], R, branches.len());
+                        let mid = mirror.id;
+                        let copies: Vec<Bifurcation> = bifurcations
+                            .iter()
+                            .filter(|b| b.branch == id)
+                            .map(|b| Bifurcation {
+                                branch: mid,
+                                orbit: mirror_orbit(&b.orbit, R),
+                                started: None,
+                                ..b.clone()
+                            })
+                            .collect();
+                        branches.push(mirror);
+                        bifurcations.extend(copies);
+                    }
                 }
             }
+            next = end;
         }
         if branches.len() >= settings.max_branches {
             break;
@@ -560,6 +592,39 @@ pub fn explore_with<F: Family>(
         branches,
         bifurcations,
     })
+}
+
+/// The first orbit of a branch switched to at a bifurcation, before its walk.
+struct Switched {
+    /// Index of the bifurcation in the exploration's list.
+    bif_index: usize,
+    kind: BifurcationKind,
+    first: Solved,
+    /// `first` as a branch point (a walk's first point).
+    point: BranchPoint,
+}
+
+/// Whether a switch's branch is known already: another branch met its bifurcation (a located
+/// point at the same value, within 1e-6 of the range), or a switched branch holds its first
+/// orbit. Both only grow with the exploration.
+fn already_known<F: Family>(
+    start: &Switched,
+    branches: &[Branch],
+    bifurcations: &[Bifurcation],
+    ctx: &Ctx<'_, F>,
+    settings: &ContinuationSettings,
+) -> bool {
+    let value = bifurcations[start.bif_index].value;
+    let parent = bifurcations[start.bif_index].branch;
+    let tol = 1e-6 * settings.range();
+    let sym = ctx.sym.as_ref();
+    bifurcations
+        .iter()
+        .any(|b| b.branch != parent && (b.value - value).abs() <= tol)
+        || branches
+            .iter()
+            .skip(1)
+            .any(|b| b.points.iter().any(|q| same_orbit(&start.point, q, sym)))
 }
 
 /// Adds a branch's bifurcations and its end records; queues the switchable ones.

@@ -104,6 +104,11 @@ pub(crate) struct Ctx<'a> {
     /// for the case scenarios a `map` runs; `None` in the contexts that never run a map (the
     /// pre-run checks, a lone `simulate` run).
     pub validate: Option<fn(&Scenario) -> Vec<Problem>>,
+    /// Whether this runs one case of a `map` whose cases run in parallel: the cases fill the
+    /// cores, so the analysis' own parallel parts (a continuation's walks and switched
+    /// branches) run in one thread. Results are identical either way; in one thread a
+    /// continuation computes no switched walk it throws away (`orbits::explore_with`).
+    pub map_case: bool,
 }
 
 /// How `run_with` (crate::run) obtains the cases of `map` analyses.
@@ -137,6 +142,7 @@ impl<'a> Ctx<'a> {
             progress,
             options: &NO_OPTIONS,
             validate: None,
+            map_case: false,
         }
     }
 }

@@ -430,6 +430,7 @@ fn continuation_at(
     };
     let sub = Ctx {
         validate: ctx.validate,
+        map_case: ctx.map_case,
         ..Ctx::plain(&b, &sc, &NoProgress)
     };
     let (mut results, _) = crate::analysis::run_all(&sub);

@@ -333,7 +333,7 @@ fn run_exploration(
     s: &Setup,
 ) -> Res<(Start, StartSolve, Exploration)> {
     let (st, solved) = solve(ctx, k, s)?;
-    let settings = settings(k, s)?;
+    let settings = settings(k, s)?.with_parallel(!ctx.map_case);
     let points = Points {
         progress: ctx.progress,
         done: AtomicU64::new(0),

@@ -71,13 +71,15 @@ fn without_orbits(mut entry: Value) -> Value {
     entry
 }
 
-/// Runs case `index` from scratch: its scenario built and run as a scenario of its own.
+/// Runs case `index` from scratch: its scenario built and run as a scenario of its own
+/// (`parallel_cases`: one of several cases run in parallel, `Ctx::map_case`).
 fn compute(
     base: &Scenario,
     validate: Option<fn(&Scenario) -> Vec<Problem>>,
     a: &Analysis,
     m: &MapSpec,
     index: usize,
+    parallel_cases: bool,
 ) -> CaseRecord {
     let values = m.case_values(index);
     let name = case_name(&a.name, index, m.n_cases());
@@ -95,6 +97,7 @@ fn compute(
                     // As `crate::run::run` runs a scenario: validated again, then its analyses.
                     let case_ctx = Ctx {
                         validate,
+                        map_case: parallel_cases,
                         ..Ctx::plain(&b, &cs, &NoProgress)
                     };
                     let (mut analyses, files) = crate::analysis::run_all(&case_ctx);
@@ -233,7 +236,8 @@ pub(super) fn records(ctx: &Ctx, a: &Analysis, m: &MapSpec) -> Res<Vec<CaseRecor
             match stored {
                 Some(r) => (r, "reused"),
                 None => {
-                    let r = compute(ctx.scenario, ctx.validate, a, m, index);
+                    // More than one case: they run in parallel and fill the cores.
+                    let r = compute(ctx.scenario, ctx.validate, a, m, index, total > 1);
                     if let (Some(d), Some(h)) = (&store, &hash) {
                         store_record(d, index, h, &r)
                             .map_err(|source| AnalysisError::Store { index, source })?;

@@ -503,16 +503,22 @@ pub fn explore_with<F: Family>(
                     ctx.walk(starts[j].first.clone(), usize::MAX, settings.max_points),
                 )
             };
-            let mut walks: Vec<(usize, Walk)> = if settings.parallel {
+            // By start index: a walk of the batch whose branch an earlier one of the batch
+            // turned out to hold is left unused.
+            let mut walks: std::collections::BTreeMap<usize, Walk> = if settings.parallel {
                 use rayon::prelude::*;
-                batch.par_iter().map(run).collect()
+                batch
+                    .par_iter()
+                    .map(run)
+                    .collect::<Vec<_>>()
+                    .into_iter()
+                    .collect()
             } else {
                 batch.iter().map(run).collect()
             };
-            if ctx.monitor.cancelled() || walks.iter().any(|(_, w)| w.end == EndReason::Cancelled) {
+            if ctx.monitor.cancelled() || walks.values().any(|w| w.end == EndReason::Cancelled) {
                 return Err(OrbitError::Cancelled);
             }
-            walks.reverse();
             for j in next..end {
                 if branches.len() >= settings.max_branches {
                     break;
@@ -529,11 +535,15 @@ pub fn explore_with<F: Family>(
                         .push_str("; its branch is already known");
                     continue;
                 }
-                let walk = match walks.last() {
-                    Some((i, _)) if *i == j => walks.pop().map(|(_, w)| w),
-                    _ => None,
+                // Its walk is in the batch (it was not known when the batch began); walked
+                // here should that ever not hold.
+                let walk = match walks.remove(&j) {
+                    Some(w) => w,
+                    None => run(&j).1,
+                };
+                if walk.end == EndReason::Cancelled {
+                    return Err(OrbitError::Cancelled);
                 }
-                .expect("a start not known at its batch's beginning has its walk");
                 let origin = match kind {
                     BifurcationKind::PeriodDoubling => BranchOrigin::PeriodDoubling {
                         parent: bifurcations[bif_index].branch,

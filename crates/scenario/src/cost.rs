@@ -143,8 +143,14 @@ impl Estimate {
                     self.state_size,
                 )
             };
+            // A map's cases are independent runs: a cluster takes them as shards.
+            let or_shard = if self.kind == "map" {
+                ", or split its cases into shards for a cluster (`freeplay shard`)"
+            } else {
+                ""
+            };
             format!(
-                "{} ({}): estimated {} ({counted}), above the {} warning threshold; reduce the grid or the run length",
+                "{} ({}): estimated {} ({counted}), above the {} warning threshold; reduce the grid or the run length{or_shard}",
                 self.name,
                 self.kind,
                 human_seconds(self.seconds),

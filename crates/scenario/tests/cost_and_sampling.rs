@@ -333,3 +333,32 @@ fn continuation_estimate_scales_with_branches_points_and_segments() {
     assert_eq!(wing.state_size, 117);
     assert!(!wing.over_threshold && wing.warning().is_none(), "{wing:?}");
 }
+
+/// A map's estimate is its cases times the inner analysis' estimate, and a map over the
+/// threshold is told it can be split into shards: issue 28's 10⁴-case onset map (estimated at
+/// 10.8 h; its 40-case sample as one map took 7.3 CPU-s per case, about 10 h on two cores).
+#[test]
+fn a_map_estimate_is_its_cases_times_the_inner_one_and_a_long_map_is_pointed_to_shards() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/performance/a1-onset-map-10k.json"
+    );
+    let mut s: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let map = {
+        let (sc, b) = checked(&s);
+        scenario::analysis::estimate(&sc, &b).remove(0)
+    };
+    let inner = s["analyses"][0]["inner"].take();
+    s["analyses"] = json!([inner]);
+    let one = {
+        let (sc, b) = checked(&s);
+        scenario::analysis::estimate(&sc, &b).remove(0)
+    };
+    assert!((map.seconds - 1e4 * one.seconds).abs() <= 1e-9 * map.seconds);
+    assert!(map.seconds > 3600.0 && one.warning().is_none(), "{map:?}");
+    let w = map.warning().unwrap();
+    assert!(
+        w.contains("10000 cases") && w.contains("freeplay shard"),
+        "{w}"
+    );
+}

@@ -156,7 +156,10 @@ fn describing_function_estimate_is_linear_and_warns_for_the_reported_case() {
     assert_eq!(big.count, 2000.0 * 10000.0);
     assert!(big.over_threshold && big.seconds > WARN_SECONDS);
     let w = big.warning().unwrap();
-    assert!(w.contains("10000 p values × 2000 speeds"), "{w}");
+    assert!(
+        w.contains("10000 p values × 2000 speeds") && !w.contains("shard"),
+        "{w}"
+    );
     assert!(df(40, 0.5).warning().is_none());
 }
 

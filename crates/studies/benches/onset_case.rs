@@ -11,7 +11,11 @@
 //! - `onset_case/extremes`: the min/max of β over one period of every branch point (the
 //!   branch table's and the envelope's amplitudes);
 //! - `onset_case/report_at`: the exact orbits at the four `report_at` speeds;
-//! - `onset_case/whole`: all four, as a case runs them.
+//! - `onset_case/whole`: all four, as a case runs them;
+//! - `onset_case/explore_switching`: the continuation, serial as a map's case runs it, of a
+//!   case whose primary branch has two period doublings (case 2671 of
+//!   scenarios/performance/a1-onset-map-10k.json: mean gap 0.64°, p_R = 0.70,
+//!   C = 0.0027 N m/m; three branches), where branch switching walks two more branches.
 //!
 //! Measured (docs/theory/freeplay-envelopes.md, performance): the continuation is ~80 % of a
 //! case, the start ~3 %.
@@ -31,6 +35,11 @@ use studies::sweep::{Case, Parameter};
 const REPORT_AT: [f64; 4] = [10.0, 20.0, 30.0, 40.0];
 
 fn family() -> AeroFamily {
+    family_with(Freeplay::symmetric(2, 0.5f64.to_radians()), 0.002)
+}
+
+/// A1 with a β freeplay and a β Coulomb friction torque \[N m/m\].
+fn family_with(freeplay: Freeplay, torque: f64) -> AeroFamily {
     let model = AeroelasticModel::from_section(
         &TypicalSection::new(Preset::A1.params()).unwrap(),
         &AeroConfig::default(),
@@ -41,11 +50,8 @@ fn family() -> AeroFamily {
             model,
             speed: 30.0,
             nonlinearities: Nonlinearities {
-                freeplays: vec![Freeplay::symmetric(2, 0.5f64.to_radians())],
-                frictions: vec![Friction {
-                    dof: 2,
-                    torque: 0.002,
-                }],
+                freeplays: vec![freeplay],
+                frictions: vec![Friction { dof: 2, torque }],
                 ..Default::default()
             },
             observe: vec![2],
@@ -116,6 +122,31 @@ fn benches(c: &mut Criterion) {
             let ex = explore(&f, &st, &settings);
             black_box((extremes(&f, &ex), report(&f, &ex, &sh)))
         })
+    });
+    // Case 2671 of the 10⁴ map: mean gap 0.25 + 1.75·2/9°, p_R = 0.05 + 0.9·71/99,
+    // C = 0.004·6/9 N m/m.
+    let (total, p_r) = (
+        2.0 * (0.25 + 1.75 * 2.0 / 9.0_f64),
+        0.05 + 0.9 * 71.0 / 99.0,
+    );
+    let fs = family_with(
+        Freeplay {
+            dof: 2,
+            delta_left: ((1.0 - p_r) * total).to_radians(),
+            delta_right: (p_r * total).to_radians(),
+        },
+        0.004 * 6.0 / 9.0,
+    );
+    let sts = start(&fs, &sh);
+    let exs = explore(&fs, &sts, &settings);
+    eprintln!(
+        "switching case: {} branch(es), {} points, {} bifurcations",
+        exs.branches.len(),
+        exs.branches.iter().map(|b| b.points.len()).sum::<usize>(),
+        exs.bifurcations.len()
+    );
+    g.bench_function("explore_switching", |b| {
+        b.iter(|| black_box(explore(&fs, &sts, &settings)))
     });
     g.finish();
 }

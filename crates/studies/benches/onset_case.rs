@@ -92,6 +92,16 @@ fn report(f: &AeroFamily, ex: &Exploration, sh: &ShootingSettings) -> usize {
     n
 }
 
+/// What an exploration holds, on stderr: the benchmarked work.
+fn describe(what: &str, ex: &Exploration) {
+    eprintln!(
+        "{what}: {} branch(es), {} points, {} bifurcations",
+        ex.branches.len(),
+        ex.branches.iter().map(|b| b.points.len()).sum::<usize>(),
+        ex.bifurcations.len()
+    );
+}
+
 fn benches(c: &mut Criterion) {
     faer::set_global_parallelism(faer::Par::Seq);
     let f = family();
@@ -102,12 +112,7 @@ fn benches(c: &mut Criterion) {
         .with_parallel(false);
     let st = start(&f, &sh);
     let ex = explore(&f, &st, &settings);
-    eprintln!(
-        "onset case: {} branch(es), {} points, {} bifurcations",
-        ex.branches.len(),
-        ex.branches.iter().map(|b| b.points.len()).sum::<usize>(),
-        ex.bifurcations.len()
-    );
+    describe("onset case", &ex);
     let mut g = c.benchmark_group("onset_case");
     g.sample_size(10);
     g.bench_function("start", |b| b.iter(|| black_box(start(&f, &sh))));
@@ -139,12 +144,7 @@ fn benches(c: &mut Criterion) {
     );
     let sts = start(&fs, &sh);
     let exs = explore(&fs, &sts, &settings);
-    eprintln!(
-        "switching case: {} branch(es), {} points, {} bifurcations",
-        exs.branches.len(),
-        exs.branches.iter().map(|b| b.points.len()).sum::<usize>(),
-        exs.bifurcations.len()
-    );
+    describe("switching case", &exs);
     g.bench_function("explore_switching", |b| {
         b.iter(|| black_box(explore(&fs, &sts, &settings)))
     });

@@ -321,17 +321,25 @@ fn onset_map_case(total_deg: f64, p_r: f64, torque: f64) -> (AeroFamily, orbits:
     (fam, start)
 }
 
+/// Case `index` of `scenarios/performance/a1-onset-map-10k.json` (`onset_map_case`): index
+/// `(i_δ·10 + i_C)·100 + i_p` on its grid of mean gaps 0.25–2° (10), torques 0–0.004 N m/m
+/// (10) and p_R 0.05–0.95 (100).
+fn onset_map_index_case(index: usize) -> (AeroFamily, orbits::Start) {
+    let (i_delta, i_c, i_p) = (index / 1000, index / 100 % 10, index % 100);
+    onset_map_case(
+        2.0 * (0.25 + 1.75 * i_delta as f64 / 9.0),
+        0.05 + 0.9 * i_p as f64 / 99.0,
+        0.004 * i_c as f64 / 9.0,
+    )
+}
+
 /// Every located bifurcation names the step of its branch it lies in, on the walk towards
 /// lower speeds (reversed into the branch) as on the one towards higher speeds.
 #[test]
 fn a1_bifurcations_lie_in_the_step_they_name() {
     // A case of the onset map's sample with folds, period doublings and a grazing below the
     // start and a Neimark–Sacker point above it: mean gap 1.22°, p_R = 0.12, C = 0.0036 N m/m.
-    let (fam, start) = onset_map_case(
-        2.0 * (0.25 + 1.75 * 5.0 / 9.0),
-        0.05 + 0.9 * 8.0 / 99.0,
-        0.004 * 8.0 / 9.0,
-    );
+    let (fam, start) = onset_map_index_case(5808);
     let settings = ContinuationSettings::new(5.0, 50.0, 200)
         .unwrap()
         .with_branch_switching(false);
@@ -455,11 +463,7 @@ impl orbits::Monitor for PointCount {
 /// thrown away (39 % of the switched walks' points on seven cases of the sample).
 #[test]
 fn a1_switched_walks_are_computed_only_for_the_branches_kept() {
-    let (fam, start) = onset_map_case(
-        2.0 * (0.25 + 1.75 * 2.0 / 9.0),
-        0.05 + 0.9 * 71.0 / 99.0,
-        0.004 * 6.0 / 9.0,
-    );
+    let (fam, start) = onset_map_index_case(2671);
     let settings = ContinuationSettings::new(5.0, 50.0, 100)
         .unwrap()
         .with_max_branches(2)

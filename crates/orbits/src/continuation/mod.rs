@@ -507,12 +507,7 @@ pub fn explore_with<F: Family>(
             // turned out to hold is left unused.
             let mut walks: std::collections::BTreeMap<usize, Walk> = if settings.parallel {
                 use rayon::prelude::*;
-                batch
-                    .par_iter()
-                    .map(run)
-                    .collect::<Vec<_>>()
-                    .into_iter()
-                    .collect()
+                batch.par_iter().map(run).collect()
             } else {
                 batch.iter().map(run).collect()
             };
